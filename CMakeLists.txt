@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(dlap VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Laplace-Beltrami operator and differential geometry on digital surfaces, built on CGAL")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# CGAL warns when the build type is not set the way it likes; we set ours above.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+
+option(DLAP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DLAP_BUILD_APPS "Build the dlap command-line tool" ON)
+option(DLAP_BUILD_EXAMPLES "Build the examples" ON)
+option(DLAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(DLAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(DLAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL 5.5 REQUIRED COMPONENTS ImageIO)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(muparser REQUIRED)
+
+# ---------------------------------------------------------------- the library
+# Templates live in include/dlap; what needs no template (IO, formulas) is compiled here.
+file(GLOB DLAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(dlap ${DLAP_SOURCES})
+add_library(dlap::dlap ALIAS dlap)
+target_include_directories(dlap PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(dlap PUBLIC cxx_std_17)
+target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen TBB::tbb
+                           PRIVATE ZLIB::ZLIB muparser::muparser)
+target_compile_options(dlap PRIVATE -Wall -Wextra)
+set_target_properties(dlap PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---------------------------------------------------------------- install and export
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS dlap EXPORT dlapTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/dlap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT dlapTargets NAMESPACE dlap:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dlap)
+configure_package_config_file(cmake/dlapConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dlapConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dlap)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dlapConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dlapConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/dlapConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dlap)
+
+# ---------------------------------------------------------------- programs
+if(DLAP_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  file(GLOB DLAP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+  add_executable(dlap_cli ${DLAP_APP_SOURCES})
+  set_target_properties(dlap_cli PROPERTIES OUTPUT_NAME dlap)
+  target_link_libraries(dlap_cli PRIVATE dlap CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_options(dlap_cli PRIVATE -Wall -Wextra)
+  install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(DLAP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(DLAP_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+if(DLAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

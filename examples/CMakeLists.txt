@@ -1,0 +1,1 @@
+# Examples: each one a short tutorial program (see doc/).

@@ -1,0 +1,33 @@
+// Error types of dlap. Every input or resource problem the package recognises is
+// reported by throwing one of these; the `dlap` tool maps them to exit codes
+// (see doc/errors.md).
+#ifndef DLAP_ERRORS_H
+#define DLAP_ERRORS_H
+
+#include <stdexcept>
+#include <string>
+
+namespace dlap {
+
+/// Base of all dlap errors.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad user input: malformed or truncated file, invalid parameter (h <= 0, NaN, ...),
+/// open mesh, empty shape. `dlap` exits with code 2.
+class Input_error : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A request that would need more memory than allowed. `dlap` exits with code 3.
+class Resource_error : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace dlap
+
+#endif

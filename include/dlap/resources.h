@@ -1,0 +1,31 @@
+// Memory guard: every large allocation (volume, lattice, matrix) is checked against a
+// limit first, so that a request too large for the machine fails with a clear message
+// instead of being killed by the system.
+#ifndef DLAP_RESOURCES_H
+#define DLAP_RESOURCES_H
+
+#include <cstddef>
+#include <string>
+
+namespace dlap {
+
+/// Physical memory of this machine in bytes (0 if unknown).
+std::size_t physical_memory_bytes();
+
+/// The limit checked by check_memory(). Default: 3/4 of physical memory, or the value of
+/// the environment variable DLAP_MEMORY_LIMIT (bytes, suffixes K, M, G accepted).
+std::size_t memory_limit_bytes();
+
+/// Overrides the limit for this process (0 restores the default).
+void set_memory_limit_bytes(std::size_t bytes);
+
+/// Throws Resource_error naming `what` when `bytes` exceeds memory_limit_bytes().
+/// `hint` is appended to the message (for instance the step h that would fit).
+void check_memory(double bytes, const std::string& what, const std::string& hint = "");
+
+/// "1.5 GiB" style formatting for messages.
+std::string format_bytes(double bytes);
+
+}  // namespace dlap
+
+#endif
