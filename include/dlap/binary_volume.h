@@ -128,6 +128,17 @@ class Binary_volume {
     return n;
   }
 
+  /// Changes the geometry (not the voxels): voxel z is then centred at `origin + h z`.
+  /// Used to put an image read in voxel units at its physical scale.
+  void set_geometry(double h, const std::array<double, 3>& origin = {0.0, 0.0, 0.0}) {
+    if (!(h > 0.0) || !std::isfinite(h))
+      throw Input_error("grid step h must be a positive finite number (got " + std::to_string(h) + ")");
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(origin[a])) throw Input_error("volume origin must be finite");
+    h_ = h;
+    origin_ = origin;
+  }
+
   Storage& storage() { return storage_; }
   const Storage& storage() const { return storage_; }
 

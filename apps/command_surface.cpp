@@ -1,0 +1,121 @@
+// dlap surface: digitize a shape or read an image/mesh, build the digital surface and
+// write it (OFF/PLY) with a summary.
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "dlap/digital_surface.h"
+#include "dlap/dual_triangulation.h"
+#include "dlap/errors.h"
+#include "dlap/mesh_output.h"
+#include "inputs.h"
+
+namespace dlap::cli {
+
+void add_output_options(CLI::App& command, Output_options& o, const std::string& output_help) {
+  command.add_option("-o,--output", o.output, output_help)->group("Output");
+  command.add_flag("--json", o.json, "print one JSON object on stdout instead of text")->group("Output");
+  command.add_flag("-q,--quiet", o.quiet, "no progress lines on stderr")->group("Output");
+}
+
+namespace {
+
+struct Surface_command {
+  Input_options input;
+  Output_options output;
+  std::string dual, dual_projected;
+  bool ascii = false;
+
+  int run() const {
+    const Progress progress(output.quiet || output.json);
+    const Loaded_input in = load_input(input, progress);
+    const Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
+    Surface_mesh& mesh = const_cast<Surface_mesh&>(surface.mesh);
+    std::vector<std::size_t> component_of(mesh.number_of_faces());
+    const std::size_t components =
+        CGAL::Polygon_mesh_processing::connected_components(mesh, CGAL::make_property_map(component_of));
+    const double seconds = progress.seconds();
+    progress.step("built the digital surface: " + std::to_string(mesh.number_of_faces()) + " surfels");
+
+    const double h = in.volume.h();
+    nlohmann::json summary = {
+        {"input", in.description},
+        {"h", h},
+        {"voxels", in.volume.size()},
+        {"inside_voxels", in.volume.count()},
+        {"surfels", mesh.number_of_faces()},
+        {"vertices", mesh.number_of_vertices()},
+        {"edges", mesh.number_of_edges()},
+        {"euler_characteristic", euler_characteristic(mesh)},
+        {"components", components},
+        {"trivial_area", double(mesh.number_of_faces()) * h * h},
+        {"seconds", seconds},
+    };
+
+    if (!output.output.empty()) {
+      // Face properties as plain numbers so that PLY readers see them.
+      const auto cells = surfel_map(mesh);
+      auto axis = mesh.add_property_map<Face_index, std::int8_t>("f:axis").first;
+      auto sign = mesh.add_property_map<Face_index, std::int8_t>("f:sign").first;
+      auto component = mesh.add_property_map<Face_index, std::int32_t>("f:component").first;
+      for (auto f : mesh.faces()) {
+        axis[f] = std::int8_t(cells[f].axis);
+        sign[f] = std::int8_t(cells[f].sign);
+        component[f] = std::int32_t(component_of[std::size_t(f)]);
+      }
+      write_mesh(output.output, mesh, ascii, "dlap surface: " + in.description);
+      summary["output"] = output.output;
+      progress.step("wrote " + output.output);
+    }
+    if (!dual.empty()) {
+      write_mesh(dual, make_dual_triangulation(surface.mesh), ascii, "dlap: dual triangulation of " + in.description);
+      summary["dual"] = dual;
+    }
+    if (!dual_projected.empty()) {
+      const auto xi = in.projection();
+      if (!xi) throw Input_error("--dual-projected needs a known surface (implicit shape, formula or mesh input)");
+      const Surface_mesh gamma_p = make_projected_dual_triangulation(surface.mesh, [&](const Point_3& p) {
+        const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
+        return Point_3(q.x(), q.y(), q.z());
+      });
+      write_mesh(dual_projected, gamma_p, ascii, "dlap: projected dual triangulation of " + in.description);
+      summary["dual_projected"] = dual_projected;
+    }
+
+    if (output.json) {
+      std::cout << summary.dump() << std::endl;
+    } else {
+      std::cout << "input                 " << in.description << "\n"
+                << "h                     " << h << "\n"
+                << "voxels (box/inside)   " << in.volume.size() << " / " << summary["inside_voxels"] << "\n"
+                << "surfels               " << mesh.number_of_faces() << "\n"
+                << "vertices              " << mesh.number_of_vertices() << "\n"
+                << "edges                 " << mesh.number_of_edges() << "\n"
+                << "euler characteristic  " << summary["euler_characteristic"] << "\n"
+                << "components            " << components << "\n"
+                << "trivial area          " << summary["trivial_area"] << "\n"
+                << "seconds               " << seconds << "\n";
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+Command add_surface_command(CLI::App& app) {
+  auto command = std::make_shared<Surface_command>();
+  CLI::App* sub = app.add_subcommand(
+      "surface", "Digitize a shape (or read an image or a closed mesh) and build its digital surface ∂_h M");
+  add_input_options(*sub, command->input);
+  add_output_options(*sub, command->output, "write the quad mesh (.off or .ply with face properties axis, sign, component)");
+  sub->add_option("--dual", command->dual, "also write the dual triangulation Γ (.off or .ply)")->group("Output");
+  sub->add_option("--dual-projected", command->dual_projected,
+                  "also write Γ^P, Γ with its vertices projected on the true surface")->group("Output");
+  sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
+  return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+}  // namespace dlap::cli

@@ -1,0 +1,26 @@
+// The subcommands of the dlap tool. Each registers its flags on the app and returns the
+// function that runs it (an exit code).
+#ifndef DLAP_APPS_COMMANDS_H
+#define DLAP_APPS_COMMANDS_H
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace dlap::cli {
+
+using Command = std::function<int()>;
+
+/// Common output flags: -o FILE, --json, --quiet.
+struct Output_options {
+  std::string output;
+  bool json = false;
+  bool quiet = false;
+};
+void add_output_options(CLI::App& command, Output_options& options, const std::string& output_help);
+
+Command add_surface_command(CLI::App& app);
+
+}  // namespace dlap::cli
+
+#endif

@@ -1,0 +1,161 @@
+#include "inputs.h"
+
+#include <iostream>
+
+#include "dlap/digitization.h"
+#include "dlap/errors.h"
+#include "dlap/volume_io.h"
+
+namespace dlap::cli {
+
+void Progress::step(const std::string& what) const {
+  if (quiet_) return;
+  std::fprintf(stderr, "[dlap %7.2f s] %s\n", seconds(), what.c_str());
+}
+
+void add_input_options(CLI::App& command, Input_options& o) {
+  auto* shape = command.add_option("--shape", o.shape, "built-in implicit shape (default: sphere)")
+                    ->check(CLI::IsMember({"sphere", "ellipsoid", "torus", "goursat"}))
+                    ->group("Input");
+  command.add_option("--center", o.center, "centre of the shape")->expected(3)->delimiter(',')->group("Input")
+      ->default_str("0,0,0");
+  command.add_option("--radius", o.radius, "sphere radius")->capture_default_str()->group("Input");
+  command.add_option("--semi-axes", o.semi_axes, "ellipsoid semi-axes a,b,c")->expected(3)->delimiter(',')
+      ->default_str("1,0.8,0.6")->group("Input");
+  command.add_option("--major-radius", o.major_radius, "torus major radius R")->capture_default_str()->group("Input");
+  command.add_option("--minor-radius", o.minor_radius, "torus minor radius r")->capture_default_str()->group("Input");
+  command.add_option("--goursat", o.goursat, "Goursat coefficients a,b,c of a(x^4+y^4+z^4)+b(x^2+y^2+z^2)+c")
+      ->expected(3)->delimiter(',')->default_str("0.03,-2,-8")->group("Input");
+  auto* formula = command.add_option("--formula", o.formula, "implicit function F(x,y,z), inside where F <= 0 (muParser syntax)")
+                      ->group("Input");
+  command.add_option("--bbox", o.bbox, "box of the formula's shape: xmin,ymin,zmin,xmax,ymax,zmax (searched if absent)")
+      ->expected(6)->delimiter(',')->group("Input");
+  auto* input = command.add_option("--input", o.input, "voxel image (.vol .longvol .inr .inr.gz, raw with --raw-dims) or closed mesh (.off .ply .obj)")
+                    ->group("Input");
+  shape->excludes(formula)->excludes(input);
+  formula->excludes(input);
+  command.add_option("--lower", o.lower, "image: smallest voxel value in the object")->capture_default_str()->group("Image");
+  command.add_option("--upper", o.upper, "image: largest voxel value in the object (default: no limit)")->group("Image");
+  command.add_option("--raw-dims", o.raw_dims, "raw image: dimensions X,Y,Z")->expected(3)->delimiter(',')->group("Image");
+  command.add_option("--raw-type", o.raw_type, "raw image: value type")
+      ->check(CLI::IsMember({"uint8", "uint16", "int16", "uint32", "int32", "float32", "float64"}))
+      ->capture_default_str()->group("Image");
+  command.add_flag("--big-endian", o.big_endian, "raw image: big-endian values")->group("Image");
+  command.add_option("--h", o.h,
+                     "grid step (implicit shapes: default 0.1; meshes: default longest side / 64; images: "
+                     "physical size of a voxel, default 1 = voxel units)")
+      ->group("Input");
+  command.add_option("--adjacency", o.adjacency, "digital topology of the inside: 6 (default) or 18")
+      ->check(CLI::IsMember({6, 18}))->group("Input");
+}
+
+Digital_surface_options surface_options(const Input_options& options) {
+  Digital_surface_options s;
+  s.adjacency = options.adjacency == 18 ? Adjacency::interior_18 : Adjacency::interior_6;
+  return s;
+}
+
+namespace {
+
+bool has_suffix(std::string s, const std::string& suffix) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool is_mesh_file(const std::string& path) {
+  return has_suffix(path, ".off") || has_suffix(path, ".ply") || has_suffix(path, ".obj");
+}
+
+Raw_type raw_type_of(const std::string& name) {
+  if (name == "uint8") return Raw_type::uint8;
+  if (name == "uint16") return Raw_type::uint16;
+  if (name == "int16") return Raw_type::int16;
+  if (name == "uint32") return Raw_type::uint32;
+  if (name == "int32") return Raw_type::int32;
+  if (name == "float32") return Raw_type::float32;
+  return Raw_type::float64;
+}
+
+void check_step(double h) {
+  if (!(h > 0.0) || !std::isfinite(h)) throw Input_error("--h must be a positive finite number");
+}
+
+std::string shorten(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+}  // namespace
+
+std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection() const {
+  if (shape) {
+    auto s = shape;
+    return [s](const Eigen::Vector3d& x) { return s->project(x); };
+  }
+  if (mesh) {
+    auto m = mesh;
+    return [m](const Eigen::Vector3d& x) { return m->project(x); };
+  }
+  return {};
+}
+
+Loaded_input load_input(const Input_options& o, const Progress& progress) {
+  Loaded_input in;
+  if (o.h) check_step(*o.h);
+  if (!o.input.empty()) {
+    if (is_mesh_file(o.input)) {
+      Mesh_repair_report report;
+      Surface_mesh mesh = read_closed_mesh(o.input, &report);
+      progress.step("read " + o.input + ": " + std::to_string(report.output_faces) + " triangles");
+      in.mesh = std::make_shared<const Mesh_shape>(std::move(mesh));
+      const Bounding_box box = in.mesh->bounding_box();
+      const double h = o.h ? *o.h : box.extent().maxCoeff() / 64.0;
+      check_step(h);
+      in.volume = gauss_digitize(*in.mesh, h);
+      in.description = "mesh " + o.input;
+    } else {
+      Voxel_selection selection{o.lower, o.upper};
+      Image_info info;
+      if (!o.raw_dims.empty())
+        in.volume = read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type),
+                                    o.big_endian, selection, &info);
+      else
+        in.volume = read_voxel_image(o.input, selection, &info);
+      if (o.h) in.volume.set_geometry(*o.h);
+      in.description = "image " + o.input + " (" + info.format + ")";
+      progress.step("read " + o.input + ": " + std::to_string(info.dims[0]) + " x " + std::to_string(info.dims[1]) +
+                    " x " + std::to_string(info.dims[2]) + ", " + std::to_string(info.selected_voxels) +
+                    " voxels selected");
+    }
+    return in;
+  }
+  if (!o.formula.empty()) {
+    std::optional<Bounding_box> box;
+    if (!o.bbox.empty()) {
+      Bounding_box b;
+      b.min = Eigen::Vector3d(o.bbox[0], o.bbox[1], o.bbox[2]);
+      b.max = Eigen::Vector3d(o.bbox[3], o.bbox[4], o.bbox[5]);
+      box = b;
+    }
+    in.shape = std::make_shared<const Formula_shape>(o.formula, box);
+    in.description = "formula " + o.formula;
+  } else {
+    const std::string name = o.shape.empty() ? "sphere" : o.shape;
+    std::vector<double> params(o.center.begin(), o.center.end());
+    if (name == "sphere") params.push_back(o.radius);
+    if (name == "ellipsoid") params.insert(params.end(), o.semi_axes.begin(), o.semi_axes.end());
+    if (name == "torus") params.insert(params.end(), {o.major_radius, o.minor_radius});
+    if (name == "goursat") params = o.goursat;
+    in.shape = make_shape(name, params);
+    in.description = name;
+    if (name == "sphere") in.description += " radius " + shorten(o.radius);
+  }
+  const double h = o.h ? *o.h : 0.1;
+  in.volume = gauss_digitize(*in.shape, h);
+  progress.step("digitized " + in.description + " at h = " + shorten(h) + ": " + std::to_string(in.volume.dims()[0]) +
+                " x " + std::to_string(in.volume.dims()[1]) + " x " + std::to_string(in.volume.dims()[2]) + " voxels");
+  return in;
+}
+
+}  // namespace dlap::cli

@@ -1,0 +1,74 @@
+// Input flags shared by every dlap subcommand: where the voxel set comes from (an implicit
+// shape, a formula, a voxel image or a closed mesh) and at which step h.
+#ifndef DLAP_APPS_INPUTS_H
+#define DLAP_APPS_INPUTS_H
+
+#include <CLI/CLI.hpp>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlap/binary_volume.h"
+#include "dlap/digital_surface.h"
+#include "dlap/implicit_shapes.h"
+#include "dlap/mesh_input.h"
+
+namespace dlap::cli {
+
+struct Input_options {
+  std::string shape;  // sphere, ellipsoid, torus, goursat (default: sphere when nothing else is given)
+  std::vector<double> center{0.0, 0.0, 0.0};
+  double radius = 1.0;
+  std::vector<double> semi_axes{1.0, 0.8, 0.6};
+  double major_radius = 1.0, minor_radius = 0.4;
+  std::vector<double> goursat{0.03, -2.0, -8.0};
+  std::string formula;
+  std::vector<double> bbox;  // xmin ymin zmin xmax ymax zmax
+  std::string input;
+  double lower = 1.0, upper = std::numeric_limits<double>::infinity();
+  std::vector<int> raw_dims;
+  std::string raw_type = "uint8";
+  bool big_endian = false;
+  std::optional<double> h;  // absent: the input's default
+  int adjacency = 6;
+};
+
+void add_input_options(CLI::App& command, Input_options& options);
+
+/// Progress and timing lines on stderr (silenced by --quiet).
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  void step(const std::string& what) const;
+
+ private:
+  bool quiet_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// The loaded input: the voxel set and, when known, the true surface.
+struct Loaded_input {
+  Binary_volume<> volume;
+  std::string description;  // e.g. "sphere", "formula x^2+y^2+z^2-1", "image bunny-64.vol"
+  std::shared_ptr<const Implicit_shape> shape;  // implicit inputs
+  std::shared_ptr<const Mesh_shape> mesh;       // mesh inputs
+  /// ξ, when the true surface is known (implicit shape or mesh); empty for images.
+  std::function<Eigen::Vector3d(const Eigen::Vector3d&)> projection() const;
+};
+
+/// Throws Input_error/Resource_error for bad flags or inputs.
+Loaded_input load_input(const Input_options& options, const Progress& progress);
+
+Digital_surface_options surface_options(const Input_options& options);
+
+}  // namespace dlap::cli
+
+#endif

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The main demo: installs what is missing, builds, and runs dlap on built-in inputs.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root/scripts/install-deps.sh"
+bash "$root/scripts/build.sh" -DDLAP_BUILD_TESTS=OFF -DDLAP_BUILD_BENCHMARKS=OFF
+dlap="${DLAP_BUILD_DIR:-$root/build}/dlap"
+out="${DLAP_DEMO_DIR:-$root/build/demo}"
+mkdir -p "$out"
+
+echo
+echo "== The digital surface of the unit sphere at h = 0.05 (the built-in default shape)"
+"$dlap" surface --h 0.05 -o "$out/sphere.ply" --dual "$out/sphere_dual.off" --quiet
+echo
+echo "== A torus, written as PLY with face properties"
+"$dlap" surface --shape torus --h 0.05 -o "$out/torus.ply" --quiet
+echo
+echo "== A real voxel image (DGtal .vol): the Stanford bunny at 64^3"
+"$dlap" surface --input "$root/data/bunny-64.vol" -o "$out/bunny-64.ply" --quiet
+echo
+echo "Meshes written to $out (open the .ply files in MeshLab or ParaView)."

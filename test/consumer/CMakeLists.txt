@@ -1,0 +1,10 @@
+# A tiny outside project that uses an installed dlap through find_package.
+cmake_minimum_required(VERSION 3.25)
+project(dlap_consumer LANGUAGES CXX)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_package(dlap 0.1 REQUIRED)
+add_executable(dlap_consumer main.cpp)
+target_link_libraries(dlap_consumer PRIVATE dlap::dlap)

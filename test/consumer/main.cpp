@@ -1,0 +1,15 @@
+// Uses the installed package: digitize the unit sphere, build its digital surface, check it.
+#include <dlap/digital_surface.h>
+#include <dlap/digitization.h>
+#include <dlap/implicit_shapes.h>
+
+#include <iostream>
+
+int main() {
+  const dlap::Sphere_shape sphere;
+  const dlap::Digital_surface surface = dlap::make_digital_surface(dlap::gauss_digitize(sphere, 0.2));
+  const long chi = dlap::euler_characteristic(surface.mesh);
+  std::cout << "consumer: unit sphere at h = 0.2 has " << surface.mesh.number_of_faces()
+            << " surfels, Euler characteristic " << chi << std::endl;
+  return surface.mesh.number_of_faces() == 486 && chi == 2 ? 0 : 1;
+}

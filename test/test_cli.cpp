@@ -1,0 +1,150 @@
+// Tests of the dlap command-line tool: JSON summaries, outputs and exit codes on bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs `dlap ARGS`, capturing stdout (stderr goes to a file we ignore unless asked).
+Result run(const std::string& args, std::string* err = nullptr) {
+  const fs::path err_file = fs::temp_directory_path() / ("dlap_cli_err_" + std::to_string(::getpid()));
+  const std::string command = std::string(DLAP_CLI) + " " + args + " 2>" + err_file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  if (err) {
+    std::ifstream in(err_file);
+    err->assign(std::istreambuf_iterator<char>(in), {});
+  }
+  fs::remove(err_file);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path temp_dir() {
+  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, SurfaceJsonOnTheDefaultSphere) {
+  const Result r = run("surface --json");
+  ASSERT_EQ(r.code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["surfels"], 1902);  // unit ball at h = 0.1
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["vertices"], 1904);
+  EXPECT_NEAR(j["trivial_area"].get<double>(), 19.02, 1e-9);
+  EXPECT_GE(j["seconds"].get<double>(), 0.0);
+}
+
+TEST(Cli, SurfaceOfShapesFormulaImageAndMesh) {
+  auto json = [](const std::string& args) {
+    const Result r = run(args + " --json");
+    EXPECT_EQ(r.code, 0) << args;
+    return nlohmann::json::parse(r.out);
+  };
+  EXPECT_EQ(json("surface --shape torus --h 0.05")["euler_characteristic"], 0);
+  EXPECT_EQ(json("surface --shape ellipsoid --h 0.05")["euler_characteristic"], 2);
+  EXPECT_EQ(json("surface --shape goursat --h 0.25")["components"], 1);
+  // The formula of the unit sphere gives the same surface as the built-in sphere.
+  EXPECT_EQ(json("surface --formula 'x^2+y^2+z^2-1' --h 0.1")["surfels"], 1902);
+  EXPECT_EQ(json("surface --formula 'x^2+y^2+z^2-1' --bbox -1,-1,-1,1,1,1 --h 0.1")["surfels"], 1902);
+  const auto bunny = json("surface --input " DLAP_DATA_DIR "/bunny-64.vol");
+  EXPECT_EQ(bunny["h"], 1.0);
+  EXPECT_EQ(bunny["surfels"].get<std::size_t>(), bunny["trivial_area"].get<double>());
+  EXPECT_EQ(json("surface --input " DLAP_DATA_DIR "/tref.off --h 0.5")["euler_characteristic"], 0);
+}
+
+TEST(Cli, WritesPlyAndOffAtomically) {
+  const fs::path dir = temp_dir();
+  const Result r = run("surface --h 0.2 -q -o " + (dir / "s.ply").string() + " --dual " + (dir / "g.off").string() +
+                       " --dual-projected " + (dir / "gp.ply").string());
+  ASSERT_EQ(r.code, 0);
+  std::ifstream ply(dir / "s.ply", std::ios::binary);
+  std::string header;
+  std::getline(ply, header);
+  EXPECT_EQ(header, "ply");
+  std::string all((std::istreambuf_iterator<char>(ply)), {});
+  EXPECT_NE(all.find("element face 486"), std::string::npos);
+  EXPECT_NE(all.find("property char axis"), std::string::npos);
+  std::ifstream off(dir / "g.off");
+  std::string magic;
+  std::size_t nv, nf;
+  off >> magic >> nv >> nf;
+  EXPECT_EQ(magic, "OFF");
+  EXPECT_EQ(nv, 486u);  // one vertex of Γ per surfel
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+  fs::remove_all(dir);
+}
+
+TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
+  const fs::path dir = temp_dir();
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  {
+    std::ofstream truncated(dir / "truncated.vol", std::ios::binary);
+    truncated << "X: 10\nY: 10\nZ: 10\nVersion: 2\n.\n" << std::string(10, '\0');
+  }
+  {
+    std::ofstream open_mesh(dir / "open.off");
+    open_mesh << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
+  }
+  const Case cases[] = {
+      {"surface --h 0", 2, "--h"},
+      {"surface --h -0.5", 2, "--h"},
+      {"surface --h nan", 2, ""},
+      {"surface --h 1e-6", 3, "memory"},
+      {"surface --formula 'x+' --bbox -1,-1,-1,1,1,1", 2, ""},
+      {"surface --formula 'x^2+y^2+z^2+1' --bbox -1,-1,-1,1,1,1", 2, ""},
+      {"surface --input " + (dir / "missing.vol").string(), 2, "missing.vol"},
+      {"surface --input " + (dir / "truncated.vol").string(), 2, "truncated.vol"},
+      {"surface --input " + (dir / "open.off").string() + " --h 0.1", 2, "not closed"},
+      {"surface --shape cube", 2, ""},
+      {"surface --radius -1", 2, ""},
+      {"surface --no-such-flag", 2, ""},
+      {"surface --h 0.2 -o " + (dir / "no_dir" / "x.ply").string(), 2, "x.ply"},
+      {"surface --h 0.2 -o " + (dir / "x.stl").string(), 2, "x.stl"},
+      {"", 2, ""},
+  };
+  for (const Case& c : cases) {
+    std::string err;
+    const Result r = run(c.args, &err);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << err;
+    EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
+    EXPECT_EQ(err.find("internal error"), std::string::npos) << c.args << "\n" << err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.stl"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, HelpDocumentsTheSubcommands) {
+  const Result top = run("--help");
+  EXPECT_EQ(top.code, 0);
+  EXPECT_NE(top.out.find("surface"), std::string::npos);
+  const Result sub = run("surface --help");
+  EXPECT_EQ(sub.code, 0);
+  for (const char* flag : {"--shape", "--formula", "--bbox", "--input", "--h", "--json", "--output", "--adjacency"})
+    EXPECT_NE(sub.out.find(flag), std::string::npos) << flag;
+}
+
+}  // namespace
