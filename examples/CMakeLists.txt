@@ -1,1 +1,12 @@
-# Examples: each one a short tutorial program (see doc/).
+# Examples: each one a short tutorial program, built and run by the test suite on small inputs.
+file(GLOB DLAP_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${DLAP_EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name})
+  target_link_libraries(example_${name} PRIVATE dlap)
+  target_compile_options(example_${name} PRIVATE -Wall -Wextra)
+  if(DLAP_BUILD_TESTS)
+    add_test(NAME example.${name} COMMAND example_${name} ${PROJECT_SOURCE_DIR}/data)
+  endif()
+endforeach()

@@ -1,0 +1,53 @@
+// Tutorial 1: from shapes and images to digital surfaces.
+//
+// A shape is digitized at step h (Gauss digitization: the voxels whose centre is inside),
+// or read from a voxel image; its boundary, the digital surface, is a CGAL Surface_mesh
+// of quads with face properties: surfel centroid, trivial normal and the voxel it bounds.
+//
+//   usage: digital_surface [DATA_DIR]
+#include <dlap/digital_surface.h>
+#include <dlap/digitization.h>
+#include <dlap/dual_triangulation.h>
+#include <dlap/implicit_shapes.h>
+#include <dlap/volume_io.h>
+
+#include <iostream>
+#include <string>
+
+int main(int argc, char** argv) {
+  const std::string data = argc > 1 ? argv[1] : "data";
+
+  // 1. Digitize a torus (major radius 1, minor radius 0.4) at h = 0.05.
+  const dlap::Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
+  const dlap::Binary_volume<> voxels = dlap::gauss_digitize(torus, 0.05);
+
+  // 2. Its digital surface: face i is surfel i, with property maps for its data.
+  const dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
+  const auto centroid = dlap::centroid_map(surface.mesh);
+  const auto normal = dlap::trivial_normal_map(surface.mesh);
+  const dlap::Face_index first = *surface.mesh.faces().begin();
+  std::cout << "torus: " << surface.mesh.number_of_faces() << " surfels, Euler characteristic "
+            << dlap::euler_characteristic(surface.mesh) << "\n"
+            << "  first surfel: centroid " << centroid[first] << ", trivial normal " << normal[first] << "\n";
+
+  // 3. From a voxel face back to its mesh face.
+  const dlap::Surfel s = dlap::surfel_map(surface.mesh)[first];
+  std::cout << "  it bounds voxel (" << s.voxel[0] << ", " << s.voxel[1] << ", " << s.voxel[2]
+            << ") on its " << (s.sign > 0 ? "+" : "-") << "xyz"[s.axis] << " side: face "
+            << *surface.index.face(s.voxel, s.axis, s.sign) << "\n";
+
+  // 4. The dual triangulation Γ (vertices at centroids) and Γ^P (projected on the torus).
+  const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(surface.mesh);
+  const dlap::Surface_mesh gamma_p = dlap::make_projected_dual_triangulation(surface.mesh, [&](const dlap::Point_3& p) {
+    const Eigen::Vector3d q = torus.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
+    return dlap::Point_3(q.x(), q.y(), q.z());
+  });
+  std::cout << "  Γ and Γ^P: " << gamma.number_of_vertices() << " vertices, " << gamma_p.number_of_faces() << " triangles\n";
+
+  // 5. A real image: the bunny, voxels of value >= 1.
+  const dlap::Binary_volume<> bunny = dlap::read_voxel_image(data + "/bunny-64.vol");
+  const dlap::Digital_surface bunny_surface = dlap::make_digital_surface(bunny);
+  std::cout << "bunny-64.vol: " << bunny.count() << " voxels, " << bunny_surface.mesh.number_of_faces()
+            << " surfels, Euler characteristic " << dlap::euler_characteristic(bunny_surface.mesh) << "\n";
+  return dlap::euler_characteristic(surface.mesh) == 0 ? 0 : 1;
+}

@@ -1,0 +1,261 @@
+// Tests of normal_estimation.h: II normals (fast vs brute force, convergence, DGtal), Ĥ_II,
+// surfel measures, point-set estimators, bad parameters.
+#include "dlap/normal_estimation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "dlap/digitization.h"
+#include "dlap/implicit_shapes.h"
+#include "dlap/volume_io.h"
+
+namespace {
+
+using namespace dlap;
+using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
+using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
+
+// A digitized shape with its II normals and Ĥ_II (maps fetched by name: the struct may move).
+struct Estimated {
+  Binary_volume<> volume;
+  Digital_surface surface;
+  II_summary summary;
+  Normal_map normals() const { return surface.mesh.property_map<Face_index, Vector_3>(property_names::normal).first; }
+  Scalar_map curvature() const {
+    return surface.mesh.property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+  }
+};
+
+Estimated ii_on(const Implicit_shape& shape, double h, const Named_parameters& np = {}) {
+  Estimated e;
+  e.volume = gauss_digitize(shape, h);
+  e.surface = make_digital_surface(e.volume);
+  auto normals = e.surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+  auto curvature = e.surface.mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+  e.summary = estimate_ii_normals(e.surface.mesh, e.volume, normals, curvature, np);
+  return e;
+}
+
+// Angle between an estimated normal and the true one at ξ(ṡ).
+std::pair<double, double> angle_errors(const Surface_mesh& mesh, const Normal_map& normals, const Implicit_shape& shape) {
+  const auto centroids = centroid_map(mesh);
+  double max_error = 0, sum = 0;
+  for (auto f : mesh.faces()) {
+    const Point_3& c = centroids[f];
+    const Eigen::Vector3d truth = shape.normal(shape.project(Eigen::Vector3d(c.x(), c.y(), c.z())));
+    const Vector_3& n = normals[f];
+    const double cosine = std::clamp(n.x() * truth[0] + n.y() * truth[1] + n.z() * truth[2], -1.0, 1.0);
+    const double angle = std::acos(cosine);
+    max_error = std::max(max_error, angle);
+    sum += angle;
+  }
+  return {sum / double(mesh.number_of_faces()), max_error};
+}
+
+// Least-squares slope of log(y) against log(x).
+double fitted_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = double(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+void expect_fast_equals_brute_force(const Surface_mesh& const_mesh, const Binary_volume<>& volume, const Named_parameters& np) {
+  Surface_mesh mesh = const_mesh;
+  auto fast_n = mesh.add_property_map<Face_index, Vector_3>("f:fast").first;
+  auto brute_n = mesh.add_property_map<Face_index, Vector_3>("f:brute").first;
+  auto fast_h = mesh.add_property_map<Face_index, double>("f:fast_h").first;
+  auto brute_h = mesh.add_property_map<Face_index, double>("f:brute_h").first;
+  const II_summary a = estimate_ii_normals(mesh, volume, fast_n, fast_h, np);
+  const II_summary b = estimate_ii_normals_brute_force(mesh, volume, brute_n, brute_h, np);
+  EXPECT_EQ(a.fallbacks, b.fallbacks);
+  EXPECT_DOUBLE_EQ(a.min_ball_volume_fraction, b.min_ball_volume_fraction);  // same voxel counts
+  EXPECT_DOUBLE_EQ(a.max_ball_volume_fraction, b.max_ball_volume_fraction);
+  for (auto f : mesh.faces()) {
+    ASSERT_LE(std::sqrt((fast_n[f] - brute_n[f]).squared_length()), 1e-9);
+    ASSERT_NEAR(fast_h[f], brute_h[f], 1e-9);
+  }
+}
+
+TEST(IntegralInvariants, FastEqualsBruteForce) {
+  {
+    const Sphere_shape sphere;
+    const double h = 0.1;
+    const auto v = gauss_digitize(sphere, h);
+    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, {});
+  }
+  {
+    const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
+    const auto v = gauss_digitize(torus, 0.05);
+    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(0.3));
+  }
+  {
+    const auto v = read_voxel_image(std::string(DLAP_DATA_DIR) + "/bunny-32.vol");
+    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(4.0));
+  }
+}
+
+TEST(IntegralInvariants, NormalsConvergeOnSphereAndTorus) {
+  const Sphere_shape sphere;
+  // The torus's tube (r = 0.5) is thinner than R = 2 h^(1/3) (0.93 at h = 0.1): k = 1 there.
+  const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.5);
+  const std::vector<double> steps{0.1, 0.07, 0.05, 0.035, 0.025, 0.02};
+  for (const Implicit_shape* shape : {static_cast<const Implicit_shape*>(&sphere), static_cast<const Implicit_shape*>(&torus)}) {
+    std::vector<double> max_ii, max_trivial;
+    for (double h : steps) {
+      Estimated e = ii_on(*shape, h, parameters::radius_k(shape == &torus ? 1.0 : 2.0));
+      max_ii.push_back(angle_errors(e.surface.mesh, e.normals(), *shape).second);
+      Normal_map trivial = e.surface.mesh.add_property_map<Face_index, Vector_3>("f:trivial").first;
+      estimate_trivial_normals(e.surface.mesh, trivial);
+      max_trivial.push_back(angle_errors(e.surface.mesh, trivial, *shape).second);
+      EXPECT_EQ(e.summary.fallbacks, 0u);
+    }
+    const double slope = fitted_slope(steps, max_ii);
+    EXPECT_GE(slope, 0.5) << shape->name();
+    EXPECT_LT(max_ii.back(), 0.05) << shape->name();
+    for (std::size_t i = 0; i < steps.size(); ++i) std::cout << "  h " << steps[i] << " max " << max_ii[i] << "\n";
+    for (double e : max_trivial) EXPECT_GT(e, 0.5) << shape->name();  // trivial normals do not converge
+    std::cout << shape->name() << ": max angle error of II normals, fitted slope " << slope << "\n";
+  }
+}
+
+TEST(IntegralInvariants, AreaOfTheSphere) {
+  const Sphere_shape sphere;
+  Estimated e = ii_on(sphere, 0.02);
+  Scalar_map mu = e.surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
+  const double area = compute_surfel_measures(e.surface.mesh, 0.02, e.normals(), mu);
+  EXPECT_LT(std::abs(area / (4 * M_PI) - 1.0), 0.01);
+  Normal_map trivial = e.surface.mesh.add_property_map<Face_index, Vector_3>("f:trivial").first;
+  estimate_trivial_normals(e.surface.mesh, trivial);
+  const double trivial_area = compute_surfel_measures(e.surface.mesh, 0.02, trivial, mu);
+  EXPECT_LT(std::abs(trivial_area / (6 * M_PI) - 1.0), 0.01);
+}
+
+TEST(IntegralInvariants, MeanCurvatureOfSphereOfRadiusTwo) {
+  const Sphere_shape sphere(Eigen::Vector3d::Zero(), 2.0);
+  double previous = 1e9;
+  for (double h : {0.2, 0.1, 0.05}) {
+    Estimated e = ii_on(sphere, h);
+    double sum = 0;
+    for (auto f : e.surface.mesh.faces()) sum += std::abs(e.curvature()[f] - 0.5);
+    const double mean_error = sum / double(e.surface.mesh.number_of_faces());
+    EXPECT_LT(mean_error, previous) << "h = " << h;
+    std::cout << "sphere r = 2, h = " << h << ": mean |H_II - 0.5| = " << mean_error << "\n";
+    previous = mean_error;
+  }
+  EXPECT_LT(previous, 0.07);  // O(h^(1/3)): 0.102, 0.074, 0.060
+}
+
+// DGtal 2.1.1's II normals and μ on the unit ball at h = 0.2, R = 2 h^(1/3) (shared data):
+// equal to rounding with DGtal's kernel; within 0.02 with the centroid ball of METHOD §3.
+TEST(IntegralInvariants, MatchesDGtalOnUnitBall) {
+  std::ifstream in(std::string(DLAP_DATA_DIR) + "/dgtal_unit_ball_h0.2.txt");
+  ASSERT_TRUE(in.good());
+  std::map<std::array<long, 3>, std::array<double, 4>> dgtal;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    double c[3], t[3], n[3], mu;
+    row >> c[0] >> c[1] >> c[2] >> t[0] >> t[1] >> t[2] >> n[0] >> n[1] >> n[2] >> mu;
+    dgtal[{std::lround(c[0] / 0.1), std::lround(c[1] / 0.1), std::lround(c[2] / 0.1)}] = {n[0], n[1], n[2], mu};
+  }
+  const Sphere_shape sphere;
+  for (II_kernel kernel : {II_kernel::dgtal, II_kernel::centroid}) {
+    Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel));
+    Scalar_map mu = e.surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
+    compute_surfel_measures(e.surface.mesh, 0.2, e.normals(), mu);
+    const Normal_map normals = e.normals();
+    const auto centroids = centroid_map(e.surface.mesh);
+    double worst = 0, worst_mu = 0;
+    for (auto f : e.surface.mesh.faces()) {
+      const auto it = dgtal.find({std::lround(centroids[f].x() / 0.1), std::lround(centroids[f].y() / 0.1),
+                                  std::lround(centroids[f].z() / 0.1)});
+      ASSERT_NE(it, dgtal.end());
+      const Vector_3 d(it->second[0], it->second[1], it->second[2]);
+      worst = std::max(worst, std::sqrt((normals[f] - d).squared_length()));
+      worst_mu = std::max(worst_mu, std::abs(mu[f] - it->second[3]));
+    }
+    if (kernel == II_kernel::dgtal) {
+      EXPECT_LT(worst, 1e-9);
+      EXPECT_LT(worst_mu, 1e-12);
+    } else {
+      EXPECT_LT(worst, 0.03);
+      EXPECT_GT(worst, 1e-3);  // the two kernels do differ
+    }
+  }
+}
+
+TEST(IntegralInvariants, DGtalKernelFastEqualsBruteForce) {
+  const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
+  const auto v = gauss_digitize(torus, 0.05);
+  expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(0.3).ii_kernel(II_kernel::dgtal));
+}
+
+TEST(IntegralInvariants, BadRadiiAreRejectedAndNoNaN) {
+  const Sphere_shape sphere;
+  const auto v = gauss_digitize(sphere, 0.1);
+  Digital_surface s = make_digital_surface(v);
+  auto n = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(0.05)), Input_error);   // R < h
+  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(5.0)), Input_error);    // R > shape
+  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius_k(std::nan(""))), Input_error);
+  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(-1.0)), Input_error);
+  // The smallest allowed radius (R = h): tiny balls, yet finite unit normals everywhere.
+  auto H = s.mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+  estimate_ii_normals(s.mesh, v, n, H, parameters::radius(0.1));
+  for (auto f : s.mesh.faces()) {
+    EXPECT_NEAR(n[f].squared_length(), 1.0, 1e-12);
+    EXPECT_TRUE(std::isfinite(H[f]));
+    EXPECT_GE(n[f] * trivial_normal_map(s.mesh)[f], 0.0);
+  }
+}
+
+TEST(IntegralInvariants, ParallelAndSequentialAgreeAndCallbackCancels) {
+  const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
+  const auto v = gauss_digitize(torus, 0.05);
+  Digital_surface s = make_digital_surface(v);
+  auto a = s.mesh.add_property_map<Face_index, Vector_3>("f:a").first;
+  auto b = s.mesh.add_property_map<Face_index, Vector_3>("f:b").first;
+  estimate_ii_normals(s.mesh, v, a);
+  estimate_ii_normals(s.mesh, v, b, parameters::parallel(false));
+  for (auto f : s.mesh.faces()) EXPECT_EQ(a[f], b[f]);
+  EXPECT_THROW(estimate_ii_normals(s.mesh, v, a, parameters::callback([](double) { return false; })), Error);
+}
+
+TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
+  const Sphere_shape sphere;
+  const double h = 0.05;
+  const auto v = gauss_digitize(sphere, h);
+  Digital_surface s = make_digital_surface(v);
+  auto jet = s.mesh.add_property_map<Face_index, Vector_3>("f:jet").first;
+  auto vcm = s.mesh.add_property_map<Face_index, Vector_3>("f:vcm").first;
+  estimate_jet_normals(s.mesh, jet);
+  estimate_vcm_normals(s.mesh, h, vcm);
+  const auto [jet_mean, jet_max] = angle_errors(s.mesh, jet, sphere);
+  const auto [vcm_mean, vcm_max] = angle_errors(s.mesh, vcm, sphere);
+  std::cout << "jet: mean " << jet_mean << " max " << jet_max << "; vcm: mean " << vcm_mean << " max " << vcm_max << "\n";
+  EXPECT_LT(jet_mean, 0.05);
+  EXPECT_LT(vcm_mean, 0.05);
+  EXPECT_LT(jet_max, M_PI / 2);  // outward everywhere
+  EXPECT_LT(vcm_max, M_PI / 2);
+}
+
+TEST(TrueNormals, AreTheShapeNormalsAtTheProjection) {
+  const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
+  const auto v = gauss_digitize(torus, 0.1);
+  Digital_surface s = make_digital_surface(v);
+  auto n = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+  estimate_true_normals(s.mesh, torus, n);
+  EXPECT_NEAR(angle_errors(s.mesh, n, torus).second, 0.0, 1e-7);
+}
+
+}  // namespace
