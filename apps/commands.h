@@ -20,6 +20,7 @@ struct Output_options {
 void add_output_options(CLI::App& command, Output_options& options, const std::string& output_help);
 
 Command add_surface_command(CLI::App& app);
+Command add_normals_command(CLI::App& app);
 
 }  // namespace dlap::cli
 

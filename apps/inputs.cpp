@@ -19,7 +19,7 @@ void add_input_options(CLI::App& command, Input_options& o) {
                     ->group("Input");
   command.add_option("--center", o.center, "centre of the shape")->expected(3)->delimiter(',')->group("Input")
       ->default_str("0,0,0");
-  command.add_option("--radius", o.radius, "sphere radius")->capture_default_str()->group("Input");
+  command.add_option("--sphere-radius", o.radius, "sphere radius")->capture_default_str()->group("Input");
   command.add_option("--semi-axes", o.semi_axes, "ellipsoid semi-axes a,b,c")->expected(3)->delimiter(',')
       ->default_str("1,0.8,0.6")->group("Input");
   command.add_option("--major-radius", o.major_radius, "torus major radius R")->capture_default_str()->group("Input");

@@ -15,12 +15,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "dlap 0.1.0");
   std::vector<dlap::cli::Command> commands;
-  commands.push_back(dlap::cli::add_surface_command(app));
   try {
+    commands.push_back(dlap::cli::add_surface_command(app));
+    commands.push_back(dlap::cli::add_normals_command(app));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const CLI::Error& e) {
+    std::cerr << "dlap: internal error: " << e.what() << std::endl;
+    return 1;
   }
   try {
     for (const auto& command : commands) {

@@ -2,18 +2,19 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every test/test_*.cpp is one GoogleTest program, mirroring one header of include/dlap
-# (test_cli.cpp runs the dlap tool itself).
+# (test_cli*.cpp run the dlap tool itself).
 file(GLOB DLAP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${DLAP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  if(name STREQUAL "test_cli" AND NOT TARGET dlap_cli)
+  string(REGEX MATCH "^test_cli" is_cli_test ${name})
+  if(is_cli_test AND NOT TARGET dlap_cli)
     continue()
   endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dlap GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE DLAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  if(name STREQUAL "test_cli")
+  if(is_cli_test)
     find_package(nlohmann_json 3 REQUIRED)
     target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE DLAP_CLI="$<TARGET_FILE:dlap_cli>")

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -120,7 +121,7 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
       {"surface --input " + (dir / "truncated.vol").string(), 2, "truncated.vol"},
       {"surface --input " + (dir / "open.off").string() + " --h 0.1", 2, "not closed"},
       {"surface --shape cube", 2, ""},
-      {"surface --radius -1", 2, ""},
+      {"surface --sphere-radius -1", 2, ""},
       {"surface --no-such-flag", 2, ""},
       {"surface --h 0.2 -o " + (dir / "no_dir" / "x.ply").string(), 2, "x.ply"},
       {"surface --h 0.2 -o " + (dir / "x.stl").string(), 2, "x.stl"},
@@ -137,10 +138,53 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
+  auto json = [](const std::string& args) {
+    const Result r = run(args + " --json");
+    EXPECT_EQ(r.code, 0) << args;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto ii = json("normals --h 0.05");
+  EXPECT_EQ(ii["surfels"], 7542);
+  EXPECT_LT(std::abs(ii["area"].get<double>() / (4 * M_PI) - 1), 0.02);
+  EXPECT_LT(ii["mean_angle_error"].get<double>(), 0.01);
+  EXPECT_LT(ii["max_angle_error"].get<double>(), 0.03);
+  EXPECT_NEAR(ii["radius"].get<double>(), 2 * std::cbrt(0.05), 1e-12);
+  const auto trivial = json("normals --h 0.05 --estimator trivial");
+  EXPECT_LT(std::abs(trivial["area"].get<double>() / (6 * M_PI) - 1), 0.02);
+  EXPECT_GT(trivial["max_angle_error"].get<double>(), 0.5);
+  EXPECT_LT(json("normals --h 0.05 --estimator true")["max_angle_error"].get<double>(), 1e-7);  // acos near 1
+  for (const char* e : {"jet", "vcm"}) EXPECT_LT(json(std::string("normals --h 0.05 --estimator ") + e)["mean_angle_error"].get<double>(), 0.05) << e;
+  const auto bunny = json("normals --input " DLAP_DATA_DIR "/bunny-64.vol --radius 3");
+  EXPECT_FALSE(bunny.contains("mean_angle_error"));
+  EXPECT_GT(bunny["area"].get<double>(), 0.0);
+  EXPECT_LT(bunny["area"].get<double>(), bunny["surfels"].get<double>());
+}
+
+TEST(Cli, NormalsPlyAndErrors) {
+  const fs::path dir = temp_dir();
+  const Result r = run("normals --h 0.1 -q -o " + (dir / "n.ply").string());
+  ASSERT_EQ(r.code, 0);
+  std::ifstream ply(dir / "n.ply", std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(ply)), {});
+  for (const char* property : {"property double nx", "property double mu", "property double ii_mean_curvature",
+                               "property double angle_error"})
+    EXPECT_NE(all.find(property), std::string::npos) << property;
+  std::string err;
+  EXPECT_EQ(run("normals --h 0.1 --radius 0.05", &err).code, 2);
+  EXPECT_NE(err.find("smaller than the grid step"), std::string::npos) << err;
+  EXPECT_EQ(run("normals --h 0.1 --radius 10", &err).code, 2);
+  EXPECT_NE(err.find("larger than the shape"), std::string::npos) << err;
+  EXPECT_EQ(run("normals --input " DLAP_DATA_DIR "/bunny-32.vol --estimator true", &err).code, 2);
+  EXPECT_EQ(run("normals --estimator magic", &err).code, 2);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, HelpDocumentsTheSubcommands) {
   const Result top = run("--help");
   EXPECT_EQ(top.code, 0);
   EXPECT_NE(top.out.find("surface"), std::string::npos);
+  EXPECT_NE(top.out.find("normals"), std::string::npos);
   const Result sub = run("surface --help");
   EXPECT_EQ(sub.code, 0);
   for (const char* flag : {"--shape", "--formula", "--bbox", "--input", "--h", "--json", "--output", "--adjacency"})

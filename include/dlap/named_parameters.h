@@ -35,6 +35,14 @@ class Named_parameters {
   DLAP_NAMED_PARAMETER(double, radius)
   /// Which II ball (II_kernel::centroid by default).
   DLAP_NAMED_PARAMETER(II_kernel, ii_kernel)
+  /// Heat-kernel time t (absolute; overrides t_coefficient and alpha) (METHOD §5).
+  DLAP_NAMED_PARAMETER(double, t)
+  /// c of t = c h^alpha (default 0.1).
+  DLAP_NAMED_PARAMETER(double, t_coefficient)
+  /// alpha of t = c h^alpha (default 1/3).
+  DLAP_NAMED_PARAMETER(double, alpha)
+  /// Relative tolerance of truncated kernels: pairs farther than sqrt(4 t ln(1/epsilon)) are dropped.
+  DLAP_NAMED_PARAMETER(double, tolerance)
   /// Number of neighbours for point-set estimators (jet fitting).
   DLAP_NAMED_PARAMETER(int, neighbors)
   /// Run on all cores (TBB).
@@ -48,6 +56,10 @@ class Named_parameters {
   std::optional<double> radius_k_;
   std::optional<double> radius_;
   std::optional<II_kernel> ii_kernel_;
+  std::optional<double> t_;
+  std::optional<double> t_coefficient_;
+  std::optional<double> alpha_;
+  std::optional<double> tolerance_;
   std::optional<int> neighbors_;
   std::optional<bool> parallel_;
   std::optional<std::function<bool(double)>> callback_;
@@ -58,6 +70,10 @@ inline Named_parameters default_values() { return {}; }
 inline Named_parameters radius_k(double k) { return Named_parameters().radius_k(k); }
 inline Named_parameters radius(double r) { return Named_parameters().radius(r); }
 inline Named_parameters ii_kernel(II_kernel kernel) { return Named_parameters().ii_kernel(kernel); }
+inline Named_parameters t(double value) { return Named_parameters().t(value); }
+inline Named_parameters t_coefficient(double c) { return Named_parameters().t_coefficient(c); }
+inline Named_parameters alpha(double a) { return Named_parameters().alpha(a); }
+inline Named_parameters tolerance(double epsilon) { return Named_parameters().tolerance(epsilon); }
 inline Named_parameters neighbors(int k) { return Named_parameters().neighbors(k); }
 inline Named_parameters parallel(bool on) { return Named_parameters().parallel(on); }
 inline Named_parameters callback(std::function<bool(double)> f) { return Named_parameters().callback(std::move(f)); }

@@ -1,0 +1,131 @@
+// dlap normals: estimate normals, surfel measures μ and Ĥ_II on the digital surface.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "dlap/digital_surface.h"
+#include "dlap/errors.h"
+#include "dlap/mesh_output.h"
+#include "dlap/normal_estimation.h"
+#include "inputs.h"
+
+namespace dlap::cli {
+namespace {
+
+struct Normals_command {
+  Input_options input;
+  Output_options output;
+  std::string estimator = "ii";
+  std::optional<double> radius_k, radius;
+  std::string kernel = "centroid";
+  std::optional<int> neighbors;
+
+  Named_parameters parameters() const {
+    Named_parameters np;
+    if (radius_k) np = np.radius_k(*radius_k);
+    if (radius) np = np.radius(*radius);
+    if (neighbors) np = np.neighbors(*neighbors);
+    return np.ii_kernel(kernel == "dgtal" ? II_kernel::dgtal : II_kernel::centroid);
+  }
+
+  int run() const {
+    const Progress progress(output.quiet || output.json);
+    const Loaded_input in = load_input(input, progress);
+    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
+    Surface_mesh& mesh = surface.mesh;
+    progress.step("built the digital surface: " + std::to_string(mesh.number_of_faces()) + " surfels");
+    const double h = in.volume.h();
+    auto normals = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+    nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", mesh.number_of_faces()},
+                              {"estimator", estimator}};
+    const double start = progress.seconds();
+    const Named_parameters np = parameters();
+    auto ii_curvature = mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+    if (estimator == "ii") {
+      const II_summary ii = estimate_ii_normals(mesh, in.volume, normals, ii_curvature, np);
+      summary["radius"] = ii.radius;
+      summary["kernel"] = kernel;
+      summary["fallbacks"] = ii.fallbacks;
+    } else {
+      mesh.remove_property_map(ii_curvature);
+      if (estimator == "trivial") {
+        estimate_trivial_normals(mesh, normals);
+      } else if (estimator == "true") {
+        if (in.shape)
+          estimate_true_normals(mesh, *in.shape, normals, np);
+        else if (in.mesh)
+          estimate_true_normals(mesh, *in.mesh, normals, np);
+        else
+          throw Input_error("--estimator true needs a known surface (implicit shape, formula or mesh input)");
+      } else if (estimator == "jet") {
+        estimate_jet_normals(mesh, normals, np);
+      } else {
+        estimate_vcm_normals(mesh, h, normals, np);
+        summary["radius"] = ii_radius(h, np);
+      }
+    }
+    const double seconds = progress.seconds() - start;
+    progress.step("estimated " + estimator + " normals in " + std::to_string(seconds) + " s");
+    auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
+    summary["area"] = compute_surfel_measures(mesh, h, normals, mu);
+    summary["seconds"] = seconds;
+
+    // Angle to the true normal at the projection of the centroid, when the surface is known.
+    const auto xi = in.projection();
+    if (xi) {
+      const auto centroids = centroid_map(mesh);
+      auto error = mesh.add_property_map<Face_index, double>("f:angle_error").first;
+      double sum = 0, worst = 0;
+      for (Face_index f : mesh.faces()) {
+        const Point_3& c = centroids[f];
+        const Eigen::Vector3d p = xi(Eigen::Vector3d(c.x(), c.y(), c.z()));
+        const Eigen::Vector3d truth = in.shape ? in.shape->normal(p) : in.mesh->normal(p);
+        const Vector_3& n = normals[f];
+        const double angle = std::acos(std::clamp(n.x() * truth[0] + n.y() * truth[1] + n.z() * truth[2], -1.0, 1.0));
+        error[f] = angle;
+        sum += angle;
+        worst = std::max(worst, angle);
+      }
+      summary["mean_angle_error"] = sum / double(mesh.number_of_faces());
+      summary["max_angle_error"] = worst;
+    }
+
+    if (!output.output.empty()) {
+      // Plain numeric face properties for PLY readers.
+      auto nx = mesh.add_property_map<Face_index, double>("f:nx").first;
+      auto ny = mesh.add_property_map<Face_index, double>("f:ny").first;
+      auto nz = mesh.add_property_map<Face_index, double>("f:nz").first;
+      for (Face_index f : mesh.faces()) nx[f] = normals[f].x(), ny[f] = normals[f].y(), nz[f] = normals[f].z();
+      write_mesh(output.output, mesh, false, "dlap normals (" + estimator + "): " + in.description);
+      summary["output"] = output.output;
+      progress.step("wrote " + output.output);
+    }
+    if (output.json) {
+      std::cout << summary.dump() << std::endl;
+    } else {
+      for (auto it = summary.begin(); it != summary.end(); ++it) std::cout << it.key() << "  " << it.value() << "\n";
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+Command add_normals_command(CLI::App& app) {
+  auto command = std::make_shared<Normals_command>();
+  CLI::App* sub = app.add_subcommand("normals", "Estimate normals, surfel measures μ and the II mean curvature on ∂_h M");
+  add_input_options(*sub, command->input);
+  add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature angle_error])");
+  sub->add_option("--estimator", command->estimator, "normal estimator")
+      ->check(CLI::IsMember({"ii", "trivial", "true", "jet", "vcm"}))->capture_default_str()->group("Estimator");
+  auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K h^(1/3) (default K = 2)")->group("Estimator");
+  auto* r = sub->add_option("--radius", command->radius, "absolute radius R (II, VCM; jet: neighbourhood radius)")->group("Estimator");
+  k->excludes(r);
+  sub->add_option("--kernel", command->kernel, "II ball: centroid (METHOD §3) or dgtal (DGtal 2.1's)")
+      ->check(CLI::IsMember({"centroid", "dgtal"}))->capture_default_str()->group("Estimator");
+  sub->add_option("--neighbors", command->neighbors, "jet: number of nearest centroids (default 48)")->group("Estimator");
+  return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+}  // namespace dlap::cli

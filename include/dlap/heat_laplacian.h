@@ -1,0 +1,311 @@
+// The digital heat-kernel Laplace–Beltrami operator L_h (METHOD §5; Caissard, Coeurjolly,
+// Lachaud, Roussillon, JMIV 2019):
+//
+//   (L_h f)(s) = 1 / (4 π t^2) Σ_r exp(-|ṙ - ṡ|^2 / (4t)) (f(r) - f(s)) μ(r),
+//
+// over all surfels r, with t = c h^α. Conventions: Δ = div grad (unit sphere: L_h z -> -2 z),
+// so L_h is negative semi-definite in the μ-weighted inner product; M = diag(μ); the
+// symmetric form A = M L_h = C (M W M - diag(M W M 1)) has A 1 = 0.
+//
+// Evaluations:
+//  - apply(): exact and fast. The centroids lie on the lattice (h/2) Z^3 and the Gaussian is
+//    separable, so Σ_r W_rs g_r is a discrete convolution evaluated at lattice points, done
+//    plane by plane: a pass along x from the sources, a dense matrix product along y (GEMM),
+//    and an accumulation along z at the targets. No truncation: the result equals the pairwise
+//    sum up to floating point.
+//  - apply_dense(): the plain double loop over pairs (parallel), the reference.
+//  - sparse_matrix() / symmetric_matrix(): truncated at ρ = sqrt(4 t ln(1/ε)), so that every
+//    dropped weight is below ε times the largest (exp(-ρ^2 / 4t) = ε).
+// Point_heat_laplacian is the same operator for points off any lattice (e.g. L_MESH on Γ^P).
+#ifndef DLAP_HEAT_LAPLACIAN_H
+#define DLAP_HEAT_LAPLACIAN_H
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "dlap/digital_surface.h"
+#include "dlap/errors.h"
+#include "dlap/named_parameters.h"
+#include "dlap/resources.h"
+
+namespace dlap {
+
+/// t = t_coefficient * h^alpha (defaults c = 0.1, α = 1/3), or the absolute `t`.
+/// Throws Input_error for h <= 0, α <= 0, c <= 0, t <= 0 or non-finite values.
+inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
+  if (!(h > 0) || !std::isfinite(h)) throw Input_error("the grid step h must be a positive finite number");
+  if (np.t_value()) {
+    const double t = *np.t_value();
+    if (!(t > 0) || !std::isfinite(t)) throw Input_error("the heat kernel time t must be a positive finite number");
+    return t;
+  }
+  const double c = np.t_coefficient_or(0.1), alpha = np.alpha_or(1.0 / 3.0);
+  if (!(c > 0) || !std::isfinite(c)) throw Input_error("the coefficient c of t = c h^alpha must be positive and finite");
+  if (!(alpha > 0) || !std::isfinite(alpha)) throw Input_error("alpha of t = c h^alpha must be positive and finite");
+  return c * std::pow(h, alpha);
+}
+
+/// ρ = sqrt(4 t ln(1/ε)): beyond it every kernel weight is below ε.
+inline double heat_kernel_cutoff(double t, double epsilon) {
+  if (!(epsilon > 0 && epsilon < 1)) throw Input_error("the kernel tolerance must lie in (0, 1)");
+  return std::sqrt(4.0 * t * std::log(1.0 / epsilon));
+}
+
+/// L_h on surfel centroids (points of (h/2) Z^3).
+class Heat_laplacian {
+ public:
+  /// `half_lattice[i]` = 2 (ṡ_i - origin) / h (integers), `measures[i]` = μ(s_i).
+  Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures, double h, double t)
+      : q_(std::move(half_lattice)), mu_(measures.size()), h_(h), t_(t) {
+    if (q_.empty()) throw Input_error("L_h: the surface is empty");
+    if (q_.size() != measures.size()) throw Input_error("L_h: one measure per surfel is needed");
+    if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_h: h must be a positive finite number");
+    if (!(t > 0) || !std::isfinite(t)) throw Input_error("L_h: t must be a positive finite number");
+    for (std::size_t i = 0; i < measures.size(); ++i) {
+      if (!(measures[i] >= 0) || !std::isfinite(measures[i])) throw Input_error("L_h: surfel measures must be finite and >= 0");
+      mu_[Eigen::Index(i)] = measures[i];
+    }
+  }
+
+  /// From a digital surface (face i = surfel i) and a Face_index -> double map of μ; t from
+  /// the named parameters t, or t_coefficient and alpha (heat_kernel_time).
+  template <class MeasureMap>
+  Heat_laplacian(const Surface_mesh& digital_surface, double h, const MeasureMap& measures, const Named_parameters& np = {})
+      : Heat_laplacian(half_lattice_of(digital_surface), measures_of(digital_surface, measures), h,
+                       heat_kernel_time(h, np)) {}
+
+  std::size_t size() const { return q_.size(); }
+  double t() const { return t_; }
+  double h() const { return h_; }
+  /// 1 / (4 π t^2).
+  double normalization() const { return 1.0 / (4.0 * M_PI * t_ * t_); }
+  const Eigen::VectorXd& measures() const { return mu_; }
+  const std::vector<std::array<int, 3>>& half_lattice() const { return q_; }
+
+  /// L_h applied to each column of `f` (n x m): exact separable convolution (see the top).
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const;
+  /// The same as the pairwise double loop (O(n^2), parallel): the reference.
+  Eigen::MatrixXd apply_dense(const Eigen::MatrixXd& f) const;
+  /// Truncated L_h = C (W M - diag(W M 1)) with pairs beyond heat_kernel_cutoff(t, ε) dropped.
+  /// Each row loses at most ε of each weight; throws Resource_error when the matrix would not fit.
+  Eigen::SparseMatrix<double> sparse_matrix(double epsilon = 1e-12) const { return assemble(epsilon, false); }
+  /// Symmetric form A = M L_h, truncated the same way (symmetric, A 1 = 0).
+  Eigen::SparseMatrix<double> symmetric_matrix(double epsilon = 1e-12) const { return assemble(epsilon, true); }
+
+  /// Lattice coordinates of the faces of a digital surface.
+  static std::vector<std::array<int, 3>> half_lattice_of(const Surface_mesh& digital_surface) {
+    const auto cells = surfel_map(digital_surface);
+    if (!cells) throw Input_error("L_h: the mesh is not a digital surface (no \"f:surfel\" property)");
+    std::vector<std::array<int, 3>> q(digital_surface.number_of_faces());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const Surfel& s = cells[Face_index(Surface_mesh::size_type(i))];
+      q[i] = {2 * s.voxel[0], 2 * s.voxel[1], 2 * s.voxel[2]};
+      q[i][s.axis] += s.sign;
+    }
+    return q;
+  }
+  template <class MeasureMap>
+  static std::vector<double> measures_of(const Surface_mesh& digital_surface, const MeasureMap& measures) {
+    std::vector<double> mu(digital_surface.number_of_faces());
+    for (std::size_t i = 0; i < mu.size(); ++i) mu[i] = get(measures, Face_index(Surface_mesh::size_type(i)));
+    return mu;
+  }
+
+ private:
+  void check_values(const Eigen::MatrixXd& f) const {
+    if (std::size_t(f.rows()) != size())
+      throw Input_error("L_h: the function has " + std::to_string(f.rows()) + " values for " + std::to_string(size()) +
+                        " surfels");
+    if (!f.allFinite()) throw Input_error("L_h: the function has non-finite values");
+  }
+  double kernel_1d(int d) const {
+    const double x = 0.5 * h_ * d;
+    return std::exp(-x * x / (4.0 * t_));
+  }
+  Eigen::SparseMatrix<double> assemble(double epsilon, bool symmetric) const;
+
+  std::vector<std::array<int, 3>> q_;
+  Eigen::VectorXd mu_;
+  double h_, t_;
+};
+
+inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
+  check_values(f);
+  const std::size_t n = size();
+  const Eigen::Index m = f.cols(), signals = m + 1;  // μ f_0, ..., μ f_{m-1}, μ
+  std::array<int, 3> lo = q_[0], hi = q_[0];
+  for (const auto& q : q_)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
+  const int Lx = hi[0] - lo[0] + 1, Ly = hi[1] - lo[1] + 1, Lz = hi[2] - lo[2] + 1;
+  const int Lmax = std::max({Lx, Ly, Lz});
+  std::vector<double> k1(std::size_t(Lmax));
+  for (int d = 0; d < Lmax; ++d) k1[std::size_t(d)] = kernel_1d(d);
+  // Per-thread buffers: the x-pass (rows with sources x (x, signal)) and the y-pass result.
+  check_memory(2.0 * 2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(n) * double(signals) * 8.0 * 3.0,
+               "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
+                   " lattice, " + std::to_string(signals) + " signals)");
+
+  // Sources grouped by plane z.
+  std::vector<std::vector<std::size_t>> planes(std::size_t(Lz));
+  for (std::size_t i = 0; i < n; ++i) planes[std::size_t(q_[i][2] - lo[2])].push_back(i);
+  std::vector<int> nonempty;
+  for (int z = 0; z < Lz; ++z)
+    if (!planes[std::size_t(z)].empty()) nonempty.push_back(z);
+
+  struct Workspace {
+    Eigen::MatrixXd x_pass, kernel_y, y_pass, accumulated;
+  };
+  tbb::enumerable_thread_specific<Workspace> workspaces;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nonempty.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    Workspace& w = workspaces.local();
+    if (w.accumulated.size() == 0) w.accumulated = Eigen::MatrixXd::Zero(Eigen::Index(n), signals);
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      const int z = nonempty[p];
+      const auto& sources = planes[std::size_t(z)];
+      // Distinct rows y holding sources in this plane.
+      std::vector<int> rows;
+      for (std::size_t i : sources) rows.push_back(q_[i][1] - lo[1]);
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      const Eigen::Index R = Eigen::Index(rows.size());
+      // x-pass: X(row, x * signals + c) = Σ_sources in row g_c K(x - x_r).
+      w.x_pass.setZero(R, Eigen::Index(Lx) * signals);
+      for (std::size_t i : sources) {
+        const Eigen::Index row = Eigen::Index(std::lower_bound(rows.begin(), rows.end(), q_[i][1] - lo[1]) - rows.begin());
+        const int xr = q_[i][0] - lo[0];
+        const double mu = mu_[Eigen::Index(i)];
+        double* out = w.x_pass.data();  // column-major: element (row, col) at row + R * col
+        for (int x = 0; x < Lx; ++x) {
+          const double k = k1[std::size_t(std::abs(x - xr))] * mu;
+          if (k == 0.0) continue;
+          const Eigen::Index col = Eigen::Index(x) * signals;
+          for (Eigen::Index c = 0; c < m; ++c) out[row + R * (col + c)] += k * f(Eigen::Index(i), c);
+          out[row + R * (col + m)] += k;
+        }
+      }
+      // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]).
+      w.kernel_y.resize(Ly, R);
+      for (Eigen::Index j = 0; j < R; ++j)
+        for (int y = 0; y < Ly; ++y) w.kernel_y(y, j) = k1[std::size_t(std::abs(y - rows[std::size_t(j)]))];
+      w.y_pass.noalias() = w.kernel_y * w.x_pass;
+      // z-pass at the targets.
+      for (std::size_t s = 0; s < n; ++s) {
+        const double k = k1[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
+        if (k == 0.0) continue;
+        const Eigen::Index y = q_[s][1] - lo[1], col = Eigen::Index(q_[s][0] - lo[0]) * signals;
+        for (Eigen::Index c = 0; c < signals; ++c) w.accumulated(Eigen::Index(s), c) += k * w.y_pass(y, col + c);
+      }
+    }
+  });
+  Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(Eigen::Index(n), signals);
+  for (const Workspace& w : workspaces)
+    if (w.accumulated.size() != 0) sums += w.accumulated;
+  // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
+  Eigen::MatrixXd result(Eigen::Index(n), m);
+  const double C = normalization();
+  for (Eigen::Index c = 0; c < m; ++c) result.col(c) = C * (sums.col(c) - f.col(c).cwiseProduct(sums.col(m)));
+  return result;
+}
+
+inline Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
+  check_values(f);
+  const std::size_t n = size();
+  const Eigen::Index m = f.cols();
+  Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(n), m);
+  const double scale = 0.25 * h_ * h_ / (4.0 * t_);  // |ṙ - ṡ|^2 / 4t from half-lattice units
+  const double C = normalization();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+    Eigen::VectorXd sum(m);
+    for (std::size_t s = range.begin(); s != range.end(); ++s) {
+      sum.setZero();
+      for (std::size_t r = 0; r < n; ++r) {
+        if (r == s) continue;
+        const double dx = q_[r][0] - q_[s][0], dy = q_[r][1] - q_[s][1], dz = q_[r][2] - q_[s][2];
+        const double w = std::exp(-(dx * dx + dy * dy + dz * dz) * scale) * mu_[Eigen::Index(r)];
+        for (Eigen::Index c = 0; c < m; ++c) sum[c] += w * (f(Eigen::Index(r), c) - f(Eigen::Index(s), c));
+      }
+      result.row(Eigen::Index(s)) = C * sum.transpose();
+    }
+  });
+  return result;
+}
+
+inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmetric) const {
+  const double rho = heat_kernel_cutoff(t_, epsilon);
+  const std::size_t n = size();
+  // Cells of side ρ on the half lattice; pairs are looked for in the 27 neighbouring cells.
+  const double cell = std::max(rho / (0.5 * h_), 1.0);
+  auto cell_of = [&](const std::array<int, 3>& q) {
+    return std::array<long, 3>{long(std::floor(q[0] / cell)), long(std::floor(q[1] / cell)), long(std::floor(q[2] / cell))};
+  };
+  struct Cell_hash {
+    std::size_t operator()(const std::array<long, 3>& c) const {
+      return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L);
+    }
+  };
+  std::unordered_map<std::array<long, 3>, std::vector<std::size_t>, Cell_hash> cells;
+  for (std::size_t i = 0; i < n; ++i) cells[cell_of(q_[i])].push_back(i);
+  const double rho2 = (rho / (0.5 * h_)) * (rho / (0.5 * h_));
+  const double scale = 0.25 * h_ * h_ / (4.0 * t_);
+  auto for_neighbours = [&](std::size_t s, auto&& visit) {
+    const auto c = cell_of(q_[s]);
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (std::size_t r : it->second) {
+            if (r == s) continue;
+            const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
+            const double d2 = ex * ex + ey * ey + ez * ez;
+            if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
+          }
+        }
+  };
+  // Count first, so that a matrix too large for memory is refused before it is built.
+  std::vector<std::size_t> counts(n, 0);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t s) { for_neighbours(s, [&](std::size_t, double) { ++counts[s]; }); });
+  double nonzeros = double(n);
+  for (std::size_t c : counts) nonzeros += double(c);
+  check_memory(nonzeros * 2.0 * (sizeof(double) + sizeof(int)),
+               "the truncated L_h matrix (" + std::to_string(std::size_t(nonzeros)) + " nonzeros, cut-off " +
+                   std::to_string(rho) + ")",
+               "use a smaller t or a larger tolerance, or apply L_h without a matrix");
+  const double C = normalization();
+  std::vector<std::vector<Eigen::Triplet<double>>> rows(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t s) {
+    auto& row = rows[s];
+    row.reserve(counts[s] + 1);
+    const double scale_s = symmetric ? mu_[Eigen::Index(s)] : 1.0;
+    double diagonal = 0.0;
+    for_neighbours(s, [&](std::size_t r, double w) {
+      const double value = C * scale_s * w * mu_[Eigen::Index(r)];
+      row.emplace_back(int(s), int(r), value);
+      diagonal -= value;
+    });
+    row.emplace_back(int(s), int(s), diagonal);
+  });
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(std::size_t(nonzeros));
+  for (auto& row : rows) {
+    triplets.insert(triplets.end(), row.begin(), row.end());
+    std::vector<Eigen::Triplet<double>>().swap(row);
+  }
+  Eigen::SparseMatrix<double> matrix(Eigen::Index(n), Eigen::Index(n));
+  matrix.setFromTriplets(triplets.begin(), triplets.end());
+  return matrix;
+}
+
+}  // namespace dlap
+
+#endif
