@@ -17,6 +17,21 @@ option(DLAP_BUILD_APPS "Build the dlap command-line tool" ON)
 option(DLAP_BUILD_EXAMPLES "Build the examples" ON)
 option(DLAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DLAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The operators are dense linear algebra (Eigen GEMM): AVX2/FMA make L_h about 1.8x faster.
+option(DLAP_USE_AVX2 "Compile for x86-64-v3 (AVX2, FMA) when the build machine has it" ON)
+
+if(DLAP_USE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
+  include(CheckCXXCompilerFlag)
+  file(READ /proc/cpuinfo DLAP_CPUINFO)
+  check_cxx_compiler_flag(-march=x86-64-v3 DLAP_HAS_X86_64_V3_FLAG)
+  if(DLAP_HAS_X86_64_V3_FLAG AND DLAP_CPUINFO MATCHES " avx2 " AND DLAP_CPUINFO MATCHES " fma "
+     AND DLAP_CPUINFO MATCHES " bmi2 " AND DLAP_CPUINFO MATCHES " movbe ")
+    message(STATUS "dlap: compiling for x86-64-v3 (AVX2, FMA)")
+    # No implicit contraction into FMA: scalar results stay bit-identical to the IEEE
+    # expression (Eigen's kernels still use FMA instructions explicitly).
+    add_compile_options(-march=x86-64-v3 -ffp-contract=off)
+  endif()
+endif()
 
 if(DLAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -72,6 +87,10 @@ if(DLAP_BUILD_APPS)
   install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+if(DLAP_BUILD_TESTS)
+  enable_testing()  # before examples/, which registers its programs as tests
+endif()
+
 if(DLAP_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -84,6 +103,5 @@ if(DLAP_BUILD_BENCHMARKS)
 endif()
 
 if(DLAP_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(test)
 endif()

@@ -21,6 +21,8 @@ void add_output_options(CLI::App& command, Output_options& options, const std::s
 
 Command add_surface_command(CLI::App& app);
 Command add_normals_command(CLI::App& app);
+Command add_laplace_command(CLI::App& app);
+Command add_study_command(CLI::App& app);
 
 }  // namespace dlap::cli
 

@@ -21,7 +21,7 @@
 #define DLAP_HEAT_LAPLACIAN_H
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Core>
@@ -94,6 +94,15 @@ class Heat_laplacian {
 
   /// L_h applied to each column of `f` (n x m): exact separable convolution (see the top).
   Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const;
+  /// L_h of a face property map of the digital surface (Face_index -> double) into `result`.
+  template <class InputMap, class OutputMap>
+  void apply(const Surface_mesh& digital_surface, const InputMap& f, OutputMap result) const {
+    if (digital_surface.number_of_faces() != size()) throw Input_error("L_h: the mesh does not match the operator");
+    Eigen::MatrixXd values(Eigen::Index(size()), 1);
+    for (std::size_t i = 0; i < size(); ++i) values(Eigen::Index(i), 0) = get(f, Face_index(Surface_mesh::size_type(i)));
+    const Eigen::MatrixXd out = apply(values);
+    for (std::size_t i = 0; i < size(); ++i) put(result, Face_index(Surface_mesh::size_type(i)), out(Eigen::Index(i), 0));
+  }
   /// The same as the pairwise double loop (O(n^2), parallel): the reference.
   Eigen::MatrixXd apply_dense(const Eigen::MatrixXd& f) const;
   /// Truncated L_h = C (W M - diag(W M 1)) with pairs beyond heat_kernel_cutoff(t, ε) dropped.
@@ -148,7 +157,7 @@ inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
   const int Lx = hi[0] - lo[0] + 1, Ly = hi[1] - lo[1] + 1, Lz = hi[2] - lo[2] + 1;
   const int Lmax = std::max({Lx, Ly, Lz});
-  std::vector<double> k1(std::size_t(Lmax));
+  std::vector<double> k1(static_cast<std::size_t>(Lmax));
   for (int d = 0; d < Lmax; ++d) k1[std::size_t(d)] = kernel_1d(d);
   // Per-thread buffers: the x-pass (rows with sources x (x, signal)) and the y-pass result.
   check_memory(2.0 * 2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(n) * double(signals) * 8.0 * 3.0,
@@ -156,20 +165,26 @@ inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
                    " lattice, " + std::to_string(signals) + " signals)");
 
   // Sources grouped by plane z.
-  std::vector<std::vector<std::size_t>> planes(std::size_t(Lz));
+  std::vector<std::vector<std::size_t>> planes(static_cast<std::size_t>(Lz));
   for (std::size_t i = 0; i < n; ++i) planes[std::size_t(q_[i][2] - lo[2])].push_back(i);
   std::vector<int> nonempty;
   for (int z = 0; z < Lz; ++z)
     if (!planes[std::size_t(z)].empty()) nonempty.push_back(z);
 
+  // Row-major passes: a source writes one contiguous row of X, a target reads contiguous signals of Y.
+  using Row_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Workspace {
-    Eigen::MatrixXd x_pass, kernel_y, y_pass, accumulated;
+    Row_matrix x_pass, y_pass, accumulated;
+    Eigen::MatrixXd kernel_y;
   };
-  tbb::enumerable_thread_specific<Workspace> workspaces;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nonempty.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    Workspace& w = workspaces.local();
-    if (w.accumulated.size() == 0) w.accumulated = Eigen::MatrixXd::Zero(Eigen::Index(n), signals);
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+  // One block of planes per thread (every blocks-th plane, for balance), each with its own
+  // accumulator, summed in block order: the result does not depend on the scheduling.
+  const std::size_t blocks = std::min<std::size_t>(nonempty.size(), std::size_t(std::max(1, tbb::this_task_arena::max_concurrency())));
+  std::vector<Workspace> workspaces(blocks);
+  tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    Workspace& w = workspaces[b];
+    w.accumulated = Row_matrix::Zero(Eigen::Index(n), signals);
+    for (std::size_t p = b; p < nonempty.size(); p += blocks) {
       const int z = nonempty[p];
       const auto& sources = planes[std::size_t(z)];
       // Distinct rows y holding sources in this plane.
@@ -184,14 +199,19 @@ inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
         const Eigen::Index row = Eigen::Index(std::lower_bound(rows.begin(), rows.end(), q_[i][1] - lo[1]) - rows.begin());
         const int xr = q_[i][0] - lo[0];
         const double mu = mu_[Eigen::Index(i)];
-        double* out = w.x_pass.data();  // column-major: element (row, col) at row + R * col
-        for (int x = 0; x < Lx; ++x) {
-          const double k = k1[std::size_t(std::abs(x - xr))] * mu;
-          if (k == 0.0) continue;
-          const Eigen::Index col = Eigen::Index(x) * signals;
-          for (Eigen::Index c = 0; c < m; ++c) out[row + R * (col + c)] += k * f(Eigen::Index(i), c);
-          out[row + R * (col + m)] += k;
+        double g[64];
+        const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
+        double* out = w.x_pass.row(row).data();
+        for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
+          const Eigen::Index c1 = std::min(m, c0 + chunk);
+          for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
+          for (int x = 0; x < Lx; ++x) {
+            const double k = k1[std::size_t(std::abs(x - xr))] * mu;
+            double* cell = out + Eigen::Index(x) * signals;
+            for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k * g[c - c0];
+          }
         }
+        for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += k1[std::size_t(std::abs(x - xr))] * mu;
       }
       // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]).
       w.kernel_y.resize(Ly, R);
@@ -202,14 +222,14 @@ inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
       for (std::size_t s = 0; s < n; ++s) {
         const double k = k1[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
         if (k == 0.0) continue;
-        const Eigen::Index y = q_[s][1] - lo[1], col = Eigen::Index(q_[s][0] - lo[0]) * signals;
-        for (Eigen::Index c = 0; c < signals; ++c) w.accumulated(Eigen::Index(s), c) += k * w.y_pass(y, col + c);
+        const double* in = w.y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
+        double* acc = w.accumulated.row(Eigen::Index(s)).data();
+        for (Eigen::Index c = 0; c < signals; ++c) acc[c] += k * in[c];
       }
     }
   });
-  Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(Eigen::Index(n), signals);
-  for (const Workspace& w : workspaces)
-    if (w.accumulated.size() != 0) sums += w.accumulated;
+  Row_matrix sums = Row_matrix::Zero(Eigen::Index(n), signals);
+  for (const Workspace& w : workspaces) sums += w.accumulated;
   // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
   Eigen::MatrixXd result(Eigen::Index(n), m);
   const double C = normalization();
@@ -301,10 +321,88 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
     triplets.insert(triplets.end(), row.begin(), row.end());
     std::vector<Eigen::Triplet<double>>().swap(row);
   }
-  Eigen::SparseMatrix<double> matrix(Eigen::Index(n), Eigen::Index(n));
+  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   matrix.setFromTriplets(triplets.begin(), triplets.end());
   return matrix;
 }
+
+/// The heat-kernel operator for points off any lattice (for instance L_MESH of Belkin, Sun and
+/// Wang on Γ^P, METHOD §6): (L f)(w) = C Σ_p a_p exp(-|p - w|^2 / 4t) (f(p) - f(w)), with the
+/// weights a_p (the area weights A_f / 3 summed per vertex for L_MESH). Pairs beyond
+/// heat_kernel_cutoff(t, ε) are found with a grid of cells of that size and the others
+/// dropped; ε = 0 sums all pairs.
+class Point_heat_laplacian {
+ public:
+  Point_heat_laplacian(std::vector<Eigen::Vector3d> points, std::vector<double> weights, double t, double epsilon = 0.0)
+      : p_(std::move(points)), a_(std::move(weights)), t_(t), epsilon_(epsilon) {
+    if (p_.empty()) throw Input_error("heat kernel operator: no points");
+    if (p_.size() != a_.size()) throw Input_error("heat kernel operator: one weight per point is needed");
+    if (!(t > 0) || !std::isfinite(t)) throw Input_error("heat kernel operator: t must be a positive finite number");
+    if (!(epsilon >= 0 && epsilon < 1)) throw Input_error("heat kernel operator: the tolerance must lie in [0, 1)");
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (!p_[i].allFinite() || !std::isfinite(a_[i])) throw Input_error("heat kernel operator: non-finite point or weight");
+  }
+  std::size_t size() const { return p_.size(); }
+  double t() const { return t_; }
+
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const {
+    if (std::size_t(f.rows()) != size())
+      throw Input_error("heat kernel operator: the function has " + std::to_string(f.rows()) + " values for " +
+                        std::to_string(size()) + " points");
+    const std::size_t n = size();
+    const Eigen::Index m = f.cols();
+    const double C = 1.0 / (4.0 * M_PI * t_ * t_), inv4t = 1.0 / (4.0 * t_);
+    Eigen::MatrixXd result(Eigen::Index(n), m);
+    auto add_pair = [&](std::size_t w, std::size_t r, Eigen::VectorXd& sum) {
+      const double k = a_[r] * std::exp(-(p_[r] - p_[w]).squaredNorm() * inv4t);
+      for (Eigen::Index c = 0; c < m; ++c) sum[c] += k * (f(Eigen::Index(r), c) - f(Eigen::Index(w), c));
+    };
+    if (epsilon_ == 0.0) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+        Eigen::VectorXd sum(m);
+        for (std::size_t w = range.begin(); w != range.end(); ++w) {
+          sum.setZero();
+          for (std::size_t r = 0; r < n; ++r) add_pair(w, r, sum);
+          result.row(Eigen::Index(w)) = C * sum.transpose();
+        }
+      });
+      return result;
+    }
+    const double rho = heat_kernel_cutoff(t_, epsilon_);
+    auto cell_of = [rho](const Eigen::Vector3d& p) {
+      return std::array<long, 3>{long(std::floor(p[0] / rho)), long(std::floor(p[1] / rho)), long(std::floor(p[2] / rho))};
+    };
+    struct Cell_hash {
+      std::size_t operator()(const std::array<long, 3>& c) const {
+        return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L);
+      }
+    };
+    std::unordered_map<std::array<long, 3>, std::vector<std::size_t>, Cell_hash> cells;
+    for (std::size_t i = 0; i < n; ++i) cells[cell_of(p_[i])].push_back(i);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      Eigen::VectorXd sum(m);
+      for (std::size_t w = range.begin(); w != range.end(); ++w) {
+        sum.setZero();
+        const auto c = cell_of(p_[w]);
+        for (long dz = -1; dz <= 1; ++dz)
+          for (long dy = -1; dy <= 1; ++dy)
+            for (long dx = -1; dx <= 1; ++dx) {
+              const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+              if (it == cells.end()) continue;
+              for (std::size_t r : it->second)
+                if ((p_[r] - p_[w]).squaredNorm() <= rho * rho) add_pair(w, r, sum);
+            }
+        result.row(Eigen::Index(w)) = C * sum.transpose();
+      }
+    });
+    return result;
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> p_;
+  std::vector<double> a_;
+  double t_, epsilon_;
+};
 
 }  // namespace dlap
 

@@ -1,0 +1,200 @@
+// dlap laplace: apply the digital heat-kernel Laplace–Beltrami operator L_h (METHOD §5) to a
+// function on the surfels, and compare with the true Δ_S u at ξ(ṡ) when the surface is known.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "dlap/ambient_functions.h"
+#include "dlap/digital_surface.h"
+#include "dlap/errors.h"
+#include "dlap/heat_laplacian.h"
+#include "dlap/mesh_output.h"
+#include "dlap/normal_estimation.h"
+#include "dlap/surface_functions.h"
+#include "inputs.h"
+
+namespace dlap::cli {
+namespace {
+
+struct Laplace_command {
+  Input_options input;
+  Output_options output;
+  std::optional<double> alpha, c, t;
+  std::string function = "z";
+  std::string normals = "ii";
+  std::optional<double> radius_k;
+  std::string method = "fast";
+  double tolerance = 1e-12;
+  std::string extension;  // tube | ambient; empty: tube when the surface is known
+  bool ascii = false;
+
+  Named_parameters kernel_parameters() const {
+    Named_parameters np;
+    if (t) np = np.t(*t);
+    if (c) np = np.t_coefficient(*c);
+    if (alpha) np = np.alpha(*alpha);
+    return np;
+  }
+
+  int run() const {
+    // Parameters first, so that a bad flag fails before any heavy work.
+    const Named_parameters np = kernel_parameters();
+    heat_kernel_time(1.0, np);  // throws Input_error for t <= 0, c <= 0, alpha <= 0, non-finite values
+    if (method == "sparse") heat_kernel_cutoff(1.0, tolerance);
+    std::unique_ptr<Ambient_function> u;
+    try {
+      u = make_ambient_function(function);
+    } catch (const Input_error& e) {
+      throw Input_error("--function " + function + ": not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula: " +
+                        e.what());
+    }
+    if (!output.output.empty()) {
+      const std::string& o = output.output;
+      auto ends_with = [&](const char* s) {
+        const std::string suffix(s);
+        return o.size() >= suffix.size() && o.compare(o.size() - suffix.size(), suffix.size(), suffix) == 0;
+      };
+      if (!ends_with(".ply") && !ends_with(".off"))
+        throw Input_error("cannot write " + o + ": the output must be a .ply file (or .off, geometry only)");
+    }
+
+    const Progress progress(output.quiet || output.json);
+    const Loaded_input in = load_input(input, progress);
+    const auto xi = in.projection();
+    const std::string ext = extension.empty() ? (xi ? "tube" : "ambient") : extension;
+    if (ext == "tube" && !xi)
+      throw Input_error("--extension tube needs a known surface (implicit shape, formula or mesh input); use --extension ambient");
+    if (normals == "true" && !xi)
+      throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
+    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
+    Surface_mesh& mesh = surface.mesh;
+    const std::size_t n = mesh.number_of_faces();
+    progress.step("built the digital surface: " + std::to_string(n) + " surfels");
+    const double h = in.volume.h();
+
+    // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
+    auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+    nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},
+                              {"normals", normals}, {"extension", ext}, {"method", method}};
+    if (normals == "ii") {
+      Named_parameters ii;
+      if (radius_k) ii = ii.radius_k(*radius_k);
+      const II_summary s = estimate_ii_normals(mesh, in.volume, normal_map, ii);
+      summary["radius"] = s.radius;
+    } else if (normals == "true") {
+      if (in.shape)
+        estimate_true_normals(mesh, *in.shape, normal_map);
+      else
+        estimate_true_normals(mesh, *in.mesh, normal_map);
+    } else {
+      estimate_trivial_normals(mesh, normal_map);
+    }
+    auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
+    summary["area"] = compute_surfel_measures(mesh, h, normal_map, mu);
+    progress.step("estimated " + normals + " normals and the surfel measures");
+
+    // f = u(ξ(ṡ)) (tube extension, METHOD §4) or u(ṡ).
+    Eigen::VectorXd f;
+    if (ext == "ambient") {
+      f = ambient_on_surfels(mesh, *u);
+    } else if (in.shape) {
+      f = tube_extension(mesh, *in.shape, *u);
+    } else {
+      const Eigen::MatrixXd x = centroid_coordinates(mesh);
+      f.resize(x.rows());
+      for (Eigen::Index i = 0; i < x.rows(); ++i) f[i] = u->value(xi(x.row(i).transpose()));
+    }
+    if (!f.allFinite()) throw Input_error("the function " + u->name() + " is not finite on every surfel");
+
+    // L_h f, timed from the operator's construction to its result.
+    const double start = progress.seconds();
+    const Heat_laplacian L(mesh, h, mu, np);
+    summary["t"] = L.t();
+    if (!t) {
+      summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
+      summary["c"] = c ? *c : 0.1;
+    }
+    progress.step("L_h: t = " + std::to_string(L.t()) + ", method " + method);
+    Eigen::VectorXd lh;
+    if (method == "fast") {
+      lh = L.apply(f);
+    } else if (method == "dense") {
+      if (n > 50000) progress.step("the dense method is O(n^2): " + std::to_string(double(n) * double(n)) + " pairs");
+      lh = L.apply_dense(f);
+    } else {
+      const Eigen::SparseMatrix<double> A = L.sparse_matrix(tolerance);
+      summary["tolerance"] = tolerance;
+      summary["cutoff"] = heat_kernel_cutoff(L.t(), tolerance);
+      summary["nonzeros"] = A.nonZeros();
+      lh = A * f;
+    }
+    const double seconds = progress.seconds() - start;
+    summary["seconds"] = seconds;
+    progress.step("applied L_h in " + std::to_string(seconds) + " s");
+
+    auto f_map = mesh.add_property_map<Face_index, double>("f:f").first;
+    auto lh_map = mesh.add_property_map<Face_index, double>("f:lh").first;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Face_index face(static_cast<Surface_mesh::size_type>(i));
+      f_map[face] = f[Eigen::Index(i)];
+      lh_map[face] = lh[Eigen::Index(i)];
+    }
+    // The truth Δ_S u(ξ(ṡ)) (METHOD §4), known for implicit shapes.
+    if (in.shape) {
+      const Eigen::VectorXd truth = true_laplace_beltrami(mesh, *in.shape, *u);
+      const Eigen::VectorXd error = (lh - truth).cwiseAbs();
+      summary["linf"] = error.maxCoeff();
+      summary["mean_error"] = error.mean();
+      summary["truth_linf"] = truth.cwiseAbs().maxCoeff();
+      auto truth_map = mesh.add_property_map<Face_index, double>("f:truth").first;
+      auto error_map = mesh.add_property_map<Face_index, double>("f:error").first;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Face_index face(static_cast<Surface_mesh::size_type>(i));
+        truth_map[face] = truth[Eigen::Index(i)];
+        error_map[face] = error[Eigen::Index(i)];
+      }
+    }
+
+    if (!output.output.empty()) {
+      write_mesh(output.output, mesh, ascii, "dlap laplace (" + u->name() + ", " + method + "): " + in.description);
+      summary["output"] = output.output;
+      progress.step("wrote " + output.output);
+    }
+    if (output.json) {
+      std::cout << summary.dump() << std::endl;
+    } else {
+      for (auto it = summary.begin(); it != summary.end(); ++it) std::cout << it.key() << "  " << it.value() << "\n";
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+Command add_laplace_command(CLI::App& app) {
+  auto command = std::make_shared<Laplace_command>();
+  CLI::App* sub = app.add_subcommand("laplace", "Apply the heat-kernel Laplace–Beltrami operator L_h to a function on ∂_h M");
+  add_input_options(*sub, command->input);
+  add_output_options(*sub, command->output, "write the surface (.ply: face properties f lh mu [truth error])");
+  sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
+  auto* alpha = sub->add_option("--alpha", command->alpha, "exponent of t = c h^alpha (default 1/3)")->group("Operator");
+  auto* c = sub->add_option("--c", command->c, "coefficient of t = c h^alpha (default 0.1)")->group("Operator");
+  auto* t = sub->add_option("--t", command->t, "absolute heat kernel time t (instead of c h^alpha)")->group("Operator");
+  t->excludes(alpha)->excludes(c);
+  sub->add_option("--method", command->method, "fast (exact separable convolution), dense (pairwise sum), sparse (truncated matrix)")
+      ->check(CLI::IsMember({"fast", "dense", "sparse"}))->capture_default_str()->group("Operator");
+  sub->add_option("--tolerance", command->tolerance, "sparse: relative kernel tolerance ε, cut-off sqrt(4 t ln(1/ε))")
+      ->capture_default_str()->group("Operator");
+  sub->add_option("--function", command->function, "u: z, x2, ex (also x y x2 y2 z2 ey ez) or a formula in x, y, z")
+      ->capture_default_str()->group("Function");
+  sub->add_option("--extension", command->extension,
+                  "f = u(ξ(ṡ)) (tube) or u(ṡ) (ambient); default tube when the surface is known, else ambient")
+      ->check(CLI::IsMember({"tube", "ambient"}))->group("Function");
+  sub->add_option("--normals", command->normals, "normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
+      ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
+  sub->add_option("--radius-k", command->radius_k, "II radius R = K h^(1/3) (default K = 2)")->group("Normals");
+  return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+}  // namespace dlap::cli

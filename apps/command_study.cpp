@@ -1,0 +1,343 @@
+// dlap study: the experiments of METHOD §8, one command each.
+//   dlap study consistency   E1: pointwise consistency of L_h on the unit sphere for several α.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "dlap/ambient_functions.h"
+#include "dlap/digital_surface.h"
+#include "dlap/digitization.h"
+#include "dlap/errors.h"
+#include "dlap/heat_laplacian.h"
+#include "dlap/mesh_output.h"
+#include "dlap/normal_estimation.h"
+#include "dlap/surface_functions.h"
+#include "inputs.h"
+
+namespace dlap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// "1", "2/3", "1/12", ... for the α of the study, else "%g".
+std::string fraction_label(double v) {
+  for (int q = 1; q <= 24; ++q) {
+    const double p = std::round(v * q);
+    if (p >= 1 && std::abs(v * q - p) < 1e-9) {
+      if (std::gcd(int(p), q) != 1) continue;
+      return q == 1 ? std::to_string(int(p)) : std::to_string(int(p)) + "/" + std::to_string(q);
+    }
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+std::string number(double v, const char* format = "%.10g") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+/// Least-squares slope of log y against log x (NaN with fewer than two distinct x).
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) mx += std::log(x[i]), my += std::log(y[i]);
+  mx /= double(n), my /= double(n);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = std::log(x[i]) - mx;
+    sxy += dx * (std::log(y[i]) - my);
+    sxx += dx * dx;
+  }
+  return n >= 2 && sxx > 0 ? sxy / sxx : std::nan("");
+}
+
+struct E1_row {
+  std::string normals;
+  double h;
+  std::size_t surfels;
+  double alpha, c, t;
+  std::string u;
+  double linf, mean_error, seconds;
+};
+
+struct E1_gamma {
+  std::string normals, u;
+  double alpha, c;
+  double gamma_linf, gamma_mean;
+  std::size_t points;
+  double h_min, h_max;
+};
+
+struct Consistency_command {
+  std::vector<double> h_list;
+  bool quick = false;
+  std::string normals = "ii";
+  std::optional<double> radius_k;
+  std::string out = "doc/results/e1";
+  std::string plot_script;
+  bool no_plot = false;
+  bool json = false;
+  bool quiet = false;
+
+  // The grid of METHOD §8 E1.
+  const std::vector<std::string> functions{"z", "x2", "ex"};
+  const std::vector<double> alphas{1.0, 2.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 12.0};
+  const std::vector<double> coefficients{0.1, 1.0};
+
+  std::vector<double> steps() const {
+    if (!h_list.empty()) return h_list;
+    if (quick) return {0.1, 0.07, 0.05, 0.035, 0.025};
+    return {0.1, 0.07, 0.05, 0.035, 0.025, 0.02, 0.014, 0.01};
+  }
+
+  std::vector<std::string> estimators() const {
+    if (normals == "both") return {"ii", "true"};
+    return {normals};
+  }
+
+  static void write_rows(const fs::path& dir, const std::vector<E1_row>& rows, const std::vector<E1_gamma>& gammas,
+                         const nlohmann::json& meta) {
+    write_atomically((dir / "e1.csv").string(), [&](const std::string& path) {
+      std::ofstream csv(path);
+      csv << "normals,h,surfels,alpha,c,t,u,linf,mean_error,seconds\n";
+      for (const E1_row& r : rows)
+        csv << r.normals << ',' << number(r.h) << ',' << r.surfels << ',' << number(r.alpha) << ',' << number(r.c)
+            << ',' << number(r.t) << ',' << r.u << ',' << number(r.linf) << ',' << number(r.mean_error) << ','
+            << number(r.seconds, "%.4g") << '\n';
+      if (!csv) throw Input_error("cannot write " + (dir / "e1.csv").string());
+    });
+    nlohmann::json j = meta;
+    j["rows"] = nlohmann::json::array();
+    for (const E1_row& r : rows)
+      j["rows"].push_back({{"normals", r.normals}, {"h", r.h}, {"surfels", r.surfels}, {"alpha", r.alpha},
+                           {"c", r.c}, {"t", r.t}, {"u", r.u}, {"linf", r.linf}, {"mean_error", r.mean_error},
+                           {"seconds", r.seconds}});
+    j["gamma"] = nlohmann::json::array();
+    for (const E1_gamma& g : gammas)
+      j["gamma"].push_back({{"normals", g.normals}, {"u", g.u}, {"alpha", g.alpha}, {"c", g.c},
+                            {"gamma_linf", g.gamma_linf}, {"gamma_mean", g.gamma_mean}, {"points", g.points},
+                            {"h_min", g.h_min}, {"h_max", g.h_max}});
+    write_atomically((dir / "e1.json").string(), [&](const std::string& path) {
+      std::ofstream file(path);
+      file << j.dump(1) << '\n';
+      if (!file) throw Input_error("cannot write " + (dir / "e1.json").string());
+    });
+  }
+
+  std::vector<E1_gamma> fit(const std::vector<E1_row>& rows) const {
+    std::vector<E1_gamma> gammas;
+    for (const std::string& n : estimators())
+      for (const std::string& u : functions)
+        for (double c : coefficients)
+          for (double a : alphas) {
+            std::vector<double> h, linf, mean;
+            for (const E1_row& r : rows)
+              if (r.normals == n && r.u == u && r.c == c && r.alpha == a && r.linf > 0 && r.mean_error > 0)
+                h.push_back(r.h), linf.push_back(r.linf), mean.push_back(r.mean_error);
+            if (h.size() < 2) continue;
+            gammas.push_back({n, u, a, c, log_log_slope(h, linf), log_log_slope(h, mean), h.size(),
+                              *std::min_element(h.begin(), h.end()), *std::max_element(h.begin(), h.end())});
+          }
+    return gammas;
+  }
+
+  static void write_gamma(const fs::path& dir, const std::vector<E1_gamma>& gammas) {
+    write_atomically((dir / "gamma.csv").string(), [&](const std::string& path) {
+      std::ofstream csv(path);
+      csv << "normals,u,alpha,c,gamma_linf,gamma_mean,points,h_min,h_max\n";
+      for (const E1_gamma& g : gammas)
+        csv << g.normals << ',' << g.u << ',' << number(g.alpha) << ',' << number(g.c) << ','
+            << number(g.gamma_linf, "%.4f") << ',' << number(g.gamma_mean, "%.4f") << ',' << g.points << ','
+            << number(g.h_min) << ',' << number(g.h_max) << '\n';
+      if (!csv) throw Input_error("cannot write " + (dir / "gamma.csv").string());
+    });
+  }
+
+  /// The plotting script: --plot-script, else scripts/plot_e1.py next to the tool's source
+  /// tree (the tool lives in BUILD_DIR, one level below it), else ./scripts/plot_e1.py.
+  std::string find_plot_script() const {
+    if (!plot_script.empty()) return plot_script;
+    std::vector<fs::path> candidates;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      candidates.push_back(exe.parent_path().parent_path() / "scripts" / "plot_e1.py");
+      candidates.push_back(exe.parent_path() / "scripts" / "plot_e1.py");
+    }
+    candidates.push_back(fs::current_path(ec) / "scripts" / "plot_e1.py");
+    for (const fs::path& p : candidates)
+      if (fs::exists(p, ec)) return p.string();
+    return {};
+  }
+
+  static std::string shell_quote(const std::string& s) {
+    std::string q = "'";
+    for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+  }
+
+  /// Runs the plotting script; returns an empty string on success, else why it was skipped.
+  std::string plot(const fs::path& dir) const {
+    const std::string script = find_plot_script();
+    if (script.empty()) return "scripts/plot_e1.py not found (give --plot-script)";
+    if (::access("/usr/bin/python3", X_OK) != 0) return "/usr/bin/python3 not found";
+    const std::string command = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(dir.string()) +
+                                (quiet || json ? " >/dev/null" : " 1>&2");
+    const int status = std::system(command.c_str());
+    if (status == -1 || !WIFEXITED(status)) return "could not run " + script;
+    if (WEXITSTATUS(status) != 0)
+      return script + " failed (exit " + std::to_string(WEXITSTATUS(status)) +
+             "; is matplotlib installed? Debian: apt-get install python3-matplotlib)";
+    return {};
+  }
+
+  int run() const {
+    const std::vector<double> hs = steps();
+    for (double h : hs)
+      if (!(h > 0) || !std::isfinite(h) || h > 0.5) throw Input_error("--h-list: every step must lie in (0, 0.5]");
+    if (radius_k && !(*radius_k > 0)) throw Input_error("--radius-k must be positive");
+    const fs::path dir(out);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw Input_error("cannot create the output directory " + out);
+
+    const Progress progress(quiet || json);
+    const Sphere_shape sphere;
+    std::vector<std::unique_ptr<Ambient_function>> us;
+    for (const std::string& name : functions) us.push_back(make_ambient_function(name));
+    nlohmann::json meta = {{"experiment", "E1"},
+                           {"description", "consistency of L_h on the unit sphere, t = c h^alpha (METHOD §8)"},
+                           {"shape", "sphere radius 1"},
+                           {"extension", "tube"},
+                           {"method", "fast"},
+                           {"h_list", hs}};
+    if (radius_k) meta["radius_k"] = *radius_k;
+
+    std::vector<E1_row> rows;
+    for (double h : hs) {
+      const Binary_volume<> volume = gauss_digitize(sphere, h);
+      Digital_surface surface = make_digital_surface(volume);
+      Surface_mesh& mesh = surface.mesh;
+      const std::size_t n = mesh.number_of_faces();
+      // The three functions as the columns of one signal, and their truth at ξ(ṡ).
+      Eigen::MatrixXd f(Eigen::Index(n), Eigen::Index(us.size())), truth(Eigen::Index(n), Eigen::Index(us.size()));
+      for (std::size_t k = 0; k < us.size(); ++k) {
+        f.col(Eigen::Index(k)) = tube_extension(mesh, sphere, *us[k]);
+        truth.col(Eigen::Index(k)) = true_laplace_beltrami(mesh, sphere, *us[k]);
+      }
+      progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels");
+      for (const std::string& estimator : estimators()) {
+        auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
+        if (estimator == "ii") {
+          Named_parameters ii;
+          if (radius_k) ii = ii.radius_k(*radius_k);
+          estimate_ii_normals(mesh, volume, normal_map, ii);
+        } else {
+          estimate_true_normals(mesh, sphere, normal_map);
+        }
+        auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
+        const double area = compute_surfel_measures(mesh, h, normal_map, mu);
+        progress.step("  " + estimator + " normals, area " + number(area, "%.5f") + " (4π = 12.56637)");
+        for (double c : coefficients)
+          for (double a : alphas) {
+            const double start = progress.seconds();
+            const Heat_laplacian L(mesh, h, mu, parameters::t_coefficient(c).alpha(a));
+            const Eigen::MatrixXd lh = L.apply(f);
+            const double seconds = progress.seconds() - start;
+            std::string line = "    alpha " + fraction_label(a) + ", c " + number(c) + ": t = " + number(L.t(), "%.4g") +
+                               ", linf";
+            for (std::size_t k = 0; k < us.size(); ++k) {
+              const Eigen::VectorXd error = (lh.col(Eigen::Index(k)) - truth.col(Eigen::Index(k))).cwiseAbs();
+              rows.push_back({estimator, h, n, a, c, L.t(), functions[k], error.maxCoeff(), error.mean(), seconds});
+              line += " " + functions[k] + " " + number(error.maxCoeff(), "%.3g");
+            }
+            progress.step(line + " (" + number(seconds, "%.2f") + " s)");
+          }
+        mesh.remove_property_map(mu);
+        mesh.remove_property_map(normal_map);
+      }
+      // Rewritten after every step, so that an interrupted study keeps what it computed.
+      std::vector<E1_row> sorted = rows;
+      std::stable_sort(sorted.begin(), sorted.end(), [](const E1_row& x, const E1_row& y) { return x.normals < y.normals; });
+      write_rows(dir, sorted, fit(rows), meta);
+    }
+    const std::vector<E1_gamma> gammas = fit(rows);
+    write_gamma(dir, gammas);
+    progress.step("wrote " + (dir / "e1.csv").string() + ", e1.json and gamma.csv");
+
+    std::string skipped;
+    if (no_plot)
+      skipped = "--no-plot";
+    else
+      skipped = plot(dir);
+    if (skipped.empty())
+      progress.step("plotted " + (dir / "e1_*.png").string());
+    else
+      std::cerr << "dlap: warning: plot skipped: " << skipped << std::endl;
+
+    if (json) {
+      nlohmann::json summary = {{"out", dir.string()}, {"rows", rows.size()}, {"plotted", skipped.empty()}};
+      if (!skipped.empty()) summary["plot_skipped"] = skipped;
+      summary["gamma"] = nlohmann::json::array();
+      for (const E1_gamma& g : gammas)
+        summary["gamma"].push_back({{"normals", g.normals}, {"u", g.u}, {"alpha", g.alpha}, {"c", g.c},
+                                    {"gamma_linf", g.gamma_linf}, {"gamma_mean", g.gamma_mean}});
+      std::cout << summary.dump() << std::endl;
+    } else {
+      std::cout << "E1: fitted rate gamma of err ~ h^gamma on the unit sphere (h from " << number(hs.back()) << " to "
+                << number(hs.front()) << ")\n";
+      std::cout << "normals  u    alpha  c     gamma_linf  gamma_mean\n";
+      for (const E1_gamma& g : gammas) {
+        char line[128];
+        std::snprintf(line, sizeof line, "%-8s %-4s %-6s %-5s %10.3f  %10.3f\n", g.normals.c_str(), g.u.c_str(),
+                      fraction_label(g.alpha).c_str(), number(g.c, "%g").c_str(), g.gamma_linf, g.gamma_mean);
+        std::cout << line;
+      }
+      std::cout << "tables: " << (dir / "e1.csv").string() << ", " << (dir / "e1.json").string() << ", "
+                << (dir / "gamma.csv").string() << "\n";
+      std::cout << (skipped.empty() ? "plots: " + (dir / "e1_*.png").string() : "plots: skipped (" + skipped + ")")
+                << "\n";
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+Command add_study_command(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Reproduce the experiments of METHOD §8 (one subcommand each)");
+  study->require_subcommand(1);
+  auto e1 = std::make_shared<Consistency_command>();
+  CLI::App* sub = study->add_subcommand(
+      "consistency", "E1: l∞ and mean error of L_h u vs Δ_S u on the unit sphere, u in {z, x2, ex}, "
+                     "t = c h^alpha for alpha in {1, 2/3, 1/3, 1/6, 1/12} and c in {0.1, 1}; fitted rates and plots");
+  sub->add_option("--h-list", e1->h_list, "grid steps (default 0.1 0.07 0.05 0.035 0.025 0.02 0.014 0.01)")
+      ->delimiter(',');
+  sub->add_flag("--quick", e1->quick, "h in 0.1 0.07 0.05 0.035 0.025");
+  sub->add_option("--normals", e1->normals, "normals of μ: ii, true or both")
+      ->check(CLI::IsMember({"ii", "true", "both"}))->capture_default_str();
+  sub->add_option("--radius-k", e1->radius_k, "II radius R = K h^(1/3) (default K = 2)");
+  sub->add_option("--out", e1->out, "output directory (e1.csv, e1.json, gamma.csv, e1_*.png)")->capture_default_str();
+  sub->add_option("--plot-script", e1->plot_script, "the plotting script (default: scripts/plot_e1.py of the source tree)");
+  sub->add_flag("--no-plot", e1->no_plot, "write the tables only");
+  sub->add_flag("--json", e1->json, "print one JSON object (the fitted rates) instead of the table");
+  sub->add_flag("-q,--quiet", e1->quiet, "no progress lines on stderr");
+  return [e1, sub]() { return sub->parsed() ? e1->run() : -1; };
+}
+
+}  // namespace dlap::cli

@@ -1,0 +1,65 @@
+// Applying L_h (alpha = 1/3, c = 0.1) on the unit sphere with II normals: the exact lattice
+// convolution against the dense pairwise reference (issue: operator). h = 1 / state.range(0),
+// state.range(1) functions at once.
+//   build/bench/bench_heat_laplacian --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <map>
+#include <memory>
+
+#include "dlap/digital_surface.h"
+#include "dlap/digitization.h"
+#include "dlap/heat_laplacian.h"
+#include "dlap/implicit_shapes.h"
+#include "dlap/normal_estimation.h"
+
+namespace {
+
+double peak_rss_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;
+}
+
+// One operator per h, built once (digitization, II normals and μ are not timed).
+const dlap::Heat_laplacian& operator_for(int N) {
+  static std::map<int, std::unique_ptr<dlap::Heat_laplacian>> cache;
+  auto& slot = cache[N];
+  if (!slot) {
+    const double h = 1.0 / N;
+    const auto volume = dlap::gauss_digitize(dlap::Sphere_shape(), h);
+    dlap::Digital_surface s = dlap::make_digital_surface(volume);
+    auto normals = s.mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
+    dlap::estimate_ii_normals(s.mesh, volume, normals);
+    auto mu = s.mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::measure).first;
+    dlap::compute_surfel_measures(s.mesh, h, normals, mu);
+    slot = std::make_unique<dlap::Heat_laplacian>(s.mesh, h, mu);
+  }
+  return *slot;
+}
+
+Eigen::MatrixXd functions(const dlap::Heat_laplacian& L, int m) {
+  Eigen::MatrixXd f(Eigen::Index(L.size()), m);
+  for (Eigen::Index i = 0; i < f.rows(); ++i)
+    for (int c = 0; c < m; ++c) f(i, c) = 0.5 * L.half_lattice()[std::size_t(i)][c % 3] * L.h();
+  return f;
+}
+
+template <bool dense>
+void BM_ApplyHeatLaplacian(benchmark::State& state) {
+  const dlap::Heat_laplacian& L = operator_for(int(state.range(0)));
+  const Eigen::MatrixXd f = functions(L, int(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(dense ? L.apply_dense(f) : L.apply(f));
+  state.counters["h"] = L.h();
+  state.counters["surfels"] = double(L.size());
+  state.counters["functions"] = double(state.range(1));
+  state.counters["peak_rss_MiB"] = peak_rss_mib();
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_ApplyHeatLaplacian, false)
+    ->ArgsProduct({{25, 50, 100, 200}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_ApplyHeatLaplacian, true)->ArgsProduct({{25, 50}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();

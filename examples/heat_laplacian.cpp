@@ -1,0 +1,43 @@
+// Tutorial 3: the heat-kernel Laplace–Beltrami operator L_h (METHOD §5).
+//
+// Digitize the unit sphere, estimate II normals and the surfel measures μ, build L_h with
+// t = 0.1 h^(1/3), apply it to u = z extended by u(ξ(ṡ)) and compare with Δ_S z = -2z.
+//
+//   usage: heat_laplacian [DATA_DIR]   (no data needed)
+#include <dlap/digital_surface.h>
+#include <dlap/digitization.h>
+#include <dlap/heat_laplacian.h>
+#include <dlap/normal_estimation.h>
+#include <dlap/surface_functions.h>
+
+#include <iostream>
+
+int main() {
+  const double h = 0.05;
+  const dlap::Sphere_shape sphere;  // F = |p|^2 - 1
+
+  // 1. The digital surface ∂_h M: face i is surfel i.
+  const dlap::Binary_volume<> voxels = dlap::gauss_digitize(sphere, h);
+  dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
+  dlap::Surface_mesh& mesh = surface.mesh;
+
+  // 2. II normals (R = 2 h^(1/3)) and μ(s) = h^2 |n̂ · n_s|.
+  auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
+  dlap::estimate_ii_normals(mesh, voxels, normals);
+  auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
+  const double area = dlap::compute_surfel_measures(mesh, h, normals, mu);
+
+  // 3. L_h with t = c h^alpha (the defaults c = 0.1, alpha = 1/3, written out here).
+  const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::t_coefficient(0.1).alpha(1.0 / 3.0));
+
+  // 4. f = z(ξ(ṡ)) (tube extension), L_h f (exact fast evaluation), truth Δ_S z = -2z at ξ(ṡ).
+  const auto z = dlap::make_ambient_function("z");
+  const Eigen::VectorXd f = dlap::tube_extension(mesh, sphere, *z);
+  const Eigen::VectorXd lh = L.apply(f);
+  const Eigen::VectorXd truth = dlap::true_laplace_beltrami(mesh, sphere, *z);
+  const double linf = (lh - truth).cwiseAbs().maxCoeff();
+
+  std::cout << "unit sphere at h = " << h << ": " << L.size() << " surfels, area " << area << " (4π = 12.566)\n"
+            << "L_h with t = " << L.t() << ": l∞ error of L_h z against -2z: " << linf << "\n";
+  return linf < 0.2 ? 0 : 1;
+}
