@@ -161,11 +161,7 @@ struct Laplace_command {
       summary["output"] = output.output;
       progress.step("wrote " + output.output);
     }
-    if (output.json) {
-      std::cout << summary.dump() << std::endl;
-    } else {
-      for (auto it = summary.begin(); it != summary.end(); ++it) std::cout << it.key() << "  " << it.value() << "\n";
-    }
+    print_summary(summary, output);
     return 0;
   }
 };

@@ -21,6 +21,14 @@ void add_output_options(CLI::App& command, Output_options& o, const std::string&
   command.add_flag("-q,--quiet", o.quiet, "no progress lines on stderr")->group("Output");
 }
 
+void print_summary(const nlohmann::json& summary, const Output_options& options) {
+  if (options.json) {
+    std::cout << summary.dump() << std::endl;
+    return;
+  }
+  for (auto it = summary.begin(); it != summary.end(); ++it) std::cout << it.key() << "  " << it.value() << "\n";
+}
+
 namespace {
 
 struct Surface_command {

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <nlohmann/json.hpp>
 
 namespace dlap::cli {
 
@@ -18,6 +19,9 @@ struct Output_options {
   bool quiet = false;
 };
 void add_output_options(CLI::App& command, Output_options& options, const std::string& output_help);
+
+/// Prints a command's summary: one JSON object with --json, else "key  value" lines.
+void print_summary(const nlohmann::json& summary, const Output_options& options);
 
 Command add_surface_command(CLI::App& app);
 Command add_normals_command(CLI::App& app);

@@ -1,5 +1,7 @@
 // Tests of the dlap command-line tool: JSON summaries, outputs and exit codes on bad input.
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -14,27 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-// Runs `dlap ARGS`, capturing stdout (stderr goes to a file we ignore unless asked).
-Result run(const std::string& args, std::string* err = nullptr) {
-  const fs::path err_file = fs::temp_directory_path() / ("dlap_cli_err_" + std::to_string(::getpid()));
-  const std::string command = std::string(DLAP_CLI) + " " + args + " 2>" + err_file.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = pclose(pipe);
-  if (err) {
-    std::ifstream in(err_file);
-    err->assign(std::istreambuf_iterator<char>(in), {});
-  }
-  fs::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using dlap_test::Result;
+using dlap_test::run;
 
 fs::path temp_dir() {
   const fs::path dir = fs::temp_directory_path() / ("dlap_cli_test_" + std::to_string(::getpid()));
