@@ -80,7 +80,7 @@ struct Laplace_command {
     if (normals == "ii") {
       Named_parameters ii;
       if (radius_k) ii = ii.radius_k(*radius_k);
-      const II_summary s = estimate_ii_normals(mesh, in.volume, normal_map, ii);
+      const II_summary s = estimate_ii_normals(mesh, in.volume, normal_map, ii.callback(progress.percent("II normals")));
       summary["radius"] = s.radius;
     } else if (normals == "true") {
       if (in.shape)

@@ -43,7 +43,8 @@ struct Normals_command {
     const Named_parameters np = parameters();
     auto ii_curvature = mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
     if (estimator == "ii") {
-      const II_summary ii = estimate_ii_normals(mesh, in.volume, normals, ii_curvature, np);
+      const II_summary ii =
+          estimate_ii_normals(mesh, in.volume, normals, ii_curvature, np.callback(progress.percent("II normals")));
       summary["radius"] = ii.radius;
       summary["kernel"] = kernel;
       summary["fallbacks"] = ii.fallbacks;

@@ -48,6 +48,9 @@ class Progress {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
   void step(const std::string& what) const;
+  /// A callback for long algorithms (named parameter `callback`): prints "what: 10%",
+  /// "what: 20%", ... on stderr; never cancels.
+  std::function<bool(double)> percent(const std::string& what) const;
 
  private:
   bool quiet_;

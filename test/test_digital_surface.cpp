@@ -158,12 +158,11 @@ TEST(DigitalSurface, SurfelCountMatchesBruteForceOnBalls) {
 }
 
 TEST(DigitalSurface, TorusHasEulerCharacteristicZero) {
-  const int N = 10;  // R = 1, r = 0.4 at h = 0.1, exact in integers (units of h)
+  // R = 1, r = 0.4 at h = 0.1, i.e. 10 and 4 in units of h.
   const auto v = volume_from(-16, 16, 0.1, [](int x, int y, int z) {
     const double q = std::sqrt(double(x * x + y * y)) - 10.0;
     return q * q + double(z * z) <= 16.0;
   });
-  (void)N;
   const Digital_surface s = make_digital_surface(v);
   EXPECT_EQ(euler_characteristic(s.mesh), 0);
   EXPECT_EQ(components(s.mesh), 1u);
