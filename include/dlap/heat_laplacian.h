@@ -61,6 +61,37 @@ inline double heat_kernel_cutoff(double t, double epsilon) {
   return std::sqrt(4.0 * t * std::log(1.0 / epsilon));
 }
 
+namespace internal {
+
+// Point indices bucketed in cubic cells: the points within one cell size of a point are in
+// the 27 cells around its own.
+class Cell_grid {
+ public:
+  using Cell = std::array<long, 3>;
+  template <class CellOf>
+  Cell_grid(std::size_t n, CellOf cell_of) {
+    for (std::size_t i = 0; i < n; ++i) cells_[cell_of(i)].push_back(i);
+  }
+  template <class Visit>
+  void for_each_around(const Cell& c, Visit&& visit) const {
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells_.end()) continue;
+          for (std::size_t r : it->second) visit(r);
+        }
+  }
+
+ private:
+  struct Hash {
+    std::size_t operator()(const Cell& c) const { return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L); }
+  };
+  std::unordered_map<Cell, std::vector<std::size_t>, Hash> cells_;
+};
+
+}  // namespace internal
+
 /// L_h on surfel centroids (points of (h/2) Z^3).
 class Heat_laplacian {
  public:
@@ -266,31 +297,18 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
   // Cells of side ρ on the half lattice; pairs are looked for in the 27 neighbouring cells.
   const double cell = std::max(rho / (0.5 * h_), 1.0);
   auto cell_of = [&](const std::array<int, 3>& q) {
-    return std::array<long, 3>{long(std::floor(q[0] / cell)), long(std::floor(q[1] / cell)), long(std::floor(q[2] / cell))};
+    return internal::Cell_grid::Cell{long(std::floor(q[0] / cell)), long(std::floor(q[1] / cell)), long(std::floor(q[2] / cell))};
   };
-  struct Cell_hash {
-    std::size_t operator()(const std::array<long, 3>& c) const {
-      return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L);
-    }
-  };
-  std::unordered_map<std::array<long, 3>, std::vector<std::size_t>, Cell_hash> cells;
-  for (std::size_t i = 0; i < n; ++i) cells[cell_of(q_[i])].push_back(i);
+  const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(q_[i]); });
   const double rho2 = (rho / (0.5 * h_)) * (rho / (0.5 * h_));
   const double scale = 0.25 * h_ * h_ / (4.0 * t_);
   auto for_neighbours = [&](std::size_t s, auto&& visit) {
-    const auto c = cell_of(q_[s]);
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == cells.end()) continue;
-          for (std::size_t r : it->second) {
-            if (r == s) continue;
-            const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
-            const double d2 = ex * ex + ey * ey + ez * ez;
-            if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
-          }
-        }
+    grid.for_each_around(cell_of(q_[s]), [&](std::size_t r) {
+      if (r == s) return;
+      const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
+    });
   };
   // Count first, so that a matrix too large for memory is refused before it is built.
   std::vector<std::size_t> counts(n, 0);
@@ -370,28 +388,16 @@ class Point_heat_laplacian {
     }
     const double rho = heat_kernel_cutoff(t_, epsilon_);
     auto cell_of = [rho](const Eigen::Vector3d& p) {
-      return std::array<long, 3>{long(std::floor(p[0] / rho)), long(std::floor(p[1] / rho)), long(std::floor(p[2] / rho))};
+      return internal::Cell_grid::Cell{long(std::floor(p[0] / rho)), long(std::floor(p[1] / rho)), long(std::floor(p[2] / rho))};
     };
-    struct Cell_hash {
-      std::size_t operator()(const std::array<long, 3>& c) const {
-        return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L);
-      }
-    };
-    std::unordered_map<std::array<long, 3>, std::vector<std::size_t>, Cell_hash> cells;
-    for (std::size_t i = 0; i < n; ++i) cells[cell_of(p_[i])].push_back(i);
+    const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(p_[i]); });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
       Eigen::VectorXd sum(m);
       for (std::size_t w = range.begin(); w != range.end(); ++w) {
         sum.setZero();
-        const auto c = cell_of(p_[w]);
-        for (long dz = -1; dz <= 1; ++dz)
-          for (long dy = -1; dy <= 1; ++dy)
-            for (long dx = -1; dx <= 1; ++dx) {
-              const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-              if (it == cells.end()) continue;
-              for (std::size_t r : it->second)
-                if ((p_[r] - p_[w]).squaredNorm() <= rho * rho) add_pair(w, r, sum);
-            }
+        grid.for_each_around(cell_of(p_[w]), [&](std::size_t r) {
+          if ((p_[r] - p_[w]).squaredNorm() <= rho * rho) add_pair(w, r, sum);
+        });
         result.row(Eigen::Index(w)) = C * sum.transpose();
       }
     });
