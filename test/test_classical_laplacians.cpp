@@ -116,4 +116,25 @@ TEST(CombinatorialLaplacian, SurfelGraph) {
   EXPECT_EQ(B.nonZeros(), Eigen::Index(5 * ball.mesh.number_of_faces()));  // 4 linels per surfel
 }
 
+// L_MESH on Γ^P of the unit sphere (vertices exactly on the sphere): L z -> -2 z.
+TEST(MeshHeatLaplacian, ConvergesOnTheProjectedDualOfTheSphere) {
+  const Sphere_shape sphere;
+  double previous = 1e9;
+  for (double h : {0.1, 0.05, 0.025}) {
+    const Digital_surface s = make_digital_surface(gauss_digitize(sphere, h));
+    const Surface_mesh gamma_p = make_projected_dual_triangulation(s.mesh, [&](const Point_3& p) {
+      const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
+      return Point_3(q.x(), q.y(), q.z());
+    });
+    const Point_heat_laplacian L = mesh_heat_laplacian(gamma_p, 0.1 * std::cbrt(h), 1e-12);
+    Eigen::MatrixXd z(Eigen::Index(gamma_p.number_of_vertices()), 1);
+    for (auto v : gamma_p.vertices()) z(Eigen::Index(std::size_t(v)), 0) = gamma_p.point(v).z();
+    const double error = (L.apply(z) + 2 * z).cwiseAbs().maxCoeff();
+    std::cout << "L_MESH on Γ^P, h = " << h << ": l_inf error of z " << error << "\n";
+    EXPECT_LT(error, previous);
+    previous = error;
+  }
+  EXPECT_LT(previous, 0.005);  // 0.0148, 0.0052, 0.0018: about h^1.5
+}
+
 }  // namespace

@@ -5,7 +5,10 @@
 //    are adjacent when they share a linel): (L u)(w) = Σ_{p ~ w} (u(p) - u(w));
 //  - cotangent_laplacian: L_COT = D^-1 Q on a triangle mesh (Γ, Γ^P or any), with CGAL's
 //    cotangent weights: Q_ij = (cot α_ij + cot β_ij) / 2, Q_ii = -Σ_j Q_ij, and D_ii one third
-//    of the area of the triangles around vertex i.
+//    of the area of the triangles around vertex i;
+//  - mesh_heat_laplacian: L_MESH of Belkin, Sun and Wang (2008) on a triangle mesh,
+//    (L u)(w) = 1/(4πt^2) Σ_f (A_f/3) Σ_{p in f} exp(-|p - w|^2/4t) (u(p) - u(w)), i.e. the
+//    off-lattice heat-kernel operator with the lumped areas D as weights.
 #ifndef DLAP_CLASSICAL_LAPLACIANS_H
 #define DLAP_CLASSICAL_LAPLACIANS_H
 
@@ -18,6 +21,7 @@
 
 #include "dlap/digital_surface.h"
 #include "dlap/errors.h"
+#include "dlap/heat_laplacian.h"
 #include "dlap/kernel.h"
 
 namespace dlap {
@@ -94,6 +98,21 @@ inline Eigen::SparseMatrix<double> cotangent_laplacian(const Surface_mesh& trian
   Eigen::VectorXd D;
   cotangent_laplacian(triangle_mesh, Q, D);
   return D.cwiseInverse().asDiagonal() * Q;
+}
+
+/// L_MESH on a triangle mesh (vertex i is row i): Point_heat_laplacian with weights D_ii, the
+/// third of the area around vertex i; pairs beyond heat_kernel_cutoff(t, epsilon) are dropped
+/// (epsilon = 0: all pairs).
+inline Point_heat_laplacian mesh_heat_laplacian(const Surface_mesh& triangle_mesh, double t, double epsilon = 0.0) {
+  Eigen::SparseMatrix<double> Q;
+  Eigen::VectorXd D;
+  cotangent_laplacian(triangle_mesh, Q, D);
+  std::vector<Eigen::Vector3d> points(triangle_mesh.number_of_vertices());
+  for (Vertex_index v : triangle_mesh.vertices()) {
+    const Point_3& p = triangle_mesh.point(v);
+    points[std::size_t(v)] = Eigen::Vector3d(p.x(), p.y(), p.z());
+  }
+  return Point_heat_laplacian(std::move(points), std::vector<double>(D.data(), D.data() + D.size()), t, epsilon);
 }
 
 }  // namespace dlap
