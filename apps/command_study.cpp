@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "dlap/convergence.h"
 #include "dlap/ambient_functions.h"
 #include "dlap/digital_surface.h"
 #include "dlap/digitization.h"
@@ -49,21 +50,6 @@ std::string number(double v, const char* format = "%.10g") {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, v);
   return buffer;
-}
-
-/// Least-squares slope of log y against log x (NaN with fewer than two distinct x).
-double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = x.size();
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) mx += std::log(x[i]), my += std::log(y[i]);
-  mx /= double(n), my /= double(n);
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = std::log(x[i]) - mx;
-    sxy += dx * (std::log(y[i]) - my);
-    sxx += dx * dx;
-  }
-  return n >= 2 && sxx > 0 ? sxy / sxx : std::nan("");
 }
 
 struct E1_row {
@@ -150,7 +136,7 @@ struct Consistency_command {
               if (r.normals == n && r.u == u && r.c == c && r.alpha == a && r.linf > 0 && r.mean_error > 0)
                 h.push_back(r.h), linf.push_back(r.linf), mean.push_back(r.mean_error);
             if (h.size() < 2) continue;
-            gammas.push_back({n, u, a, c, log_log_slope(h, linf), log_log_slope(h, mean), h.size(),
+            gammas.push_back({n, u, a, c, fitted_rate(h, linf), fitted_rate(h, mean), h.size(),
                               *std::min_element(h.begin(), h.end()), *std::max_element(h.begin(), h.end())});
           }
     return gammas;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "dlap/convergence.h"
 #include "dlap/digitization.h"
 #include "dlap/implicit_shapes.h"
 #include "dlap/volume_io.h"
@@ -55,17 +56,6 @@ std::pair<double, double> angle_errors(const Surface_mesh& mesh, const Normal_ma
     sum += angle;
   }
   return {sum / double(mesh.number_of_faces()), max_error};
-}
-
-// Least-squares slope of log(y) against log(x).
-double fitted_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = double(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 void expect_fast_equals_brute_force(const Surface_mesh& const_mesh, const Binary_volume<>& volume, const Named_parameters& np) {
@@ -118,7 +108,7 @@ TEST(IntegralInvariants, NormalsConvergeOnSphereAndTorus) {
       max_trivial.push_back(angle_errors(e.surface.mesh, trivial, *shape).second);
       EXPECT_EQ(e.summary.fallbacks, 0u);
     }
-    const double slope = fitted_slope(steps, max_ii);
+    const double slope = fitted_rate(steps, max_ii);
     EXPECT_GE(slope, 0.5) << shape->name();
     EXPECT_LT(max_ii.back(), 0.05) << shape->name();
     for (std::size_t i = 0; i < steps.size(); ++i) std::cout << "  h " << steps[i] << " max " << max_ii[i] << "\n";
