@@ -7,13 +7,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <map>
 
 #include <cmath>
 #include <tuple>
 #include <utility>
 #include <vector>
 
+#include "dlap/internal/cell_grid.h"
 #include "dlap/normal_estimation.h"
 
 namespace dlap {
@@ -97,23 +97,16 @@ void estimate_vcm_normals(const Surface_mesh& surface, double h, Surface_mesh::P
   }
 
   auto cell_of = [r](const Point_3& p) {
-    return std::array<long, 3>{long(std::floor(p.x() / r)), long(std::floor(p.y() / r)), long(std::floor(p.z() / r))};
+    return internal::Cell_grid::Cell{long(std::floor(p.x() / r)), long(std::floor(p.y() / r)), long(std::floor(p.z() / r))};
   };
-  std::map<std::array<long, 3>, std::vector<std::size_t>> cells;
-  for (std::size_t i = 0; i < points.size(); ++i) cells[cell_of(std::get<0>(points[i]))].push_back(i);
+  const internal::Cell_grid grid(points.size(), [&](std::size_t i) { return cell_of(std::get<0>(points[i])); });
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Point_3& p = std::get<0>(points[i]);
-    const std::array<long, 3> c = cell_of(p);
     std::array<double, 6> sum{0, 0, 0, 0, 0, 0};
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == cells.end()) continue;
-          for (std::size_t j : it->second)
-            if (valid[j] && CGAL::squared_distance(p, std::get<0>(points[j])) <= r * r)
-              for (int k = 0; k < 6; ++k) sum[k] += covariances[j][k];
-        }
+    grid.for_each_around(cell_of(p), [&](std::size_t j) {
+      if (valid[j] && CGAL::squared_distance(p, std::get<0>(points[j])) <= r * r)
+        for (int k = 0; k < 6; ++k) sum[k] += covariances[j][k];
+    });
     Eigen::Matrix3d m;
     m << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);

@@ -35,6 +35,7 @@
 
 #include "dlap/digital_surface.h"
 #include "dlap/errors.h"
+#include "dlap/internal/cell_grid.h"
 #include "dlap/named_parameters.h"
 #include "dlap/resources.h"
 
@@ -60,37 +61,6 @@ inline double heat_kernel_cutoff(double t, double epsilon) {
   if (!(epsilon > 0 && epsilon < 1)) throw Input_error("the kernel tolerance must lie in (0, 1)");
   return std::sqrt(4.0 * t * std::log(1.0 / epsilon));
 }
-
-namespace internal {
-
-// Point indices bucketed in cubic cells: the points within one cell size of a point are in
-// the 27 cells around its own.
-class Cell_grid {
- public:
-  using Cell = std::array<long, 3>;
-  template <class CellOf>
-  Cell_grid(std::size_t n, CellOf cell_of) {
-    for (std::size_t i = 0; i < n; ++i) cells_[cell_of(i)].push_back(i);
-  }
-  template <class Visit>
-  void for_each_around(const Cell& c, Visit&& visit) const {
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const auto it = cells_.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == cells_.end()) continue;
-          for (std::size_t r : it->second) visit(r);
-        }
-  }
-
- private:
-  struct Hash {
-    std::size_t operator()(const Cell& c) const { return std::size_t(c[0] * 73856093L ^ c[1] * 19349663L ^ c[2] * 83492791L); }
-  };
-  std::unordered_map<Cell, std::vector<std::size_t>, Hash> cells_;
-};
-
-}  // namespace internal
 
 /// L_h on surfel centroids (points of (h/2) Z^3).
 class Heat_laplacian {
