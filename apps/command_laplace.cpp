@@ -133,13 +133,13 @@ struct Laplace_command {
     summary["seconds"] = seconds;
     progress.step("applied L_h in " + std::to_string(seconds) + " s");
 
-    auto f_map = mesh.add_property_map<Face_index, double>("f:f").first;
-    auto lh_map = mesh.add_property_map<Face_index, double>("f:lh").first;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Face_index face(static_cast<Surface_mesh::size_type>(i));
-      f_map[face] = f[Eigen::Index(i)];
-      lh_map[face] = lh[Eigen::Index(i)];
-    }
+    // Face i = entry i: each vector becomes a face property of the PLY output.
+    auto store = [&mesh](const std::string& name, const Eigen::VectorXd& values) {
+      auto map = mesh.add_property_map<Face_index, double>(name).first;
+      for (Face_index face : mesh.faces()) map[face] = values[Eigen::Index(std::size_t(face))];
+    };
+    store("f:f", f);
+    store("f:lh", lh);
     // The truth Δ_S u(ξ(ṡ)) (METHOD §4), known for implicit shapes.
     if (in.shape) {
       const Eigen::VectorXd truth = true_laplace_beltrami(mesh, *in.shape, *u);
@@ -147,13 +147,8 @@ struct Laplace_command {
       summary["linf"] = error.maxCoeff();
       summary["mean_error"] = error.mean();
       summary["truth_linf"] = truth.cwiseAbs().maxCoeff();
-      auto truth_map = mesh.add_property_map<Face_index, double>("f:truth").first;
-      auto error_map = mesh.add_property_map<Face_index, double>("f:error").first;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Face_index face(static_cast<Surface_mesh::size_type>(i));
-        truth_map[face] = truth[Eigen::Index(i)];
-        error_map[face] = error[Eigen::Index(i)];
-      }
+      store("f:truth", truth);
+      store("f:error", error);
     }
 
     if (!output.output.empty()) {
