@@ -92,6 +92,12 @@ if(DLAP_BUILD_TESTS)
   enable_testing()  # before examples/, which registers its programs as tests
 endif()
 
+# API reference (Doxygen, target `doc`; test doc.doxygen when tests are on). See doc/CMakeLists.txt.
+option(DLAP_BUILD_DOCS "Add the Doxygen API reference target doc (and the test doc.doxygen)" ON)
+if(DLAP_BUILD_DOCS)
+  add_subdirectory(doc)
+endif()
+
 if(DLAP_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -29,6 +29,7 @@ Command add_laplace_command(CLI::App& app);
 Command add_curvature_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
 Command add_spectrum_command(CLI::App& app);
+Command add_reproduce_command(CLI::App& app);
 
 // The experiments of `dlap study`, each registering one subcommand of `study`.
 Command add_consistency_study(CLI::App& study);

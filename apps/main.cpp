@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     commands.push_back(dlap::cli::add_curvature_command(app));
     commands.push_back(dlap::cli::add_study_command(app));
     commands.push_back(dlap::cli::add_spectrum_command(app));
+    commands.push_back(dlap::cli::add_reproduce_command(app));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);

@@ -185,7 +185,7 @@ struct Curvature_study {
           rows.push_back({plan.name, h, estimator, n, e.linf, e.mean, seconds});
           line += " " + estimator + " " + number(e.linf, "%.3g");
           if (picture) {
-            // Ĥ_{L_h} on the Goursat surface, for scripts/render_surface.py (the E3 picture).
+            // Ĥ_{L_h} on the Goursat surface, for the E3 picture (scripts/plot_e3.py renders it).
             Surface_mesh copy = mesh;
             for (const char* name : {property_names::normal, property_names::measure, property_names::ii_mean_curvature})
               if (auto m = copy.property_map<Face_index, double>(name); m.second) copy.remove_property_map(m.first);

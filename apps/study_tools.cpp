@@ -82,16 +82,23 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 std::string run_plot_script(const std::string& name, const std::string& override, const fs::path& dir, bool quiet) {
+  const std::string skipped = run_script(name, override, {dir.string()}, quiet);
+  if (skipped.find(" failed (exit ") == std::string::npos) return skipped;
+  return skipped + "; is matplotlib installed? Debian: apt-get install python3-matplotlib";
+}
+
+std::string run_script(const std::string& name, const std::string& override, const std::vector<std::string>& args,
+                       bool quiet) {
   const std::string script = override.empty() ? find_script(name) : override;
   if (script.empty()) return "scripts/" + name + " not found (give --plot-script)";
   if (::access("/usr/bin/python3", X_OK) != 0) return "/usr/bin/python3 not found";
-  const std::string command = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(dir.string()) +
-                              (quiet ? " >/dev/null" : " 1>&2");
+  std::string command = "/usr/bin/python3 " + shell_quote(script);
+  for (const std::string& a : args) command += " " + shell_quote(a);
+  command += quiet ? " >/dev/null" : " 1>&2";
   const int status = std::system(command.c_str());
   if (status == -1 || !WIFEXITED(status)) return "could not run " + script;
   if (WEXITSTATUS(status) != 0)
-    return script + " failed (exit " + std::to_string(WEXITSTATUS(status)) +
-           "; is matplotlib installed? Debian: apt-get install python3-matplotlib)";
+    return script + " failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
   return {};
 }
 

@@ -32,6 +32,10 @@ void check_steps(const std::vector<double>& steps, double max_h, const std::stri
 std::string run_plot_script(const std::string& name, const std::string& override, const std::filesystem::path& dir,
                             bool quiet);
 
+/// The same for any script of scripts/ with arguments `args`: `/usr/bin/python3 SCRIPT ARGS...`.
+std::string run_script(const std::string& name, const std::string& override, const std::vector<std::string>& args,
+                       bool quiet);
+
 }  // namespace dlap::cli
 
 #endif

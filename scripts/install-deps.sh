@@ -10,6 +10,7 @@ packages=(
   libfftw3-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  doxygen povray
 )
 
 missing=()

@@ -5,8 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DLAP_BUILD_DIR:-$root/build}"
 bash "$root/scripts/install-deps.sh"
-bash "$root/scripts/build.sh"
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+# Tests and benchmarks on explicitly: the demo configures the same build directory without them.
+bash "$root/scripts/build.sh" -DDLAP_BUILD_TESTS=ON -DDLAP_BUILD_BENCHMARKS=ON
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)"
 
 echo "== find_package(dlap) from an out-of-tree consumer"
 prefix="$build/install-test"

@@ -1,14 +1,15 @@
-// Ambient smooth functions u: R^3 -> R, the test functions of METHOD §4 and §8
-// (u in {z, x^2, e^x}) and user formulas.
-//
-// Conventions: `gradient` is the column vector of first partials, `hessian` the
-// symmetric matrix of second partials, both in world coordinates. Every const member
-// function may be called concurrently from several threads.
-//
-// Formulas are parsed with muParser (a private dependency of the library: no muParser
-// header is included here). Their derivatives are numerical: central differences with
-// two Richardson extrapolation steps (steps s, s/2, s/4); see doc/implicit_shapes.md
-// for the scheme and its measured accuracy.
+/// \file
+/// Ambient smooth functions u: R^3 -> R, the test functions of METHOD §4 and §8
+/// (u in {z, x^2, e^x}) and user formulas.
+///
+/// Conventions: `gradient` is the column vector of first partials, `hessian` the
+/// symmetric matrix of second partials, both in world coordinates. Every const member
+/// function may be called concurrently from several threads.
+///
+/// Formulas are parsed with muParser (a private dependency of the library: no muParser
+/// header is included here). Their derivatives are numerical: central differences with
+/// two Richardson extrapolation steps (steps s, s/2, s/4); see doc/implicit_shapes.md
+/// for the scheme and its measured accuracy.
 #ifndef DLAP_AMBIENT_FUNCTIONS_H
 #define DLAP_AMBIENT_FUNCTIONS_H
 
@@ -23,9 +24,13 @@ namespace dlap {
 class Ambient_function {
  public:
   virtual ~Ambient_function() = default;
+  /// Short name: "x", "z2", "ex", or the formula.
   virtual std::string name() const = 0;
+  /// u(p).
   virtual double value(const Eigen::Vector3d& p) const = 0;
+  /// Gradient of u at p.
   virtual Eigen::Vector3d gradient(const Eigen::Vector3d& p) const = 0;
+  /// Hessian matrix of u at p.
   virtual Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const = 0;
   /// Laplacian `tr(hessian(p))` (METHOD's sign: Delta = div grad).
   double laplacian(const Eigen::Vector3d& p) const { return hessian(p).trace(); }
@@ -40,6 +45,7 @@ class Coordinate_function : public Ambient_function {
   double value(const Eigen::Vector3d& p) const override;
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override;
   Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override;
+  /// The coordinate index (0, 1, 2 for x, y, z).
   int axis() const { return axis_; }
 
  private:
@@ -55,6 +61,7 @@ class Square_function : public Ambient_function {
   double value(const Eigen::Vector3d& p) const override;
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override;
   Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override;
+  /// The coordinate index (0, 1, 2 for x, y, z).
   int axis() const { return axis_; }
 
  private:
@@ -70,6 +77,7 @@ class Exp_function : public Ambient_function {
   double value(const Eigen::Vector3d& p) const override;
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override;
   Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override;
+  /// The coordinate index (0, 1, 2 for x, y, z).
   int axis() const { return axis_; }
 
  private:
@@ -96,12 +104,16 @@ class Formula_function : public Ambient_function {
   ///         syntax error) or if length_scale is not a positive finite number.
   explicit Formula_function(std::string expression, double length_scale = 1.0);
   ~Formula_function() override;
+  /// Copies share the parsed formula (immutable).
   Formula_function(const Formula_function&);
+  /// Copies share the parsed formula (immutable).
   Formula_function& operator=(const Formula_function&);
 
   /// The expression as given.
   std::string name() const override;
+  /// The expression as given.
   const std::string& expression() const;
+  /// The feature size given to the constructor.
   double length_scale() const;
   double value(const Eigen::Vector3d& p) const override;
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override;

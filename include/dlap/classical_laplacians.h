@@ -1,14 +1,15 @@
-// Classical discrete Laplacians that L_h is compared with (METHOD §6), as sparse matrices
-// acting on per-vertex (or per-surfel) values. Sign: the analyst's, L u ≈ Δ_S u (L 1 = 0,
-// positive weights off the diagonal).
-//  - combinatorial_laplacian: L_COMBI on the surfel graph of a digital surface (two surfels
-//    are adjacent when they share a linel): (L u)(w) = Σ_{p ~ w} (u(p) - u(w));
-//  - cotangent_laplacian: L_COT = D^-1 Q on a triangle mesh (Γ, Γ^P or any), with CGAL's
-//    cotangent weights: Q_ij = (cot α_ij + cot β_ij) / 2, Q_ii = -Σ_j Q_ij, and D_ii one third
-//    of the area of the triangles around vertex i;
-//  - mesh_heat_laplacian: L_MESH of Belkin, Sun and Wang (2008) on a triangle mesh,
-//    (L u)(w) = 1/(4πt^2) Σ_f (A_f/3) Σ_{p in f} exp(-|p - w|^2/4t) (u(p) - u(w)), i.e. the
-//    off-lattice heat-kernel operator with the lumped areas D as weights.
+/// \file
+/// Classical discrete Laplacians that L_h is compared with (METHOD §6), as sparse matrices
+/// acting on per-vertex (or per-surfel) values. Sign: the analyst's, L u ≈ Δ_S u (L 1 = 0,
+/// positive weights off the diagonal).
+///  - combinatorial_laplacian: L_COMBI on the surfel graph of a digital surface (two surfels
+///    are adjacent when they share a linel): (L u)(w) = Σ_{p ~ w} (u(p) - u(w));
+///  - cotangent_laplacian: L_COT = D^-1 Q on a triangle mesh (Γ, Γ^P or any), with CGAL's
+///    cotangent weights: Q_ij = (cot α_ij + cot β_ij) / 2, Q_ii = -Σ_j Q_ij, and D_ii one third
+///    of the area of the triangles around vertex i;
+///  - mesh_heat_laplacian: L_MESH of Belkin, Sun and Wang (2008) on a triangle mesh,
+///    (L u)(w) = 1/(4πt^2) Σ_f (A_f/3) Σ_{p in f} exp(-|p - w|^2/4t) (u(p) - u(w)), i.e. the
+///    off-lattice heat-kernel operator with the lumped areas D as weights.
 #ifndef DLAP_CLASSICAL_LAPLACIANS_H
 #define DLAP_CLASSICAL_LAPLACIANS_H
 

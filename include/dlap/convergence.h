@@ -1,4 +1,5 @@
-// Convergence rates of the experiments: err ~ h^γ fitted in log-log (METHOD §8).
+/// \file
+/// Convergence rates of the experiments: err ~ h^γ fitted in log-log (METHOD §8).
 #ifndef DLAP_CONVERGENCE_H
 #define DLAP_CONVERGENCE_H
 

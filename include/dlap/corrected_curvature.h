@@ -1,44 +1,49 @@
-// Corrected normal current curvature measures (METHOD §7; Lachaud, Romon, Thibert, "Corrected
-// curvature measures", DCG 2022; Lachaud, Romon, Thibert, Coeurjolly, "Interpolated corrected
-// curvature measures for polygonal surfaces", SGP 2020), with the II normals (or any estimated
-// normals) as the corrected normal field u on the digital surface ∂_h M.
-//
-// A corrected normal current pairs each point x of the surface with a corrected unit normal
-// u(x). Its Lipschitz–Killing measures are, on a face parametrised by x(s, t) with u(s, t):
-//   μ0 = ∫∫ < u | x_s × x_t > ds dt                      (corrected area),
-//   μ1 = ∫∫ < u | u_s × x_t + x_s × u_t > ds dt          (twice the corrected mean curvature, ∫ 2H),
-// and, where u jumps across an edge [a, b] from u_f (face f, whose boundary runs a -> b
-// counter-clockwise) to u_g (the face across), the edge carries
-//   μ1(e) = Ψ < b - a | k >,  k = u_f × u_g / |u_f × u_g|,  Ψ = angle(u_f, u_g)
-// (positive on a convex edge). The mean curvature at a surfel s is the ratio over the ball
-// B_R(ṡ):  Ĥ(s) = μ1(B_R(ṡ)) / (2 μ0(B_R(ṡ))). Normals must agree with the faces' orientation
-// (outward on a digital surface): flipping u alone makes μ0 < 0 (such balls are "degenerate").
-//
-// Two corrected fields:
-//  - CNC (constant): u = n̂(s) on each surfel. μ0(s) = h^2 <n̂(s) | n_s>, μ1 lives on the
-//    linels; each linel's μ1(e) is given half to each of its two surfels (a shift of at most h/2,
-//    below the O(h) blur of the ball weights), so that both measures are face maps.
-//  - ICNC (interpolated): u at each pointel (mesh vertex) is the normalised mean of n̂ over its
-//    incident surfels (as DGtal's SurfaceMesh::computeVertexNormalsFromFaceNormals; each face's
-//    own normal at its vertices would give back the constant field, and u must be continuous
-//    across the linels for μ1 to be a face density),
-//    interpolated over each face: bilinearly on quads (x and u bilinear in (s, t); the integrals
-//    are degree <= 2 in each variable, so a 2 x 2 Gauss rule is exact), linearly on triangles
-//    (the edge-midpoint rule is exact). u is not renormalised inside the face (as in the paper).
-//
-// Ball measure: μ(B_R(p)) = Σ_f w_f μ(f), with w_f an approximation of Area(f ∩ B) / Area(f)
-// (DGtal's): 1 if the farthest vertex of f is within R, 0 if the nearest of its vertices and
-// centroid is beyond R, linear in R between the two. The faces are reached by a breadth-first
-// walk across edges from s (the part of the ball's surface connected to s: thin parts of the
-// shape across the ball are left out).
-//
-// Radius: R = radius, or radius_k h^(1/3), radius_k = 1 (the scale of METHOD §3). The ratio's
-// error is about O(R) (curvature varying over the ball) + O(ε_n / R) (normal error ε_n, O(h^(2/3))
-// for II), balanced at R ~ h^(1/3). DGtal 2.1's examples comparing II and CNC
-// (curvature-comparator-ii-cnc-3d: `cnc_mr = 1.0 * sqrt(h)`; the CNC polyscope demo: "r-radius" 1,
-// "alpha" 0.5) use R = h^(1/2), i.e. parameters::radius(std::sqrt(h)). On the Goursat surface with
-// II normals of radius 3 h^(1/3), l∞ errors at h = 0.3, 0.2, 0.1: 0.083, 0.057, 0.027 with h^(1/3),
-// 0.096, 0.074, 0.030 with h^(1/2) (DGtal 2.1: 0.099, 0.082, 0.028).
+/// \file
+/// Corrected normal current curvature measures (METHOD §7; Lachaud, Romon, Thibert, "Corrected
+/// curvature measures", DCG 2022; Lachaud, Romon, Thibert, Coeurjolly, "Interpolated corrected
+/// curvature measures for polygonal surfaces", SGP 2020), with the II normals (or any estimated
+/// normals) as the corrected normal field u on the digital surface ∂_h M.
+///
+/// A corrected normal current pairs each point x of the surface with a corrected unit normal
+/// u(x). Its Lipschitz–Killing measures are, on a face parametrised by x(s, t) with u(s, t):
+///
+///     μ0 = ∫∫ < u | x_s × x_t > ds dt                      (corrected area),
+///     μ1 = ∫∫ < u | u_s × x_t + x_s × u_t > ds dt          (twice the corrected mean curvature, ∫ 2H),
+///
+/// and, where u jumps across an edge [a, b] from u_f (face f, whose boundary runs a -> b
+/// counter-clockwise) to u_g (the face across), the edge carries
+///
+///     μ1(e) = Ψ < b - a | k >,  k = u_f × u_g / |u_f × u_g|,  Ψ = angle(u_f, u_g)
+///
+/// (positive on a convex edge). The mean curvature at a surfel s is the ratio over the ball
+/// B_R(ṡ):  Ĥ(s) = μ1(B_R(ṡ)) / (2 μ0(B_R(ṡ))). Normals must agree with the faces' orientation
+/// (outward on a digital surface): flipping u alone makes μ0 < 0 (such balls are "degenerate").
+///
+/// Two corrected fields:
+///  - CNC (constant): u = n̂(s) on each surfel. μ0(s) = h^2 <n̂(s) | n_s>, μ1 lives on the
+///    linels; each linel's μ1(e) is given half to each of its two surfels (a shift of at most h/2,
+///    below the O(h) blur of the ball weights), so that both measures are face maps.
+///  - ICNC (interpolated): u at each pointel (mesh vertex) is the normalised mean of n̂ over its
+///    incident surfels (as DGtal's SurfaceMesh::computeVertexNormalsFromFaceNormals; each face's
+///    own normal at its vertices would give back the constant field, and u must be continuous
+///    across the linels for μ1 to be a face density),
+///    interpolated over each face: bilinearly on quads (x and u bilinear in (s, t); the integrals
+///    are degree <= 2 in each variable, so a 2 x 2 Gauss rule is exact), linearly on triangles
+///    (the edge-midpoint rule is exact). u is not renormalised inside the face (as in the paper).
+///
+/// Ball measure: μ(B_R(p)) = Σ_f w_f μ(f), with w_f an approximation of Area(f ∩ B) / Area(f)
+/// (DGtal's): 1 if the farthest vertex of f is within R, 0 if the nearest of its vertices and
+/// centroid is beyond R, linear in R between the two. The faces are reached by a breadth-first
+/// walk across edges from s (the part of the ball's surface connected to s: thin parts of the
+/// shape across the ball are left out).
+///
+/// Radius: R = radius, or radius_k h^(1/3), radius_k = 1 (the scale of METHOD §3). The ratio's
+/// error is about O(R) (curvature varying over the ball) + O(ε_n / R) (normal error ε_n, O(h^(2/3))
+/// for II), balanced at R ~ h^(1/3). DGtal 2.1's examples comparing II and CNC
+/// (curvature-comparator-ii-cnc-3d: `cnc_mr = 1.0 * sqrt(h)`; the CNC polyscope demo: "r-radius" 1,
+/// "alpha" 0.5) use R = h^(1/2), i.e. parameters::radius(std::sqrt(h)). On the Goursat surface with
+/// II normals of radius 3 h^(1/3), l∞ errors at h = 0.3, 0.2, 0.1: 0.083, 0.057, 0.027 with h^(1/3),
+/// 0.096, 0.074, 0.030 with h^(1/2) (DGtal 2.1: 0.099, 0.082, 0.028).
 #ifndef DLAP_CORRECTED_CURVATURE_H
 #define DLAP_CORRECTED_CURVATURE_H
 

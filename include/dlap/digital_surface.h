@@ -1,19 +1,21 @@
-// The digital surface ∂_h M of a voxel set as a CGAL Surface_mesh of quads (METHOD §2).
-//
-// Faces are surfels (face i is surfel i), vertices are pointels, every face is
-// counter-clockwise seen from outside (so CGAL's face normal is the trivial normal).
-//
-// Topology rule. Two inside voxels that share only an edge or a corner would make that
-// linel or pointel non-manifold. The builder glues surfels across each linel with the
-// bel adjacency of the chosen digital topology:
-//  - Adjacency::interior_6 (default): the inside is 6-connected, the outside 18-connected;
-//    diagonal inside voxels are separate, the surface wraps around each of them, and the
-//    shared linels and pointels are split (duplicated vertices at the same position);
-//  - Adjacency::interior_18: the inside is 18-connected, the outside 6-connected; diagonal
-//    inside voxels across a linel are joined by a tunnel-free saddle.
-// Pointels are then split into as many vertices as they have umbrellas (cycles of surfels
-// around them), so the result is always a closed, oriented 2-manifold, with one connected
-// component per (inside component, outside component) pair that touch.
+/// \file
+/// The digital surface ∂_h M of a voxel set as a CGAL Surface_mesh of quads (METHOD §2).
+///
+/// Faces are surfels (face i is surfel i), vertices are pointels, every face is
+/// counter-clockwise seen from outside (so CGAL's face normal is the trivial normal).
+///
+/// Topology rule. Two inside voxels that share only an edge or a corner would make that
+/// linel or pointel non-manifold. The builder glues surfels across each linel with the
+/// bel adjacency of the chosen digital topology:
+///  - Adjacency::interior_6 (default): the inside is 6-connected, the outside 18-connected;
+///    diagonal inside voxels are separate, the surface wraps around each of them, and the
+///    shared linels and pointels are split (duplicated vertices at the same position);
+///  - Adjacency::interior_18: the inside is 18-connected, the outside 6-connected; diagonal
+///    inside voxels across a linel are joined by a tunnel-free saddle.
+///
+/// Pointels are then split into as many vertices as they have umbrellas (cycles of surfels
+/// around them), so the result is always a closed, oriented 2-manifold, with one connected
+/// component per (inside component, outside component) pair that touch.
 #ifndef DLAP_DIGITAL_SURFACE_H
 #define DLAP_DIGITAL_SURFACE_H
 
@@ -38,7 +40,7 @@ namespace dlap {
 /// A surfel: the square between the inside voxel `voxel` and its outside neighbour
 /// `voxel + sign e_axis`. Its trivial normal is `sign e_axis`.
 struct Surfel {
-  Lattice_point voxel{0, 0, 0};
+  Lattice_point voxel{0, 0, 0};  ///< the inside voxel
   int axis = 0;  ///< 0, 1, 2 for x, y, z
   int sign = 1;  ///< +1 or -1
 
@@ -50,8 +52,9 @@ struct Surfel {
 /// Digital topology used to glue surfels at non-manifold places (see the file comment).
 enum class Adjacency { interior_6, interior_18 };
 
+/// Options of make_digital_surface().
 struct Digital_surface_options {
-  Adjacency adjacency = Adjacency::interior_6;
+  Adjacency adjacency = Adjacency::interior_6;  ///< gluing at non-manifold linels and pointels
   bool parallel = true;  ///< scan the volume on all cores (TBB)
 };
 
@@ -62,7 +65,9 @@ inline constexpr const char* trivial_normal = "f:trivial_normal";  ///< Vector_3
 inline constexpr const char* surfel = "f:surfel";                  ///< Surfel
 }  // namespace property_names
 
+/// A face of a Surface_mesh (on a digital surface: a surfel).
 using Face_index = Surface_mesh::Face_index;
+/// A vertex of a Surface_mesh (on a digital surface: one umbrella of a pointel).
 using Vertex_index = Surface_mesh::Vertex_index;
 
 /// Map back from voxel faces (voxel, axis, sign) to mesh faces, by binary search in the
@@ -70,6 +75,7 @@ using Vertex_index = Surface_mesh::Vertex_index;
 class Surfel_index {
  public:
   Surfel_index() = default;
+  /// The index of the box [lower, lower + dims) with the sorted keys of its surfels.
   Surfel_index(const Lattice_point& lower, const std::array<int, 3>& dims, std::vector<std::uint64_t> keys)
       : lower_(lower), dims_(dims), keys_(std::move(keys)) {}
 
@@ -89,7 +95,9 @@ class Surfel_index {
     if (it == keys_.end() || *it != k) return std::nullopt;
     return Face_index(static_cast<Surface_mesh::size_type>(it - keys_.begin()));
   }
+  /// The mesh face of a surfel.
   std::optional<Face_index> face(const Surfel& s) const { return face(s.voxel, s.axis, s.sign); }
+  /// Number of surfels.
   std::size_t size() const { return keys_.size(); }
 
  private:
@@ -101,18 +109,21 @@ class Surfel_index {
 /// The digital surface: the quad mesh, the voxel-face index and the grid step.
 /// Property maps are fetched by name (below), so copies of this struct stay consistent.
 struct Digital_surface {
-  Surface_mesh mesh;
-  Surfel_index index;
-  double h = 1.0;
-  std::array<double, 3> origin{0.0, 0.0, 0.0};
+  Surface_mesh mesh;                            ///< the quad mesh (face i is surfel i)
+  Surfel_index index;                           ///< voxel faces to mesh faces
+  double h = 1.0;                               ///< grid step
+  std::array<double, 3> origin{0.0, 0.0, 0.0};  ///< world position of lattice point (0, 0, 0)
 };
 
+/// The surfel centroids ṡ (property_names::centroid) of a digital surface.
 inline Surface_mesh::Property_map<Face_index, Point_3> centroid_map(const Surface_mesh& mesh) {
   return mesh.property_map<Face_index, Point_3>(property_names::centroid).first;
 }
+/// The trivial normals σ e_i (property_names::trivial_normal) of a digital surface.
 inline Surface_mesh::Property_map<Face_index, Vector_3> trivial_normal_map(const Surface_mesh& mesh) {
   return mesh.property_map<Face_index, Vector_3>(property_names::trivial_normal).first;
 }
+/// The surfel of each face (property_names::surfel) of a digital surface.
 inline Surface_mesh::Property_map<Face_index, Surfel> surfel_map(const Surface_mesh& mesh) {
   return mesh.property_map<Face_index, Surfel>(property_names::surfel).first;
 }

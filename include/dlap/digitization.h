@@ -1,10 +1,13 @@
-// Gauss digitization (METHOD §1): D_h(M) = { z in Z^3 : h z in M }.
-//
-// Works with any `Shape` that models the concept
-//   Bounding_box bounding_box() const;          // a box containing M
-//   bool contains(const Eigen::Vector3d&) const; // p in M (points on the boundary are inside);
-//                                               // must be safe to call from several threads
-// e.g. the implicit shapes of implicit_shapes.h and Mesh_shape of mesh_input.h.
+/// \file
+/// Gauss digitization (METHOD §1): D_h(M) = { z in Z^3 : h z in M }.
+///
+/// Works with any `Shape` that models the concept
+///
+///     Bounding_box bounding_box() const;          // a box containing M
+///     bool contains(const Eigen::Vector3d&) const; // p in M (points on the boundary are inside);
+///                                                 // must be safe to call from several threads
+///
+/// e.g. the implicit shapes of implicit_shapes.h and Mesh_shape of mesh_input.h.
 #ifndef DLAP_DIGITIZATION_H
 #define DLAP_DIGITIZATION_H
 

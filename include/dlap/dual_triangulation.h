@@ -1,10 +1,11 @@
-// The dual triangulation Γ of a digital surface and its projection Γ^P (METHOD §2).
-//
-// Vertex i of Γ is the centroid of surfel i (face i of the quad mesh); each vertex of the
-// quad mesh (a pointel umbrella of 3 to 6 surfels, in cyclic order) becomes one polygon of Γ,
-// triangulated without new vertices by the triangulation of least total diagonal length
-// (for a quad: the shorter diagonal). Triangles are counter-clockwise seen from outside.
-// Γ^P has the same connectivity with vertex i moved to ξ(ṡ_i).
+/// \file
+/// The dual triangulation Γ of a digital surface and its projection Γ^P (METHOD §2).
+///
+/// Vertex i of Γ is the centroid of surfel i (face i of the quad mesh); each vertex of the
+/// quad mesh (a pointel umbrella of 3 to 6 surfels, in cyclic order) becomes one polygon of Γ,
+/// triangulated without new vertices by the triangulation of least total diagonal length
+/// (for a quad: the shorter diagonal). Triangles are counter-clockwise seen from outside.
+/// Γ^P has the same connectivity with vertex i moved to ξ(ṡ_i).
 #ifndef DLAP_DUAL_TRIANGULATION_H
 #define DLAP_DUAL_TRIANGULATION_H
 

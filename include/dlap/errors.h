@@ -1,6 +1,7 @@
-// Error types of dlap. Every input or resource problem the package recognises is
-// reported by throwing one of these; the `dlap` tool maps them to exit codes
-// (see doc/errors.md).
+/// \file
+/// Error types of dlap. Every input or resource problem the package recognises is
+/// reported by throwing one of these; the `dlap` tool maps them to exit codes
+/// (see doc/errors.md).
 #ifndef DLAP_ERRORS_H
 #define DLAP_ERRORS_H
 

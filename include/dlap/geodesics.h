@@ -1,21 +1,23 @@
-// Geodesic distances on digital surfaces, an application of the Laplacians (METHOD §5, §8):
-//  - Heat_method_distances: CGAL's heat method (Crane, Weischedel and Wardetzky 2013,
-//    `Heat_method_3`): one implicit heat step (M + τ L_cot) u = δ_source with τ = (mean edge
-//    length)^2, the normalised gradient X = -∇u / |∇u| per triangle, then the Poisson
-//    problem L_cot φ = ∇·X; in the direct mode on the mesh as given, in the intrinsic Delaunay
-//    mode on its intrinsic Delaunay triangulation (same vertices, edges flipped intrinsically
-//    until every edge is locally Delaunay: the cotangent weights become non-negative, which
-//    helps on the skinny triangles of Γ and of triangulated staircases);
-//  - exact_geodesic_distances: CGAL's exact polyhedral geodesics (Surface_mesh_shortest_path,
-//    the Xin–Wang window propagation): the true shortest paths on the polyhedron, O(n^2) in
-//    the worst case, for meshes of a few thousand vertices;
-//  - great_circle_distance and compare_distances: the reference on a sphere and the error.
-// The meshes are triangle meshes: the digital surface ∂_h M triangulated (triangulated_copy;
-// its vertices are the pointels), Γ or Γ^P (dual_triangulation.h; their vertices are the
-// surfels). Distances are returned per vertex, entry i for vertex i.
-//
-// The CGAL code is compiled once, in src/geodesics.cpp: Heat_method_3 and
-// Surface_mesh_shortest_path are heavy to compile.
+/// \file
+/// Geodesic distances on digital surfaces, an application of the Laplacians (METHOD §5, §8):
+///  - Heat_method_distances: CGAL's heat method (Crane, Weischedel and Wardetzky 2013,
+///    `Heat_method_3`): one implicit heat step (M + τ L_cot) u = δ_source with τ = (mean edge
+///    length)^2, the normalised gradient X = -∇u / |∇u| per triangle, then the Poisson
+///    problem L_cot φ = ∇·X; in the direct mode on the mesh as given, in the intrinsic Delaunay
+///    mode on its intrinsic Delaunay triangulation (same vertices, edges flipped intrinsically
+///    until every edge is locally Delaunay: the cotangent weights become non-negative, which
+///    helps on the skinny triangles of Γ and of triangulated staircases);
+///  - exact_geodesic_distances: CGAL's exact polyhedral geodesics (Surface_mesh_shortest_path,
+///    the Xin–Wang window propagation): the true shortest paths on the polyhedron, O(n^2) in
+///    the worst case, for meshes of a few thousand vertices;
+///  - great_circle_distance and compare_distances: the reference on a sphere and the error.
+///
+/// The meshes are triangle meshes: the digital surface ∂_h M triangulated (triangulated_copy;
+/// its vertices are the pointels), Γ or Γ^P (dual_triangulation.h; their vertices are the
+/// surfels). Distances are returned per vertex, entry i for vertex i.
+///
+/// The CGAL code is compiled once, in src/geodesics.cpp: Heat_method_3 and
+/// Surface_mesh_shortest_path are heavy to compile.
 #ifndef DLAP_GEODESICS_H
 #define DLAP_GEODESICS_H
 
@@ -54,12 +56,16 @@ class Heat_method_distances {
   /// Throws Input_error when `triangle_mesh` is not a non-empty triangle mesh without removed elements.
   explicit Heat_method_distances(const Surface_mesh& triangle_mesh, Heat_method_mode mode = Heat_method_mode::direct);
   ~Heat_method_distances();
+  /// Movable, not copyable.
   Heat_method_distances(Heat_method_distances&&) noexcept;
+  /// Movable, not copyable.
   Heat_method_distances& operator=(Heat_method_distances&&) noexcept;
 
   /// Geodesic distances from the set `sources` (vertices of the mesh) to every vertex.
   std::vector<double> distances(const std::vector<Vertex_index>& sources);
+  /// Geodesic distances from the single vertex `source`.
   std::vector<double> distances(Vertex_index source) { return distances(std::vector<Vertex_index>{source}); }
+  /// The heat-method variant in use.
   Heat_method_mode mode() const;
 
  private:
@@ -92,10 +98,15 @@ inline double great_circle_distance(const Eigen::Vector3d& p, const Eigen::Vecto
 /// distance is at least `min_distance` (away from the source, where the relative error of
 /// every smoothed method blows up).
 struct Distance_error {
+  /// @{
+  /// Largest and mean relative error, largest and mean absolute error.
   double max_relative = 0, mean_relative = 0, max_absolute = 0, mean_absolute = 0;
-  std::size_t points = 0;
+  /// @}
+  std::size_t points = 0;  ///< number of vertices compared
 };
 
+/// The Distance_error of `computed` against `reference`, over the vertices at distance at
+/// least `min_distance`. Throws Input_error when the two vectors differ in size.
 inline Distance_error compare_distances(const std::vector<double>& computed, const std::vector<double>& reference,
                                         double min_distance) {
   if (computed.size() != reference.size()) throw Input_error("compare_distances: the two vectors differ in size");

@@ -1,5 +1,6 @@
-// Ground truth of METHOD §4: the Laplace-Beltrami operator of an ambient function
-// restricted to an implicit surface, and the surface quantities at projected points.
+/// \file
+/// Ground truth of METHOD §4: the Laplace-Beltrami operator of an ambient function
+/// restricted to an implicit surface, and the surface quantities at projected points.
 #ifndef DLAP_GROUND_TRUTH_H
 #define DLAP_GROUND_TRUTH_H
 
@@ -10,7 +11,7 @@
 
 namespace dlap {
 
-/// §4: `Delta_S u = Delta u - n^T (Hess u) n - 2H (grad u . n)` at a point p of the
+/// §4: `Delta_S u = Delta u - n^T (Hess u) n - 2H (grad u · n)` at a point p of the
 /// surface F = 0 (n = grad F / |grad F|, H = shape.mean_curvature(p)). Sign: the
 /// analyst's (unit sphere: Delta_S z = -2z). p must lie on the surface (e.g. p = xi(x));
 /// off the surface the formula is that of the level set of F through p.

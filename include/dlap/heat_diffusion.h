@@ -1,23 +1,24 @@
-// Heat diffusion on a digital surface by implicit Euler steps (METHOD §5):
-//
-//   M u_t = A u   ->   (M - τ A) u' = M u,
-//
-// with A symmetric negative semi-definite and A 1 = 0 (L_h's symmetric form A = M L_h,
-// M = diag(μ); or the cotangent matrix Q with the lumped areas D on Γ, Γ^P), so that M - τ A
-// is symmetric positive definite for every τ > 0. Two properties follow and are checked by
-// the tests: the heat 1ᵀ M u is conserved (1ᵀ (M - τA) = 1ᵀ M), and the Dirichlet energy
-// E(u) = -½ uᵀ A u (≈ ½ ∫ |∇u|²) decreases at every step (each eigen-component is divided
-// by 1 + τ|λ|).
-//
-// Solvers:
-//  - sparse: M - τA is factorised once by Eigen's SimplicialLDLT after an AMD ordering; the
-//    size of the factor is predicted from the elimination tree first and checked against the
-//    memory limit (resources.h), so a factor that would not fit is refused before allocation;
-//  - matrix-free (L_h only): conjugate gradients preconditioned by M, with the exact apply()
-//    of L_h. For the recommended t the kernel is wide and the truncated matrix is nearly
-//    dense, while the preconditioned operator I - τ L_h has its spectrum in [1, 1 + τ/t]
-//    roughly (|λ| of L_h is at most about C Σ_r W_rs μ_r ≈ 1/t), so CG needs few iterations
-//    and no matrix.
+/// \file
+/// Heat diffusion on a digital surface by implicit Euler steps (METHOD §5):
+///
+///     M u_t = A u   ->   (M - τ A) u' = M u,
+///
+/// with A symmetric negative semi-definite and A 1 = 0 (L_h's symmetric form A = M L_h,
+/// M = diag(μ); or the cotangent matrix Q with the lumped areas D on Γ, Γ^P), so that M - τ A
+/// is symmetric positive definite for every τ > 0. Two properties follow and are checked by
+/// the tests: the heat 1ᵀ M u is conserved (1ᵀ (M - τA) = 1ᵀ M), and the Dirichlet energy
+/// E(u) = -½ uᵀ A u (≈ ½ ∫ |∇u|²) decreases at every step (each eigen-component is divided
+/// by 1 + τ|λ|).
+///
+/// Solvers:
+///  - sparse: M - τA is factorised once by Eigen's SimplicialLDLT after an AMD ordering; the
+///    size of the factor is predicted from the elimination tree first and checked against the
+///    memory limit (resources.h), so a factor that would not fit is refused before allocation;
+///  - matrix-free (L_h only): conjugate gradients preconditioned by M, with the exact apply()
+///    of L_h. For the recommended t the kernel is wide and the truncated matrix is nearly
+///    dense, while the preconditioned operator I - τ L_h has its spectrum in [1, 1 + τ/t]
+///    roughly (|λ| of L_h is at most about C Σ_r W_rs μ_r ≈ 1/t), so CG needs few iterations
+///    and no matrix.
 #ifndef DLAP_HEAT_DIFFUSION_H
 #define DLAP_HEAT_DIFFUSION_H
 
@@ -160,8 +161,11 @@ class Heat_diffusion {
     apply_ = [op](const Eigen::MatrixXd& u) { return Eigen::MatrixXd(op->measures().asDiagonal() * op->apply(u)); };
   }
 
+  /// Number of unknowns n.
   Eigen::Index size() const { return mass_.size(); }
+  /// Time step τ.
   double tau() const { return tau_; }
+  /// Diagonal of M.
   const Eigen::VectorXd& mass() const { return mass_; }
   /// Conjugate-gradient iterations of the last matrix-free step (0 for the sparse solver).
   int last_iterations() const { return last_iterations_; }

@@ -1,22 +1,24 @@
-// The digital heat-kernel Laplace–Beltrami operator L_h (METHOD §5; Caissard, Coeurjolly,
-// Lachaud, Roussillon, JMIV 2019):
-//
-//   (L_h f)(s) = 1 / (4 π t^2) Σ_r exp(-|ṙ - ṡ|^2 / (4t)) (f(r) - f(s)) μ(r),
-//
-// over all surfels r, with t = c h^α. Conventions: Δ = div grad (unit sphere: L_h z -> -2 z),
-// so L_h is negative semi-definite in the μ-weighted inner product; M = diag(μ); the
-// symmetric form A = M L_h = C (M W M - diag(M W M 1)) has A 1 = 0.
-//
-// Evaluations:
-//  - apply(): exact and fast. The centroids lie on the lattice (h/2) Z^3 and the Gaussian is
-//    separable, so Σ_r W_rs g_r is a discrete convolution evaluated at lattice points, done
-//    plane by plane: a pass along x from the sources, a dense matrix product along y (GEMM),
-//    and an accumulation along z at the targets. No truncation: the result equals the pairwise
-//    sum up to floating point.
-//  - apply_dense(): the plain double loop over pairs (parallel), the reference.
-//  - sparse_matrix() / symmetric_matrix(): truncated at ρ = sqrt(4 t ln(1/ε)), so that every
-//    dropped weight is below ε times the largest (exp(-ρ^2 / 4t) = ε).
-// Point_heat_laplacian is the same operator for points off any lattice (e.g. L_MESH on Γ^P).
+/// \file
+/// The digital heat-kernel Laplace–Beltrami operator L_h (METHOD §5; Caissard, Coeurjolly,
+/// Lachaud, Roussillon, JMIV 2019):
+///
+///     (L_h f)(s) = 1 / (4 π t^2) Σ_r exp(-|ṙ - ṡ|^2 / (4t)) (f(r) - f(s)) μ(r),
+///
+/// over all surfels r, with t = c h^α. Conventions: Δ = div grad (unit sphere: L_h z -> -2 z),
+/// so L_h is negative semi-definite in the μ-weighted inner product; M = diag(μ); the
+/// symmetric form A = M L_h = C (M W M - diag(M W M 1)) has A 1 = 0.
+///
+/// Evaluations:
+///  - apply(): exact and fast. The centroids lie on the lattice (h/2) Z^3 and the Gaussian is
+///    separable, so Σ_r W_rs g_r is a discrete convolution evaluated at lattice points, done
+///    plane by plane: a pass along x from the sources, a dense matrix product along y (GEMM),
+///    and an accumulation along z at the targets. No truncation: the result equals the pairwise
+///    sum up to floating point.
+///  - apply_dense(): the plain double loop over pairs (parallel), the reference.
+///  - sparse_matrix() / symmetric_matrix(): truncated at ρ = sqrt(4 t ln(1/ε)), so that every
+///    dropped weight is below ε times the largest (exp(-ρ^2 / 4t) = ε).
+///
+/// Point_heat_laplacian is the same operator for points off any lattice (e.g. L_MESH on Γ^P).
 #ifndef DLAP_HEAT_LAPLACIAN_H
 #define DLAP_HEAT_LAPLACIAN_H
 
@@ -85,12 +87,17 @@ class Heat_laplacian {
       : Heat_laplacian(half_lattice_of(digital_surface), measures_of(digital_surface, measures), h,
                        heat_kernel_time(h, np)) {}
 
+  /// Number of surfels n.
   std::size_t size() const { return q_.size(); }
+  /// Heat-kernel time t.
   double t() const { return t_; }
+  /// Grid step h.
   double h() const { return h_; }
   /// 1 / (4 π t^2).
   double normalization() const { return 1.0 / (4.0 * M_PI * t_ * t_); }
+  /// μ(s_i), the diagonal of M.
   const Eigen::VectorXd& measures() const { return mu_; }
+  /// 2 (ṡ_i - origin) / h of every surfel.
   const std::vector<std::array<int, 3>>& half_lattice() const { return q_; }
 
   /// L_h applied to each column of `f` (n x m): exact separable convolution (see the top).
@@ -124,6 +131,7 @@ class Heat_laplacian {
     }
     return q;
   }
+  /// The values of a Face_index -> double map, face by face.
   template <class MeasureMap>
   static std::vector<double> measures_of(const Surface_mesh& digital_surface, const MeasureMap& measures) {
     std::vector<double> mu(digital_surface.number_of_faces());
@@ -321,6 +329,9 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
 /// dropped; ε = 0 sums all pairs.
 class Point_heat_laplacian {
  public:
+  /// Points p, their weights a_p, the time t and the tolerance ε (0: all pairs). Throws
+  /// Input_error for no points, one weight per point missing, t <= 0, ε outside [0, 1) or
+  /// non-finite values.
   Point_heat_laplacian(std::vector<Eigen::Vector3d> points, std::vector<double> weights, double t, double epsilon = 0.0)
       : p_(std::move(points)), a_(std::move(weights)), t_(t), epsilon_(epsilon) {
     if (p_.empty()) throw Input_error("heat kernel operator: no points");
@@ -330,9 +341,12 @@ class Point_heat_laplacian {
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (!p_[i].allFinite() || !std::isfinite(a_[i])) throw Input_error("heat kernel operator: non-finite point or weight");
   }
+  /// Number of points n.
   std::size_t size() const { return p_.size(); }
+  /// Heat-kernel time t.
   double t() const { return t_; }
 
+  /// L applied to each column of `f` (n x m).
   Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const {
     if (std::size_t(f.rows()) != size())
       throw Input_error("heat kernel operator: the function has " + std::to_string(f.rows()) + " values for " +

@@ -1,16 +1,19 @@
-// Integral Invariant principal curvatures and directions (Coeurjolly, Lachaud, Levallois,
-// "Multigrid convergent principal curvature estimators in digital geometry", CVIU 2014), from
-// the same ball X_R(s) and covariance J as the II normals and Ĥ_II of normal_estimation.h
-// (METHOD §3).
-//
-// With λ1 >= λ2 >= λ3 the eigenvalues of J = h^3 Σ (h z - b)(h z - b)^T (continuous units:
-// h^5 times the covariance in voxel units), and the tangent eigenvectors v1, v2 of λ1, λ2:
-//   k1 = 6 / (π R^6) (λ2 - 3 λ1) + 8 / (5 R),   direction v1,
-//   k2 = 6 / (π R^6) (λ1 - 3 λ2) + 8 / (5 R),   direction v2,
-// so k1 <= k2 (k2 - k1 = 24 (λ1 - λ2) / (π R^6)): the ball spreads farthest along the flattest
-// direction. Both are positive on a sphere (inside to the inside of the ball); on a plane
-// λ1 = λ2 = 2π R^5 / 15 gives 0. Error O(h^(1/3)) with R = k h^(1/3).
-// The eigenvector of λ3 is the II normal (oriented as in estimate_ii_normals).
+/// \file
+/// Integral Invariant principal curvatures and directions (Coeurjolly, Lachaud, Levallois,
+/// "Multigrid convergent principal curvature estimators in digital geometry", CVIU 2014), from
+/// the same ball X_R(s) and covariance J as the II normals and Ĥ_II of normal_estimation.h
+/// (METHOD §3).
+///
+/// With λ1 >= λ2 >= λ3 the eigenvalues of J = h^3 Σ (h z - b)(h z - b)^T (continuous units:
+/// h^5 times the covariance in voxel units), and the tangent eigenvectors v1, v2 of λ1, λ2:
+///
+///     k1 = 6 / (π R^6) (λ2 - 3 λ1) + 8 / (5 R),   direction v1,
+///     k2 = 6 / (π R^6) (λ1 - 3 λ2) + 8 / (5 R),   direction v2,
+///
+/// so k1 <= k2 (k2 - k1 = 24 (λ1 - λ2) / (π R^6)): the ball spreads farthest along the flattest
+/// direction. Both are positive on a sphere (inside to the inside of the ball); on a plane
+/// λ1 = λ2 = 2π R^5 / 15 gives 0. Error O(h^(1/3)) with R = k h^(1/3).
+/// The eigenvector of λ3 is the II normal (oriented as in estimate_ii_normals).
 #ifndef DLAP_II_CURVATURE_H
 #define DLAP_II_CURVATURE_H
 

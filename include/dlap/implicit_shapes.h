@@ -1,10 +1,11 @@
-// Implicit shapes M = { p : F(p) <= 0 } (METHOD §1, §4, §7): the inside test used by
-// the Gauss digitization, the closest-point projection xi, normals and mean curvature.
-//
-// Conventions (METHOD): F < 0 inside, the normal n = grad F / |grad F| points outward,
-// H = (k1 + k2) / 2 = div(n) / 2 is positive on a sphere (unit sphere: H = 1).
-// Every const member function may be called concurrently from several threads.
-// See doc/implicit_shapes.md.
+/// \file
+/// Implicit shapes M = { p : F(p) <= 0 } (METHOD §1, §4, §7): the inside test used by
+/// the Gauss digitization, the closest-point projection xi, normals and mean curvature.
+///
+/// Conventions (METHOD): F < 0 inside, the normal n = grad F / |grad F| points outward,
+/// H = (k1 + k2) / 2 = div(n) / 2 is positive on a sphere (unit sphere: H = 1).
+/// Every const member function may be called concurrently from several threads.
+/// See doc/implicit_shapes.md.
 #ifndef DLAP_IMPLICIT_SHAPES_H
 #define DLAP_IMPLICIT_SHAPES_H
 
@@ -24,10 +25,13 @@ namespace dlap {
 class Implicit_shape {
  public:
   virtual ~Implicit_shape() = default;
+  /// Short name: "sphere", "torus", ..., or the formula.
   virtual std::string name() const = 0;
   /// F(p).
   virtual double value(const Eigen::Vector3d& p) const = 0;
+  /// Gradient of F at p.
   virtual Eigen::Vector3d gradient(const Eigen::Vector3d& p) const = 0;
+  /// Hessian matrix of F at p.
   virtual Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const = 0;
   /// A box that contains M.
   virtual Bounding_box bounding_box() const = 0;
@@ -86,7 +90,9 @@ class Sphere_shape : public Implicit_shape {
   double rounding_scale(const Eigen::Vector3d& p) const override;
   /// c + r (x - c) / |x - c|; at x = c, returns c + r e_z.
   Eigen::Vector3d project(const Eigen::Vector3d& x) const override;
+  /// Centre c.
   const Eigen::Vector3d& center() const { return c_; }
+  /// Radius r.
   double radius() const { return r_; }
 
  private:
@@ -105,7 +111,9 @@ class Ellipsoid_shape : public Implicit_shape {
   Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override;
   Bounding_box bounding_box() const override;
   double rounding_scale(const Eigen::Vector3d& p) const override;
+  /// Centre c.
   const Eigen::Vector3d& center() const { return c_; }
+  /// Semi-axes a.
   const Eigen::Vector3d& semi_axes() const { return a_; }
 
  private:
@@ -128,8 +136,11 @@ class Torus_shape : public Implicit_shape {
   /// Closed form: q = the closest point of the core circle, xi = q + r (x - q) / |x - q|.
   /// On the axis the azimuth 0 is chosen; on the core circle the outer point.
   Eigen::Vector3d project(const Eigen::Vector3d& x) const override;
+  /// Centre c.
   const Eigen::Vector3d& center() const { return c_; }
+  /// Major radius R.
   double major_radius() const { return R_; }
+  /// Minor radius r.
   double minor_radius() const { return r_; }
 
  private:
@@ -152,8 +163,11 @@ class Goursat_shape : public Implicit_shape {
   /// of (a s^2 + b s) (the other two coordinates at their most negative contribution).
   Bounding_box bounding_box() const override;
   double rounding_scale(const Eigen::Vector3d& p) const override;
+  /// Coefficient a.
   double a() const { return a_; }
+  /// Coefficient b.
   double b() const { return b_; }
+  /// Coefficient c.
   double c() const { return c_; }
 
  private:
@@ -176,12 +190,14 @@ class Formula_shape : public Implicit_shape {
   ///         unbounded or larger than 2^20), or if the given box is invalid.
   explicit Formula_shape(std::string expression, std::optional<Bounding_box> box = {});
   std::string name() const override;
+  /// The formula as given.
   const std::string& expression() const { return f_.expression(); }
   double value(const Eigen::Vector3d& p) const override;
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override;
   Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override;
   Bounding_box bounding_box() const override { return box_; }
   double rounding_scale(const Eigen::Vector3d& p) const override;
+  /// F as an ambient function.
   const Formula_function& function() const { return f_; }
 
  private:

@@ -1,15 +1,16 @@
-// Interruption (SIGINT, SIGTERM) without partial output files.
-//
-// Output files are written to a temporary next to the target and renamed at the end
-// (write_atomically in dlap/mesh_output.h). While a temporary exists it is registered here;
-// the handler installed by install_interrupt_handlers() removes every registered temporary
-// and ends the process with exit status 128 + the signal number (130 for SIGINT, 143 for
-// SIGTERM), as a shell reports a process killed by that signal. So an interrupted run leaves
-// neither the output file nor a temporary.
-//
-// The registry is a fixed table in static storage, written with atomics only, so that the
-// handler (which may run on any thread, at any moment) only reads it and calls unlink() and
-// _exit(), both async-signal-safe.
+/// \file
+/// Interruption (SIGINT, SIGTERM) without partial output files.
+///
+/// Output files are written to a temporary next to the target and renamed at the end
+/// (write_atomically in dlap/mesh_output.h). While a temporary exists it is registered here;
+/// the handler installed by install_interrupt_handlers() removes every registered temporary
+/// and ends the process with exit status 128 + the signal number (130 for SIGINT, 143 for
+/// SIGTERM), as a shell reports a process killed by that signal. So an interrupted run leaves
+/// neither the output file nor a temporary.
+///
+/// The registry is a fixed table in static storage, written with atomics only, so that the
+/// handler (which may run on any thread, at any moment) only reads it and calls unlink() and
+/// _exit(), both async-signal-safe.
 #ifndef DLAP_INTERRUPT_H
 #define DLAP_INTERRUPT_H
 
@@ -27,6 +28,7 @@ void install_interrupt_handlers();
 /// (they are still removed on errors by write_atomically, only not on a signal).
 class Temporary_file_guard {
  public:
+  /// Registers `path` (if it fits in the registry).
   explicit Temporary_file_guard(const std::string& path);
   ~Temporary_file_guard();
   Temporary_file_guard(const Temporary_file_guard&) = delete;

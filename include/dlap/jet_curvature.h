@@ -1,19 +1,20 @@
-// Jet-fitting curvatures on the digital surface (METHOD §7): CGAL's Monge_via_jet_fitting
-// (Cazals and Pouget 2005) on the surfel centroids within a radius R of each centroid ṡ,
-// oriented by the estimated normals n̂.
-//
-// Conventions (METHOD): principal curvatures k1 <= k2, H = (k1 + k2) / 2, positive on a
-// sphere with the outward normal (CGAL's Monge coefficients are taken w.r.t. n̂, where a
-// sphere has negative ones: we return their opposites). The directions d1, d2 are unit
-// tangent vectors of k1, k2.
-//
-// Accuracy: at the default R = h^(1/3) the fit is dominated by the O(h) staircase of the
-// centroids (amplified by about 1 / R^2): on the Goursat surface the l∞ error of H is 2.5, 2.5,
-// 1.3 at h = 0.3, 0.2, 0.1 (mean 0.29, 0.22, 0.096). Wider balls are far better but cost
-// (R/h)^2 points per fit: radius_k = 3 gives l∞ 0.069, 0.068 at h = 0.3, 0.2 (mean 0.013, 0.009).
-//
-// Compiled in src/jet_curvature.cpp (CGAL's jet fitting headers are slow to compile); this
-// header only declares.
+/// \file
+/// Jet-fitting curvatures on the digital surface (METHOD §7): CGAL's Monge_via_jet_fitting
+/// (Cazals and Pouget 2005) on the surfel centroids within a radius R of each centroid ṡ,
+/// oriented by the estimated normals n̂.
+///
+/// Conventions (METHOD): principal curvatures k1 <= k2, H = (k1 + k2) / 2, positive on a
+/// sphere with the outward normal (CGAL's Monge coefficients are taken w.r.t. n̂, where a
+/// sphere has negative ones: we return their opposites). The directions d1, d2 are unit
+/// tangent vectors of k1, k2.
+///
+/// Accuracy: at the default R = h^(1/3) the fit is dominated by the O(h) staircase of the
+/// centroids (amplified by about 1 / R^2): on the Goursat surface the l∞ error of H is 2.5, 2.5,
+/// 1.3 at h = 0.3, 0.2, 0.1 (mean 0.29, 0.22, 0.096). Wider balls are far better but cost
+/// (R/h)^2 points per fit: radius_k = 3 gives l∞ 0.069, 0.068 at h = 0.3, 0.2 (mean 0.013, 0.009).
+///
+/// Compiled in src/jet_curvature.cpp (CGAL's jet fitting headers are slow to compile); this
+/// header only declares.
 #ifndef DLAP_JET_CURVATURE_H
 #define DLAP_JET_CURVATURE_H
 

@@ -1,6 +1,7 @@
-// Mean curvature through a Laplace–Beltrami operator (METHOD §7): Δ_S x = -2 H n for the
-// embedding x, so Ĥ_L(s) = -1/2 n̂(s) · (L x)(s), x taken at the surfel centroids (real data
-// has no ξ). H > 0 on a sphere with the outward normal.
+/// \file
+/// Mean curvature through a Laplace–Beltrami operator (METHOD §7): Δ_S x = -2 H n for the
+/// embedding x, so Ĥ_L(s) = -1/2 n̂(s) · (L x)(s), x taken at the surfel centroids (real data
+/// has no ξ). H > 0 on a sphere with the outward normal.
 #ifndef DLAP_MEAN_CURVATURE_H
 #define DLAP_MEAN_CURVATURE_H
 

@@ -1,6 +1,7 @@
-// Closed meshes in: a triangle mesh bounding a volume, read from OFF, PLY or OBJ, repaired
-// into a closed, outward-oriented triangle mesh, and wrapped as a shape to digitize
-// (METHOD §1) and as ground truth (closest point and normal, METHOD §4).
+/// \file
+/// Closed meshes in: a triangle mesh bounding a volume, read from OFF, PLY or OBJ, repaired
+/// into a closed, outward-oriented triangle mesh, and wrapped as a shape to digitize
+/// (METHOD §1) and as ground truth (closest point and normal, METHOD §4).
 #ifndef DLAP_MESH_INPUT_H
 #define DLAP_MESH_INPUT_H
 
@@ -17,8 +18,12 @@ namespace dlap {
 
 /// What read_closed_mesh() found and did.
 struct Mesh_repair_report {
+  /// @{
   std::size_t input_points = 0, input_polygons = 0;   ///< as read from the file
+  /// @}
+  /// @{
   std::size_t output_vertices = 0, output_faces = 0;  ///< of the closed triangle mesh returned
+  /// @}
   bool reoriented = false;                            ///< the faces were flipped to face outward
   std::size_t bridged_seams = 0;                      ///< pairs of border loops zipped together
   std::size_t removed_degenerate_faces = 0;           ///< zero-area triangles removed
@@ -36,6 +41,7 @@ struct Mesh_repair_report {
 ///    vertex_index) list of the "face" element; other elements and properties are skipped;
 ///  - OBJ: "v" and "f" statements (i, i/t, i//n, i/t/n, negative relative indices); the other
 ///    statements of the format (vt, vn, g, o, s, usemtl, ...) are ignored, unknown ones rejected.
+///
 /// Every count of a header is checked against the bytes left in the file before anything is
 /// allocated, every index against the number of vertices, and every coordinate for
 /// finiteness; data beyond the declared counts is an error.
@@ -80,6 +86,7 @@ class Mesh_shape {
   Eigen::Vector3d project(const Eigen::Vector3d& x) const;
   /// Outward unit normal of the face closest to x.
   Eigen::Vector3d normal(const Eigen::Vector3d& x) const;
+  /// The closed triangle mesh.
   const Surface_mesh& mesh() const;
 
  private:

@@ -1,4 +1,5 @@
-// Writing meshes: OFF, and PLY with every scalar vertex/face property of the mesh.
+/// \file
+/// Writing meshes: OFF, and PLY with every scalar vertex/face property of the mesh.
 #ifndef DLAP_MESH_OUTPUT_H
 #define DLAP_MESH_OUTPUT_H
 
@@ -16,6 +17,7 @@ namespace dlap {
 ///    property of a plain numeric type whose name starts with "v:" or "f:" written as a
 ///    vertex or face property without the prefix (e.g. "f:mean_curvature" becomes the face
 ///    property "mean_curvature"), readable by MeshLab and ParaView.
+///
 /// The file is written to a temporary next to `path` and renamed at the end, so an error or
 /// an interruption never leaves a partial file. Throws Input_error for an unknown suffix
 /// or an unwritable path.

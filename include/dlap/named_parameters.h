@@ -1,9 +1,10 @@
-// Named parameters for dlap's algorithms, in the spirit of CGAL's:
-//
-//   dlap::estimate_ii_normals(surface, volume, normals, dlap::parameters::radius_k(3).parallel(false));
-//
-// One value type carries every option; each function documents the ones it reads and their
-// defaults, and ignores the others. Unset options take the function's default.
+/// \file
+/// Named parameters for dlap's algorithms, in the spirit of CGAL's:
+///
+///     dlap::estimate_ii_normals(surface, volume, normals, dlap::parameters::radius_k(3).parallel(false));
+///
+/// One value type carries every option; each function documents the ones it reads and their
+/// defaults, and ignores the others. Unset options take the function's default.
 #ifndef DLAP_NAMED_PARAMETERS_H
 #define DLAP_NAMED_PARAMETERS_H
 
@@ -18,6 +19,9 @@ enum class II_kernel {
   dgtal      ///< DGtal 2.1's: a digital ball on the inner and on the outer voxel, covariances averaged
 };
 
+/// The options of dlap's algorithms (see named_parameters.h). For each option `x`:
+/// `x(value)` returns a copy with `x` set, `x_value()` the `std::optional` and
+/// `x_or(fallback)` the value if set, else `fallback`.
 class Named_parameters {
  public:
 #define DLAP_NAMED_PARAMETER(type, name)                 \
@@ -65,17 +69,29 @@ class Named_parameters {
   std::optional<std::function<bool(double)>> callback_;
 };
 
+/// Free functions that start a Named_parameters chain, e.g. `parameters::radius_k(3).parallel(false)`.
 namespace parameters {
+/// No option set: every function uses its defaults.
 inline Named_parameters default_values() { return {}; }
+/// Only Named_parameters::radius_k set.
 inline Named_parameters radius_k(double k) { return Named_parameters().radius_k(k); }
+/// Only Named_parameters::radius set.
 inline Named_parameters radius(double r) { return Named_parameters().radius(r); }
+/// Only Named_parameters::ii_kernel set.
 inline Named_parameters ii_kernel(II_kernel kernel) { return Named_parameters().ii_kernel(kernel); }
+/// Only Named_parameters::t set.
 inline Named_parameters t(double value) { return Named_parameters().t(value); }
+/// Only Named_parameters::t_coefficient set.
 inline Named_parameters t_coefficient(double c) { return Named_parameters().t_coefficient(c); }
+/// Only Named_parameters::alpha set.
 inline Named_parameters alpha(double a) { return Named_parameters().alpha(a); }
+/// Only Named_parameters::tolerance set.
 inline Named_parameters tolerance(double epsilon) { return Named_parameters().tolerance(epsilon); }
+/// Only Named_parameters::neighbors set.
 inline Named_parameters neighbors(int k) { return Named_parameters().neighbors(k); }
+/// Only Named_parameters::parallel set.
 inline Named_parameters parallel(bool on) { return Named_parameters().parallel(on); }
+/// Only Named_parameters::callback set.
 inline Named_parameters callback(std::function<bool(double)> f) { return Named_parameters().callback(std::move(f)); }
 }  // namespace parameters
 

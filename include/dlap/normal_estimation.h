@@ -1,15 +1,17 @@
-// Normal estimators and surfel measures on the digital surface (METHOD §3).
-//
-// Every estimator writes a face property map of the digital surface (a writable property
-// map from Face_index to Vector_3, e.g. `mesh.add_property_map<Face_index, Vector_3>("f:normal")`),
-// with unit normals pointing outward:
-//  - estimate_trivial_normals: n_s = σ e_i;
-//  - estimate_true_normals: the normal of the true surface at ξ(ṡ) (implicit shapes, meshes);
-//  - estimate_ii_normals: Integral Invariants (Coeurjolly, Lachaud, Levallois 2014), with the
-//    II mean curvature Ĥ_II from the same pass; exact row sums, O((R/h)^2) per surfel;
-//  - estimate_ii_normals_brute_force: the same by scanning the ball, O((R/h)^3), the reference;
-//  - estimate_jet_normals, estimate_vcm_normals: CGAL's point-set estimators on the centroids.
-// compute_surfel_measures then gives μ(s) = h^2 |n̂(s) · n_s| and the estimated area Σ μ.
+/// \file
+/// Normal estimators and surfel measures on the digital surface (METHOD §3).
+///
+/// Every estimator writes a face property map of the digital surface (a writable property
+/// map from Face_index to Vector_3, e.g. `mesh.add_property_map<Face_index, Vector_3>("f:normal")`),
+/// with unit normals pointing outward:
+///  - estimate_trivial_normals: n_s = σ e_i;
+///  - estimate_true_normals: the normal of the true surface at ξ(ṡ) (implicit shapes, meshes);
+///  - estimate_ii_normals: Integral Invariants (Coeurjolly, Lachaud, Levallois 2014), with the
+///    II mean curvature Ĥ_II from the same pass; exact row sums, O((R/h)^2) per surfel;
+///  - estimate_ii_normals_brute_force: the same by scanning the ball, O((R/h)^3), the reference;
+///  - estimate_jet_normals, estimate_vcm_normals: CGAL's point-set estimators on the centroids.
+///
+/// compute_surfel_measures then gives μ(s) = h^2 |n̂(s) · n_s| and the estimated area Σ μ.
 #ifndef DLAP_NORMAL_ESTIMATION_H
 #define DLAP_NORMAL_ESTIMATION_H
 
@@ -43,7 +45,7 @@ struct II_summary {
   double radius = 0.0;          ///< R used
   std::size_t fallbacks = 0;    ///< surfels whose covariance was degenerate: trivial normal used
   double min_ball_volume_fraction = 1.0;  ///< min over surfels of |X_R| h^3 / (4/3 π R^3)
-  double max_ball_volume_fraction = 0.0;
+  double max_ball_volume_fraction = 0.0;  ///< max over surfels of the same
 };
 
 /// The II radius for step h: parameters radius (absolute) or radius_k (R = k h^(1/3), k = 2).
@@ -348,6 +350,7 @@ II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<
                                CurvatureMap mean_curvatures, const Named_parameters& np = {}) {
   return internal::estimate_ii<false>(surface, volume, normals, &mean_curvatures, np);
 }
+/// The same without Ĥ_II.
 template <class Storage, class NormalMap>
 II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
                                const Named_parameters& np = {}) {

@@ -1,25 +1,30 @@
-// Polygonal Laplacians on general polygon meshes (METHOD §6), acting on per-vertex values
-// (on a digital surface: pointels). Sign: the analyst's, L u ≈ Δ_S u.
-//  - alexa_wardetzky_laplacian: L_QUAD, Alexa and Wardetzky, "Discrete Laplacians on general
-//    polygonal meshes" (SIGGRAPH 2011), for ∂_h M and for ∂_h M with pointels moved by ξ;
-//  - de_goes_laplacian: de Goes, Butts and Desbrun, "Discrete differential operators on
-//    polygonal meshes" (SIGGRAPH 2020), optionally with a corrected normal per face as in
-//    Coeurjolly and Lachaud, "A simple discrete calculus for digital surfaces" (DGMM 2022),
-//    e.g. the II normals of ∂_h M (METHOD §3).
-// Both give L = D^-1 Q with
-//  - Q the stiffness: symmetric, negative semi-definite, Q 1 = 0 (row i = vertex i of the
-//    mesh's vertex index map, i.e. std::size_t(v) for a Surface_mesh without garbage);
-//  - D the lumped mass ("vertex area"): D_ii = Σ_{faces f ∋ i} A_f / n_f, the area A_f of
-//    each face shared equally by its n_f vertices (A_f the corrected area for corrected normals).
-// Both reduce to the cotan Laplacian L_COT (Q and D) on triangle meshes, whatever λ, and
-// are exact for linear functions on planar regions. Meshes with borders are accepted (the
-// border rows are then the natural, Neumann, discretisation); no face may be degenerate.
-//
-// Per face f with vertices x_0..x_{n-1} (counter-clockwise, indices mod n), values u_i:
-//   d u:  (d u)_i = u_{i+1} - u_i (the edge differences, d the n x n coboundary);
-//   e_i = x_{i+1} - x_i,  m_i = (x_i + x_{i+1}) / 2,  c = Σ x_i / n;
-//   vector area a_f = 1/2 Σ x_i × x_{i+1},  A_f = |a_f|,  n_f = a_f / A_f.
-// Each face adds K_f = d^T M_f d, M_f an inner product on the face's edge 1-forms, to -Q.
+/// \file
+/// Polygonal Laplacians on general polygon meshes (METHOD §6), acting on per-vertex values
+/// (on a digital surface: pointels). Sign: the analyst's, L u ≈ Δ_S u.
+///  - alexa_wardetzky_laplacian: L_QUAD, Alexa and Wardetzky, "Discrete Laplacians on general
+///    polygonal meshes" (SIGGRAPH 2011), for ∂_h M and for ∂_h M with pointels moved by ξ;
+///  - de_goes_laplacian: de Goes, Butts and Desbrun, "Discrete differential operators on
+///    polygonal meshes" (SIGGRAPH 2020), optionally with a corrected normal per face as in
+///    Coeurjolly and Lachaud, "A simple discrete calculus for digital surfaces" (DGMM 2022),
+///    e.g. the II normals of ∂_h M (METHOD §3).
+///
+/// Both give L = D^-1 Q with
+///  - Q the stiffness: symmetric, negative semi-definite, Q 1 = 0 (row i = vertex i of the
+///    mesh's vertex index map, i.e. std::size_t(v) for a Surface_mesh without garbage);
+///  - D the lumped mass ("vertex area"): D_ii = Σ_{faces f ∋ i} A_f / n_f, the area A_f of
+///    each face shared equally by its n_f vertices (A_f the corrected area for corrected normals).
+///
+/// Both reduce to the cotan Laplacian L_COT (Q and D) on triangle meshes, whatever λ, and
+/// are exact for linear functions on planar regions. Meshes with borders are accepted (the
+/// border rows are then the natural, Neumann, discretisation); no face may be degenerate.
+///
+/// Per face f with vertices x_0..x_{n-1} (counter-clockwise, indices mod n), values u_i:
+///
+///     d u:  (d u)_i = u_{i+1} - u_i (the edge differences, d the n x n coboundary);
+///     e_i = x_{i+1} - x_i,  m_i = (x_i + x_{i+1}) / 2,  c = Σ x_i / n;
+///     vector area a_f = 1/2 Σ x_i × x_{i+1},  A_f = |a_f|,  n_f = a_f / A_f.
+///
+/// Each face adds K_f = d^T M_f d, M_f an inner product on the face's edge 1-forms, to -Q.
 #ifndef DLAP_POLYGONAL_LAPLACIANS_H
 #define DLAP_POLYGONAL_LAPLACIANS_H
 

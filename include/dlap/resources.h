@@ -1,6 +1,7 @@
-// Memory guard: every large allocation (volume, lattice, matrix) is checked against a
-// limit first, so that a request too large for the machine fails with a clear message
-// instead of being killed by the system.
+/// \file
+/// Memory guard: every large allocation (volume, lattice, matrix) is checked against a
+/// limit first, so that a request too large for the machine fails with a clear message
+/// instead of being killed by the system.
 #ifndef DLAP_RESOURCES_H
 #define DLAP_RESOURCES_H
 

@@ -1,18 +1,19 @@
-// L_R-LOC of Hildebrandt and Polthier (2011), METHOD §6: the cotangent Laplacian averaged
-// locally, L = Φ L_COT, on a triangle mesh (Γ, Γ^P or any other; vertex i is row i):
-//
-//   (L u)_i = Σ_j Φ_ij (L_COT u)_j,   Φ_ij = φ_i(v_j) w_j / Σ_k φ_i(v_k) w_k,
-//   φ_i(v)  = max(1 - |v - v_i| / r, 0),
-//
-// with w_j = 1 (Rloc_weights::uniform, the article's choice) or w_j = D_jj, the lumped area of
-// L_COT (Rloc_weights::area, the documented option). r = h^(1/3) in the comparisons of §6
-// (rloc_radius). Sign: the analyst's, L u ≈ Δ_S u; the rows of Φ sum to 1, so L 1 = 0.
-//
-// Φ is never stored: with r = h^(1/3) a row has Θ(h^(-4/3)) entries (about 2000 on the unit
-// sphere at h = 0.01, 4e8 in all, 5 GB as a sparse matrix). apply() evaluates φ on the fly,
-// finding the v_j within r of v_i in a grid of cells of side r. Rows are computed in parallel
-// (TBB), each by one task and summed in a fixed order, so the result does not depend on the
-// number of threads.
+/// \file
+/// L_R-LOC of Hildebrandt and Polthier (2011), METHOD §6: the cotangent Laplacian averaged
+/// locally, L = Φ L_COT, on a triangle mesh (Γ, Γ^P or any other; vertex i is row i):
+///
+///     (L u)_i = Σ_j Φ_ij (L_COT u)_j,   Φ_ij = φ_i(v_j) w_j / Σ_k φ_i(v_k) w_k,
+///     φ_i(v)  = max(1 - |v - v_i| / r, 0),
+///
+/// with w_j = 1 (Rloc_weights::uniform, the article's choice) or w_j = D_jj, the lumped area of
+/// L_COT (Rloc_weights::area, the documented option). r = h^(1/3) in the comparisons of §6
+/// (rloc_radius). Sign: the analyst's, L u ≈ Δ_S u; the rows of Φ sum to 1, so L 1 = 0.
+///
+/// Φ is never stored: with r = h^(1/3) a row has Θ(h^(-4/3)) entries (about 2000 on the unit
+/// sphere at h = 0.01, 4e8 in all, 5 GB as a sparse matrix). apply() evaluates φ on the fly,
+/// finding the v_j within r of v_i in a grid of cells of side r. Rows are computed in parallel
+/// (TBB), each by one task and summed in a fixed order, so the result does not depend on the
+/// number of threads.
 #ifndef DLAP_RLOC_LAPLACIAN_H
 #define DLAP_RLOC_LAPLACIAN_H
 
@@ -97,8 +98,11 @@ class Rloc_laplacian {
     grid_.emplace(n, [&](std::size_t s) { return cells[order_[s]]; });
   }
 
+  /// Number of vertices n.
   std::size_t size() const { return order_.size(); }
+  /// Radius r.
   double radius() const { return r_; }
+  /// The weights of Φ.
   Rloc_weights weights() const { return weights_; }
   /// Q of L_COT = D^-1 Q (symmetric, rows summing to 0).
   const Eigen::SparseMatrix<double>& cotangent_stiffness() const { return Q_; }

@@ -1,39 +1,41 @@
-// Eigenpairs of Laplace–Beltrami operators on digital surfaces (METHOD §5, §8 E4):
-//
-//   A φ = λ M φ,   A symmetric negative semi-definite (A 1 = 0), M diagonal positive,
-//
-// for the `count` eigenvalues of smallest |λ|, returned in ascending |λ| (λ_0 ≈ 0 with a
-// constant φ_0 on a connected surface), with M-orthonormal eigenvectors (φ_iᵀ M φ_j = δ_ij).
-// Sign: the analyst's (unit sphere: λ = -l(l+1) with multiplicity 2l+1).
-//  - L_h: A = M L_h (Heat_laplacian's symmetric form), M = diag(μ);
-//  - L_COT on Γ or Γ^P: A = Q, M = D (classical_laplacians.h).
-//
-// Solvers (Spectra 1.0, implicitly restarted Lanczos with full re-orthogonalization):
-//  - Eigen_solver_mode::shift_invert (GEigsMode::ShiftInvert): Lanczos on (A - σM)^-1 M, whose
-//    largest |ν| = 1 / |λ - σ| are the λ nearest σ. σ is taken slightly *positive*: all λ are
-//    <= 0, so the nearest to σ are those of smallest |λ| (σ - λ = σ + |λ| is monotone in |λ|),
-//    and σM - A is symmetric positive definite, so it is factorised once by a sparse LDLᵀ
-//    (no pivoting needed, no risk of a zero pivot at λ = 0 as with σ = 0, nor an indefinite
-//    matrix as with σ < 0). Convergence takes a few restarts whatever the conditioning. This
-//    is the solver of L_COT (Q is very sparse: about 7 entries a row) and of sparse L_h.
-//  - Eigen_solver_mode::cholesky (GEigsMode::Cholesky): Lanczos on M^-1/2 A M^-1/2 (M is
-//    diagonal, so its Cholesky factor is M^1/2), largest algebraic eigenvalues (λ <= 0: the
-//    smallest |λ|). Only products with A are needed. This is the solver of L_h: for the
-//    recommended t the Gaussian is wide (the cut-off sqrt(4t ln(1/ε)) exceeds the sphere's
-//    diameter at t = h = 0.05, ε = 1e-12), so the truncated matrix is nearly dense and its
-//    factor out of reach (n^2 / 2 entries), while Heat_laplacian::apply() gives A φ exactly
-//    in O(n) memory. L_h's spectrum is bounded (|λ| <~ 1/t) and its low end well separated,
-//    so Lanczos converges in a few restarts too. For L_COT it would not: its spectrum
-//    reaches 1/h^2 and the low eigenvalues are relatively clustered.
-//  - Eigen_solver_mode::automatic: shift-invert when the LDLᵀ factor of σM - A, predicted
-//    from the elimination tree, fits the memory limit and costs at most max_factor_flops
-//    multiply-adds (1e10, about 10 s); Cholesky mode otherwise.
-// Memory is checked (resources.h) before the Krylov basis, the matrix and the factor are
-// allocated. Degenerate eigenvalues (the sphere's multiplicities 3, 5, 7 are partly exact
-// under the cube's symmetry group) need a Krylov subspace larger than `count`: the default
-// subspace is max(2 count + 20, 3 count), and `extra` eigenpairs beyond `count` are computed
-// and dropped, so that a copy of a repeated eigenvalue found late does not displace the last
-// wanted one.
+/// \file
+/// Eigenpairs of Laplace–Beltrami operators on digital surfaces (METHOD §5, §8 E4):
+///
+///     A φ = λ M φ,   A symmetric negative semi-definite (A 1 = 0), M diagonal positive,
+///
+/// for the `count` eigenvalues of smallest |λ|, returned in ascending |λ| (λ_0 ≈ 0 with a
+/// constant φ_0 on a connected surface), with M-orthonormal eigenvectors (φ_iᵀ M φ_j = δ_ij).
+/// Sign: the analyst's (unit sphere: λ = -l(l+1) with multiplicity 2l+1).
+///  - L_h: A = M L_h (Heat_laplacian's symmetric form), M = diag(μ);
+///  - L_COT on Γ or Γ^P: A = Q, M = D (classical_laplacians.h).
+///
+/// Solvers (Spectra 1.0, implicitly restarted Lanczos with full re-orthogonalization):
+///  - Eigen_solver_mode::shift_invert (GEigsMode::ShiftInvert): Lanczos on (A - σM)^-1 M, whose
+///    largest |ν| = 1 / |λ - σ| are the λ nearest σ. σ is taken slightly *positive*: all λ are
+///    <= 0, so the nearest to σ are those of smallest |λ| (σ - λ = σ + |λ| is monotone in |λ|),
+///    and σM - A is symmetric positive definite, so it is factorised once by a sparse LDLᵀ
+///    (no pivoting needed, no risk of a zero pivot at λ = 0 as with σ = 0, nor an indefinite
+///    matrix as with σ < 0). Convergence takes a few restarts whatever the conditioning. This
+///    is the solver of L_COT (Q is very sparse: about 7 entries a row) and of sparse L_h.
+///  - Eigen_solver_mode::cholesky (GEigsMode::Cholesky): Lanczos on M^-1/2 A M^-1/2 (M is
+///    diagonal, so its Cholesky factor is M^1/2), largest algebraic eigenvalues (λ <= 0: the
+///    smallest |λ|). Only products with A are needed. This is the solver of L_h: for the
+///    recommended t the Gaussian is wide (the cut-off sqrt(4t ln(1/ε)) exceeds the sphere's
+///    diameter at t = h = 0.05, ε = 1e-12), so the truncated matrix is nearly dense and its
+///    factor out of reach (n^2 / 2 entries), while Heat_laplacian::apply() gives A φ exactly
+///    in O(n) memory. L_h's spectrum is bounded (|λ| <~ 1/t) and its low end well separated,
+///    so Lanczos converges in a few restarts too. For L_COT it would not: its spectrum
+///    reaches 1/h^2 and the low eigenvalues are relatively clustered.
+///  - Eigen_solver_mode::automatic: shift-invert when the LDLᵀ factor of σM - A, predicted
+///    from the elimination tree, fits the memory limit and costs at most max_factor_flops
+///    multiply-adds (1e10, about 10 s); Cholesky mode otherwise.
+///
+/// Memory is checked (resources.h) before the Krylov basis, the matrix and the factor are
+/// allocated. Degenerate eigenvalues (the sphere's multiplicities 3, 5, 7 are partly exact
+/// under the cube's symmetry group) need a Krylov subspace larger than `count`: the default
+/// subspace is max(2 count + 20, 3 count), and `extra` eigenpairs beyond `count` are computed
+/// and dropped, so that a copy of a repeated eigenvalue found late does not displace the last
+/// wanted one.
 #ifndef DLAP_SPECTRUM_H
 #define DLAP_SPECTRUM_H
 
@@ -57,12 +59,14 @@
 
 namespace dlap {
 
+/// How the eigensolvers compute the smallest eigenpairs.
 enum class Eigen_solver_mode {
   automatic,     ///< shift-invert if its sparse factor is affordable, else Cholesky mode
   cholesky,      ///< Lanczos on M^-1/2 A M^-1/2 (products with A only)
   shift_invert   ///< Lanczos on (A - σM)^-1 M, σ > 0 small (sparse LDLᵀ of σM - A)
 };
 
+/// "automatic", "cholesky" or "shift-invert".
 inline std::string to_string(Eigen_solver_mode mode) {
   switch (mode) {
     case Eigen_solver_mode::cholesky: return "cholesky";
@@ -74,7 +78,7 @@ inline std::string to_string(Eigen_solver_mode mode) {
 /// Options of the eigensolvers; defaults in brackets.
 struct Spectrum_options {
   int count = 16;                                     ///< eigenpairs wanted, 1 <= count < n [16]
-  Eigen_solver_mode mode = Eigen_solver_mode::automatic;
+  Eigen_solver_mode mode = Eigen_solver_mode::automatic;  ///< the solver [automatic]
   int subspace = 0;                                   ///< Krylov dimension (Spectra's ncv); 0: max(2 k + 20, 3 k), k = count + extra
   int extra = -1;                                     ///< eigenpairs computed beyond count and dropped; -1: min(count, 8)
   double tolerance = 1e-10;                           ///< Spectra's relative tolerance on the Ritz values
@@ -85,8 +89,8 @@ struct Spectrum_options {
 
 /// The result: eigenvalues in ascending |λ| and M-orthonormal eigenvectors (columns).
 struct Eigenpairs {
-  Eigen::VectorXd values;
-  Eigen::MatrixXd vectors;
+  Eigen::VectorXd values;    ///< eigenvalues λ_i
+  Eigen::MatrixXd vectors;   ///< eigenvectors φ_i, one per column
   std::string mode;          ///< "cholesky" or "shift-invert"
   double shift = 0;          ///< σ (shift-invert)
   long restarts = 0;         ///< Spectra's iterations

@@ -1,12 +1,14 @@
-// Functions on surfels as Eigen vectors: entry i belongs to face i of the digital surface
-// (= surfel i, the order of make_digital_surface). These are the inputs and the ground truth
-// of the operators of METHOD §5–§6:
-//  - centroid_coordinates: the centroids ṡ (n x 3);
-//  - ambient_on_surfels:   u(ṡ), an ambient function sampled at the centroids (real data);
-//  - tube_extension:       ũ(s) = u(ξ(ṡ)), the article's tube extension (METHOD §4);
-//  - true_laplace_beltrami: Δ_S u at ξ(ṡ) (METHOD §4), the value L_h ũ should converge to.
-// Sign convention: the analyst's (unit sphere: Δ_S z = -2 z). All functions evaluate the
-// surfels in parallel with TBB; Ambient_function and Implicit_shape are thread-safe.
+/// \file
+/// Functions on surfels as Eigen vectors: entry i belongs to face i of the digital surface
+/// (= surfel i, the order of make_digital_surface). These are the inputs and the ground truth
+/// of the operators of METHOD §5–§6:
+///  - centroid_coordinates: the centroids ṡ (n x 3);
+///  - ambient_on_surfels:   u(ṡ), an ambient function sampled at the centroids (real data);
+///  - tube_extension:       ũ(s) = u(ξ(ṡ)), the article's tube extension (METHOD §4);
+///  - true_laplace_beltrami: Δ_S u at ξ(ṡ) (METHOD §4), the value L_h ũ should converge to.
+///
+/// Sign convention: the analyst's (unit sphere: Δ_S z = -2 z). All functions evaluate the
+/// surfels in parallel with TBB; Ambient_function and Implicit_shape are thread-safe.
 #ifndef DLAP_SURFACE_FUNCTIONS_H
 #define DLAP_SURFACE_FUNCTIONS_H
 

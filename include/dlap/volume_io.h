@@ -1,21 +1,23 @@
-// Voxel images in: the sets D_h(M) of METHOD §1 given as images instead of implicit shapes.
-//
-// An image is a box of X x Y x Z values, x fastest. A voxel belongs to the object when its
-// value lies in the closed range of a Voxel_selection. The result is a Binary_volume in voxel
-// units: lower corner (0, 0, 0), dims = image dims, h = 1, origin = 0. The voxel size stored in
-// the file goes to Image_info::spacing; the caller rescales (for instance h = spacing[0]).
-//
-// Formats (doc/input_formats.md has the details):
-//   .vol      DGtal/simplevol 8-bit volume, versions 2 (raw payload) and 3 (zlib payload),
-//             and the older version-less layout;
-//   .longvol  DGtal 64-bit volume (little-endian words), versions 2 and 3;
-//   anything else goes to CGAL's ImageIO (what CGAL::Image_3 reads): Inrimage .inr / .inr.gz,
-//             Analyze .hdr/.img, GIS .dim/.ima, ... Scalar images only.
-//   Headerless raw files: read_raw_volume() with explicit dims and type.
-//
-// Errors: a malformed, truncated or unsupported file throws Input_error with the file name in
-// its message; a header whose dimensions need more memory than allowed throws Resource_error
-// before anything large is allocated.
+/// \file
+/// Voxel images in: the sets D_h(M) of METHOD §1 given as images instead of implicit shapes.
+///
+/// An image is a box of X x Y x Z values, x fastest. A voxel belongs to the object when its
+/// value lies in the closed range of a Voxel_selection. The result is a Binary_volume in voxel
+/// units: lower corner (0, 0, 0), dims = image dims, h = 1, origin = 0. The voxel size stored in
+/// the file goes to Image_info::spacing; the caller rescales (for instance h = spacing[0]).
+///
+/// Formats (doc/input_formats.md has the details):
+///
+///     .vol      DGtal/simplevol 8-bit volume, versions 2 (raw payload) and 3 (zlib payload),
+///               and the older version-less layout;
+///     .longvol  DGtal 64-bit volume (little-endian words), versions 2 and 3;
+///     anything else goes to CGAL's ImageIO (what CGAL::Image_3 reads): Inrimage .inr / .inr.gz,
+///               Analyze .hdr/.img, GIS .dim/.ima, ... Scalar images only.
+///     Headerless raw files: read_raw_volume() with explicit dims and type.
+///
+/// Errors: a malformed, truncated or unsupported file throws Input_error with the file name in
+/// its message; a header whose dimensions need more memory than allowed throws Resource_error
+/// before anything large is allocated.
 #ifndef DLAP_VOLUME_IO_H
 #define DLAP_VOLUME_IO_H
 
@@ -32,8 +34,8 @@ namespace dlap {
 /// The default (v >= 1) selects the nonzero labels of an 8-bit image. A threshold is
 /// {t, inf}; a single label L is {L, L}.
 struct Voxel_selection {
-  double lower = 1;
-  double upper = std::numeric_limits<double>::infinity();
+  double lower = 1;                                        ///< smallest selected value
+  double upper = std::numeric_limits<double>::infinity();  ///< largest selected value
 };
 
 /// What was found in the file (filled when a pointer is passed to a reader).
@@ -41,11 +43,13 @@ struct Image_info {
   /// "vol v3", "vol v2", "vol v1" (version-less), "longvol v2", "longvol v3",
   /// "raw <type> <endianness>", or "ImageIO <format name>" (e.g. "ImageIO Inrimage").
   std::string format;
-  std::array<int, 3> dims{0, 0, 0};
+  std::array<int, 3> dims{0, 0, 0};  ///< X, Y, Z
   /// Voxel size written in the file (1, 1, 1 for .vol, .longvol and raw files, which store none).
   std::array<double, 3> spacing{1.0, 1.0, 1.0};
+  /// @{
   /// Smallest and largest voxel value of the whole image.
   double min_value = 0, max_value = 0;
+  /// @}
   /// Number of voxels selected into the object.
   std::size_t selected_voxels = 0;
 };
