@@ -134,6 +134,10 @@ struct Spectrum_command {
                                       evaluation == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
                                       kernel_tolerance);
         seconds = progress.seconds() - start;
+        summary["massless_surfels"] = e.massless;
+        if (e.massless > 0)
+          progress.step(std::to_string(e.massless) + " surfels of measure μ = 0 (II normal orthogonal to the surfel): "
+                        "solved for from their own row of L_h");
       } else {
         const double start = progress.seconds();
         const Surface_mesh gamma =

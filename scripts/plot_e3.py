@@ -2,15 +2,20 @@
 """Log-log plots of experiment E3 (METHOD §8): mean-curvature estimators against h.
 
 usage: /usr/bin/python3 scripts/plot_e3.py DIR
+       /usr/bin/python3 scripts/plot_e3.py --picture GOURSAT_LH.ply OUT.png
 
 Reads DIR/e3.csv and DIR/gamma.csv (written by `dlap study curvature`) and writes
 DIR/e3_<shape>.png (l∞ and mean error of Ĥ against h, one curve per estimator, fitted γ in
 the legend); when DIR/goursat_lh.ply exists, also renders Ĥ_{L_h} on the Goursat surface to
-DIR/goursat_lh.png with scripts/render_surface.py. Needs matplotlib (Debian: apt-get install
+DIR/goursat_lh.png with POV-Ray through scripts/render_povray.py (with a warning and no
+picture when POV-Ray is not installed: apt-get install povray). --picture renders only that
+picture (scripts/make_pictures.sh uses it). Needs matplotlib (Debian: apt-get install
 python3-matplotlib); exits with code 3 and a clear message when it is missing.
 """
 import csv
 import os
+import re
+import shutil
 import subprocess
 import sys
 
@@ -32,8 +37,14 @@ def read(path, needed):
 
 
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--picture":
+        if not os.path.exists(sys.argv[2]):
+            fail("cannot read " + sys.argv[2] + ": no such file")
+        render_goursat(sys.argv[2], sys.argv[3])
+        return
     if len(sys.argv) != 2:
-        fail("usage: /usr/bin/python3 scripts/plot_e3.py DIR (DIR holds e3.csv and gamma.csv)")
+        fail("usage: /usr/bin/python3 scripts/plot_e3.py DIR (DIR holds e3.csv and gamma.csv), "
+             "or --picture GOURSAT_LH.ply OUT.png")
     directory = sys.argv[1]
     try:
         import matplotlib
@@ -77,10 +88,27 @@ def main():
         print("wrote " + out)
     ply = os.path.join(directory, "goursat_lh.ply")
     if os.path.exists(ply):
-        renderer = os.path.join(os.path.dirname(os.path.abspath(__file__)), "render_surface.py")
-        subprocess.run([sys.executable, renderer, ply, os.path.join(directory, "goursat_lh.png"),
-                        "--property", "mean_curvature", "--range", "-0.11", "0.35",
-                        "--title", "Ĥ_{L_h} on the Goursat surface"], check=True)
+        render_goursat(ply, os.path.join(directory, "goursat_lh.png"))
+
+
+def render_goursat(ply, png):
+    """Ĥ_{L_h} on the Goursat surface (the E3 picture), rendered by POV-Ray."""
+    if shutil.which("povray") is None:
+        print("plot_e3.py: warning: POV-Ray (povray) is not installed: %s not rendered; "
+              "install it with: apt-get install povray" % png, file=sys.stderr)
+        return
+    renderer = os.path.join(os.path.dirname(os.path.abspath(__file__)), "render_povray.py")
+    # The study writes "..., h = 0.2" in a comment of the PLY header.
+    with open(ply, "rb") as f:
+        match = re.search(rb"^comment .*h = ([0-9.eE+-]+)", f.read(4096), re.MULTILINE)
+    title = "Goursat surface" + (", h = " + match.group(1).decode() if match else "") + \
+        r": $\hat{H}$ from $L_h$ (E3)"
+    # Fixed range about 0: the true H on this surface spans about [-0.107, 0.345].
+    result = subprocess.run([sys.executable, renderer, ply, png, "--property", "mean_curvature",
+                             "--range", "-0.35", "0.35", "--label", r"mean curvature $\hat{H}$ ($L_h$)",
+                             "--title", title])
+    if result.returncode != 0:
+        fail("render_povray.py failed on " + ply, result.returncode)
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -106,6 +107,25 @@ TEST(CliReproduce, AManualWithoutMarkersIsAnError) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(err.find("writing the Results page failed"), std::string::npos) << err;
   EXPECT_EQ(read_file(manual), "# No markers here\n");
+  fs::remove_all(dir);
+}
+
+TEST(CliReproduce, AFailingExperimentIsReportedAndGivesExitCode2) {
+  // A memory limit of 1 KiB makes the child's digitization refuse (exit 3); the parent goes on,
+  // records the failure, still writes the page (the experiment listed as not run) and exits 2.
+  const fs::path dir = temp_dir("failing");
+  ASSERT_EQ(::setenv("DLAP_MEMORY_LIMIT", "1K", 1), 0);
+  std::string err;
+  const Result r = run("reproduce --only e1 --no-plot --json --out " + dir.string(), &err);
+  ::unsetenv("DLAP_MEMORY_LIMIT");
+  EXPECT_EQ(r.code, 2) << err;
+  EXPECT_NE(err.find("E1: consistency of L_h for several alpha failed (exit 3)"), std::string::npos) << err;
+  EXPECT_NE(err.find("more than the memory limit"), std::string::npos) << err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["failures"], 1);
+  EXPECT_EQ(j["experiments"][0]["exit_code"], 3);
+  const std::string page = read_file(dir / "results.md");
+  EXPECT_NE(page.find("Not run (no e1/gamma.csv)"), std::string::npos) << page;
   fs::remove_all(dir);
 }
 

@@ -169,6 +169,36 @@ TEST(Spectrum, AutomaticModeFallsBackToCholeskyForCostlyFactors) {
   set_memory_limit_bytes(0);
 }
 
+TEST(Spectrum, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
+  // Real images give surfels whose II normal is orthogonal to their own (μ = 0, bunny-64 at
+  // R = 2 voxels). Zero three measures on the sphere: the pairs must still satisfy
+  // L_h φ = λ φ at every surfel, the massless ones included, for both evaluations.
+  Sphere_setup s(0.2);
+  const std::vector<std::size_t> zeroed = {3, 100, 250};
+  for (std::size_t i : zeroed) s.mu[i] = 0;
+  const Heat_laplacian L = s.laplacian(0.1);
+  Spectrum_options o;
+  o.count = 6;
+  for (const auto evaluation : {Heat_laplacian_evaluation::exact, Heat_laplacian_evaluation::sparse}) {
+    const Eigenpairs e = heat_laplacian_eigenpairs(L, o, evaluation);
+    EXPECT_EQ(e.massless, 3);
+    ASSERT_EQ(e.values.size(), 6);
+    EXPECT_LT(std::abs(e.values[0]), 1e-8);
+    EXPECT_NEAR(e.values[1], -2.0, 0.2);
+    const Eigen::MatrixXd lphi = L.apply(e.vectors);
+    for (Eigen::Index i = 0; i < e.values.size(); ++i) {
+      const Eigen::VectorXd residual = lphi.col(i) - e.values[i] * e.vectors.col(i);
+      EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-6 * (1.0 + std::abs(e.values[i]))) << "pair " << i;
+      for (std::size_t z : zeroed) EXPECT_NE(e.vectors(Eigen::Index(z), i), 0.0);  // completed, not left at 0
+    }
+    // φ0 is constant, at the massless surfels too.
+    EXPECT_LT((e.vectors.col(0).array() - e.vectors(0, 0)).abs().maxCoeff(), 1e-6 * std::abs(e.vectors(0, 0)));
+    // M-orthonormal on the surfels that carry mass.
+    const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(s.mu.data(), Eigen::Index(s.mu.size()));
+    expect_m_orthonormal(e, mu, 1e-8);
+  }
+}
+
 TEST(Spectrum, Errors) {
   const Sphere_setup s(0.2);
   const Heat_laplacian L = s.laplacian(0.05);

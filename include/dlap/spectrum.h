@@ -97,6 +97,7 @@ struct Eigenpairs {
   long operations = 0;       ///< products with A (Cholesky) or solves with σM - A (shift-invert)
   double residual = 0;       ///< max_i ‖M^-1/2 (A φ_i - λ_i M φ_i)‖ (an eigenvalue lies within it of λ_i)
   double factor_nonzeros = 0;  ///< nonzeros of the LDLᵀ factor (shift-invert)
+  long massless = 0;         ///< heat_laplacian_eigenpairs: surfels of μ = 0, solved for afterwards
 };
 
 namespace internal {
@@ -331,16 +332,77 @@ enum class Heat_laplacian_evaluation {
 /// Eigenpairs of L_h: A = M L_h (symmetric form), M = diag(μ). `exact` (default) runs the
 /// Cholesky mode on the exact product; `sparse` assembles the truncated matrix (memory
 /// checked by symmetric_matrix) and runs the mode of `options`.
+///
+/// Surfels of measure μ = 0 (an estimated normal orthogonal to the surfel's, which happens on
+/// real images) make M singular. They do not enter the other rows of L_h (each term carries
+/// μ(r)), so the problem is solved on the surfels of positive measure and φ is then completed
+/// at each massless surfel s from its own row, L_h φ (s) = λ φ(s):
+/// φ(s) = C Σ_r W_sr μ(r) φ(r) / (C Σ_r W_sr μ(r) + λ). The pairs returned satisfy
+/// L_h φ = λ φ at every surfel; Eigenpairs::massless counts those surfels.
 inline Eigenpairs heat_laplacian_eigenpairs(const Heat_laplacian& L, const Spectrum_options& options = {},
                                             Heat_laplacian_evaluation evaluation = Heat_laplacian_evaluation::exact,
                                             double epsilon = 1e-12) {
   internal::check_spectrum_request(Eigen::Index(L.size()), options);  // fail before any heavy work
-  if (evaluation == Heat_laplacian_evaluation::sparse) return smallest_eigenpairs(L.symmetric_matrix(epsilon), L.measures(), options);
-  if (options.mode == Eigen_solver_mode::shift_invert)
+  if (evaluation == Heat_laplacian_evaluation::exact && options.mode == Eigen_solver_mode::shift_invert)
     throw Input_error("spectrum: shift-invert needs the sparse (truncated) L_h matrix; the exact L_h runs in Cholesky mode");
   const Eigen::VectorXd& mu = L.measures();
-  auto product = [&L, &mu](const Eigen::MatrixXd& x) { return Eigen::MatrixXd(mu.asDiagonal() * L.apply(x)); };
-  return smallest_eigenpairs(product, mu, options);
+  const Eigen::Index n = mu.size();
+  std::vector<Eigen::Index> kept;  // surfels of positive measure
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (mu[i] > 0) kept.push_back(i);
+  const Eigen::Index k = Eigen::Index(kept.size());
+  if (k == n) {
+    if (evaluation == Heat_laplacian_evaluation::sparse) return smallest_eigenpairs(L.symmetric_matrix(epsilon), mu, options);
+    auto product = [&L, &mu](const Eigen::MatrixXd& x) { return Eigen::MatrixXd(mu.asDiagonal() * L.apply(x)); };
+    return smallest_eigenpairs(product, mu, options);
+  }
+  if (k < 2) throw Input_error("spectrum: fewer than two surfels have a positive measure μ");
+  auto expand = [&](const Eigen::MatrixXd& reduced) {
+    Eigen::MatrixXd full = Eigen::MatrixXd::Zero(n, reduced.cols());
+    for (Eigen::Index j = 0; j < k; ++j) full.row(kept[std::size_t(j)]) = reduced.row(j);
+    return full;
+  };
+  auto restrict_rows = [&](const Eigen::MatrixXd& full) {
+    Eigen::MatrixXd reduced(k, full.cols());
+    for (Eigen::Index j = 0; j < k; ++j) reduced.row(j) = full.row(kept[std::size_t(j)]);
+    return reduced;
+  };
+  Eigen::VectorXd mu_kept(k);
+  for (Eigen::Index j = 0; j < k; ++j) mu_kept[j] = mu[kept[std::size_t(j)]];
+  Eigenpairs e;
+  if (evaluation == Heat_laplacian_evaluation::sparse) {
+    const Eigen::SparseMatrix<double> A = L.symmetric_matrix(epsilon);
+    std::vector<Eigen::Triplet<double>> pick;
+    for (Eigen::Index j = 0; j < k; ++j) pick.emplace_back(j, kept[std::size_t(j)], 1.0);
+    Eigen::SparseMatrix<double> P(k, n);
+    P.setFromTriplets(pick.begin(), pick.end());
+    const Eigen::SparseMatrix<double> A_kept = P * A * Eigen::SparseMatrix<double>(P.transpose());
+    e = smallest_eigenpairs(A_kept, mu_kept, options);
+  } else {
+    auto product = [&](const Eigen::MatrixXd& x) {
+      return Eigen::MatrixXd(mu_kept.asDiagonal() * restrict_rows(L.apply(expand(x))));
+    };
+    e = smallest_eigenpairs(product, mu_kept, options);
+  }
+  // Complete φ at the massless surfels: with φ(s) = 0 there, L_h φ (s) = a(s); applying L_h to
+  // the indicator of the massless surfels gives -b(s) = -C Σ_r W_sr μ(r) at those surfels.
+  Eigen::MatrixXd phi = expand(e.vectors);
+  const Eigen::MatrixXd a = L.apply(phi);
+  Eigen::VectorXd indicator = Eigen::VectorXd::Ones(n);
+  for (Eigen::Index j : kept) indicator[j] = 0;
+  const Eigen::VectorXd minus_b = L.apply(indicator);
+  for (Eigen::Index s = 0; s < n; ++s) {
+    if (mu[s] > 0) continue;
+    for (Eigen::Index i = 0; i < phi.cols(); ++i) {
+      const double denominator = -minus_b[s] + e.values[i];
+      if (!(std::abs(denominator) > 1e-12 * std::abs(minus_b[s])))
+        throw Input_error("spectrum: a surfel of measure 0 resonates with the eigenvalue " + std::to_string(e.values[i]));
+      phi(s, i) = a(s, i) / denominator;
+    }
+  }
+  e.vectors = std::move(phi);
+  e.massless = long(n - k);
+  return e;
 }
 
 /// Eigenpairs of L_COT = D^-1 Q on a triangle mesh (Γ, Γ^P or any): Q φ = λ D φ; vertex i is
