@@ -57,6 +57,11 @@ target_compile_features(dlap PUBLIC cxx_std_17)
 target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen TBB::tbb
                            PRIVATE ZLIB::ZLIB muparser::muparser)
 target_compile_options(dlap PRIVATE -Wall -Wextra)
+if(DLAP_SANITIZE)
+  # CGAL 5.5's Eigen_sparse_matrix leaves its bool m_is_symmetric uninitialised and
+  # Heat_method_3::build() swaps it: UBSan's bool check aborts there (a CGAL bug, not ours).
+  set_source_files_properties(src/geodesics.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+endif()
 set_target_properties(dlap PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---------------------------------------------------------------- install and export

@@ -2,6 +2,22 @@
 # doc/api_mainpage.md). Target `doc` (not part of ALL) writes <build>/doc/html/index.html;
 # the test `doc.doxygen` builds it and fails on any Doxygen warning (WARN_AS_ERROR =
 # FAIL_ON_WARNINGS: doxygen exits non-zero when it printed a warning).
+# The manual quotes the examples: doc.manual_snippets fails when a quotation in doc/manual.md
+# differs from the code between its //! [label] markers in examples/ (scripts/manual_snippets.py).
+if(DLAP_BUILD_TESTS)
+  find_program(DLAP_PYTHON3 python3)
+  if(DLAP_PYTHON3)
+    add_test(NAME doc.manual_snippets
+             COMMAND ${DLAP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/manual_snippets.py --check
+                     ${PROJECT_SOURCE_DIR}/doc/manual.md)
+    # Every relative link and picture of the README and of the pages of doc/ exists.
+    file(GLOB DLAP_DOC_PAGES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/doc/*.md)
+    add_test(NAME doc.links
+             COMMAND ${DLAP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_links.py
+                     ${PROJECT_SOURCE_DIR}/README.md ${DLAP_DOC_PAGES})
+  endif()
+endif()
+
 find_package(Doxygen 1.9.4 QUIET)
 if(NOT DOXYGEN_FOUND)
   message(STATUS "dlap: doxygen >= 1.9.4 not found: no target doc, no test doc.doxygen")

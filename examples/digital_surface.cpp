@@ -17,10 +17,13 @@
 int main(int argc, char** argv) {
   const std::string data = argc > 1 ? argv[1] : "data";
 
+  //! [digitize]
   // 1. Digitize a torus (major radius 1, minor radius 0.4) at h = 0.05.
   const dlap::Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
   const dlap::Binary_volume<> voxels = dlap::gauss_digitize(torus, 0.05);
+  //! [digitize]
 
+  //! [surface]
   // 2. Its digital surface: face i is surfel i, with property maps for its data.
   const dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
   const auto centroid = dlap::centroid_map(surface.mesh);
@@ -29,6 +32,7 @@ int main(int argc, char** argv) {
   std::cout << "torus: " << surface.mesh.number_of_faces() << " surfels, Euler characteristic "
             << dlap::euler_characteristic(surface.mesh) << "\n"
             << "  first surfel: centroid " << centroid[first] << ", trivial normal " << normal[first] << "\n";
+  //! [surface]
 
   // 3. From a voxel face back to its mesh face.
   const dlap::Surfel s = dlap::surfel_map(surface.mesh)[first];

@@ -21,12 +21,15 @@ int main() {
   dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
   dlap::Surface_mesh& mesh = surface.mesh;
 
+  //! [normals]
   // 2. II normals (R = 2 h^(1/3)) and μ(s) = h^2 |n̂ · n_s|.
   auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
   dlap::estimate_ii_normals(mesh, voxels, normals);
   auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
   const double area = dlap::compute_surfel_measures(mesh, h, normals, mu);
+  //! [normals]
 
+  //! [heat_laplacian]
   // 3. L_h with t = c h^alpha (the defaults c = 0.1, alpha = 1/3, written out here).
   const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::t_coefficient(0.1).alpha(1.0 / 3.0));
 
@@ -34,6 +37,7 @@ int main() {
   const auto z = dlap::make_ambient_function("z");
   const Eigen::VectorXd f = dlap::tube_extension(mesh, sphere, *z);
   const Eigen::VectorXd lh = L.apply(f);
+  //! [heat_laplacian]
   const Eigen::VectorXd truth = dlap::true_laplace_beltrami(mesh, sphere, *z);
   const double linf = (lh - truth).cwiseAbs().maxCoeff();
 

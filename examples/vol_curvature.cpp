@@ -23,9 +23,11 @@ int main(int argc, char** argv) {
   }
   const std::string out = argc > 2 ? argv[2] : "bunny-64-curvature.ply";
   try {
+    //! [load_volume]
     // 1. The voxels (value >= 1 is inside) in voxel units: h = 1, so H is per voxel.
     const dlap::Binary_volume<> voxels = dlap::read_voxel_image(std::string(argv[1]) + "/bunny-64.vol");
     const double h = voxels.h();
+    //! [load_volume]
     dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
     dlap::Surface_mesh& mesh = surface.mesh;
 
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
     auto h_ii = mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::ii_mean_curvature).first;
     dlap::estimate_ii_normals(mesh, voxels, normals, h_ii, dlap::parameters::radius_k(3));
 
+    //! [curvature]
     // 3. The corrected normal current (the most accurate estimator in doc/curvature.md), R = 3.
     auto h_cnc = mesh.add_property_map<dlap::Face_index, double>("f:cnc_mean_curvature").first;
     dlap::estimate_corrected_mean_curvatures(mesh, h, normals, h_cnc, dlap::Corrected_normal_field::constant,
@@ -44,8 +47,9 @@ int main(int argc, char** argv) {
     dlap::compute_surfel_measures(mesh, h, normals, mu);
     auto h_lh = mesh.add_property_map<dlap::Face_index, double>("f:lh_mean_curvature").first;
     const double t = dlap::estimate_heat_laplacian_mean_curvature(mesh, h, mu, normals, h_lh, dlap::parameters::t(4.0));
+    //! [curvature]
 
-    // 5. Summary and the PLY (the measures of step 3 are kept too).
+    // 5. Summary and the PLY.
     auto range = [&](auto map) {
       double lo = map[*mesh.faces().begin()], hi = lo;
       for (auto f : mesh.faces()) lo = std::min(lo, map[f]), hi = std::max(hi, map[f]);
@@ -55,8 +59,11 @@ int main(int argc, char** argv) {
     std::cout << "bunny-64: " << mesh.number_of_faces() << " surfels\n"
               << "H (CNC, R = 3): [" << lo << ", " << hi << "] per voxel\n"
               << "H (L_h, t = " << t << "): [" << range(h_lh).first << ", " << range(h_lh).second << "]\n";
+    //! [write_ply]
+    // Binary PLY; every numeric "f:" property (μ and the three H estimates) becomes a face property.
     dlap::write_mesh(out, mesh, false, "dlap example vol_curvature: bunny-64");
     std::cout << "wrote " << out << "\n";
+    //! [write_ply]
     // The bunny is a closed blob: its mean curvature is mostly positive.
     std::size_t positive = 0;
     for (auto f : mesh.faces()) positive += h_cnc[f] > 0;
