@@ -187,7 +187,7 @@ Command add_reproduce_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "reproduce", "Run the experiments E1-E4 of METHOD §8 (tables and plots), then write the Results page");
   sub->add_flag("--quick", r->quick, "shorter h ranges: about three minutes on 2 cores (the default)");
-  sub->add_flag("--full", r->full, "the article's h ranges (about half an hour on 2 cores)");
+  sub->add_flag("--full", r->full, "the article's h ranges (about 20 minutes on 2 cores: the sum of the studies' own times)");
   sub->add_option("--out", r->out, "output directory: e1/ e2/ e2-c0.1/ e3/ e4/, reproduce.json, results.md")
       ->capture_default_str();
   sub->add_option("--only", r->only, "run only these experiments (e1, e2, e2-c0.1, e3, e4)")->delimiter(',');
