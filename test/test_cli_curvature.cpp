@@ -30,7 +30,7 @@ TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {
   // ii 0.20 / 0.074, jet 0.40 / 0.063, rloc 0.73 / 0.11, cnc 0.023 / 0.0042, icnc 0.020 / 0.0044.
   const std::string sphere = "curvature --sphere-radius 2 --h 0.1 --estimator ";
   for (const char* e : {"lh", "ii", "jet", "rloc", "cnc", "icnc"}) {
-    const auto j = json(sphere + e);
+    auto j = json(sphere + e);
     for (const char* key : {"surfels", "seconds", "min", "max", "linf", "mean_error", "estimator", "h"})
       EXPECT_TRUE(j.contains(key)) << e << ": " << key;
     EXPECT_EQ(j["estimator"], e);
@@ -50,7 +50,7 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
   const fs::path dir = fs::temp_directory_path() / ("dlap_cli_curvature_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string out = (dir / "bunny.ply").string();
-  const auto j = json("curvature --input " DLAP_DATA_DIR "/bunny-32.vol --estimator cnc -o " + out);
+  auto j = json("curvature --input " DLAP_DATA_DIR "/bunny-32.vol --estimator cnc -o " + out);
   EXPECT_FALSE(j.contains("linf"));  // no truth for an image
   EXPECT_TRUE(j.contains("units"));
   EXPECT_GT(j["max"].get<double>(), j["min"].get<double>());
@@ -83,7 +83,7 @@ TEST(CliCurvature, BadRequestsAreRejected) {
 TEST(CliCurvature, CurvatureStudyWritesTablesAndRates) {
   const fs::path dir = fs::temp_directory_path() / ("dlap_cli_e3_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const auto j = json("study curvature --shapes goursat,sphere --estimators lh,ii,cnc --goursat-h 0.5,0.4,0.3 "
+  auto j = json("study curvature --shapes goursat,sphere --estimators lh,ii,cnc --goursat-h 0.5,0.4,0.3 "
                       "--h-list 0.2,0.14,0.1 --picture-h 0.5 --no-plot --out " + dir.string());
   EXPECT_EQ(j["rows"], 18);  // 2 shapes x 3 h x 3 estimators
   ASSERT_EQ(j["gamma"].size(), 6u);

@@ -27,15 +27,16 @@ fs::path fresh_dir(const std::string& name) {
   return dir;
 }
 
-/// Starts `dlap ARGS` with stdout and stderr to /dev/null and the default signal actions.
-pid_t spawn(const std::vector<std::string>& args) {
+/// Starts `dlap ARGS` with stdout to /dev/null, stderr to `err_file` (or /dev/null) and the
+/// default signal actions.
+pid_t spawn(const std::vector<std::string>& args, const std::string& err_file = "") {
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::signal(SIGINT, SIG_DFL);  // a test runner may start us with SIGINT ignored
     ::signal(SIGTERM, SIG_DFL);
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 1);
-    ::dup2(null, 2);
+    ::dup2(err_file.empty() ? null : ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
     std::vector<char*> argv{const_cast<char*>(DLAP_CLI)};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -116,16 +117,27 @@ TEST(Cli_interrupt, SigtermWhileWritingLeavesNoOutputAndNoTemporary) { interrupt
 TEST(Cli_interrupt, SigintWhileComputingExits130WithoutOutput) {
   const fs::path dir = fresh_dir("compute");
   const std::string out = (dir / "big.ply").string();
-  // A grid of about 400^3 voxels: the digitization and the surface take well over a second.
-  const pid_t pid = spawn({"surface", "--h", "0.005", "-q", "-o", out, "--dual", (dir / "dual.off").string()});
+  const fs::path err = fs::temp_directory_path() / ("dlap_cli_interrupt_" + std::to_string(::getpid()) + "_compute.err");
+  // A grid of about 400^3 voxels: building the surface takes seconds. The signal is sent once the
+  // first progress line ("digitized ...") is out, so the tool's handlers are surely installed
+  // (a fixed delay was not enough under the sanitizers on a loaded machine).
+  const pid_t pid = spawn({"surface", "--h", "0.005", "-o", out, "--dual", (dir / "dual.off").string()}, err.string());
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto give_up = Clock::now() + std::chrono::seconds(120);
+  bool started = false;
   int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended within 300 ms";
+  while (Clock::now() < give_up && !started) {
+    std::error_code ec;
+    started = fs::file_size(err, ec) > 0 && !ec;
+    if (::waitpid(pid, &status, WNOHANG) == pid) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  fs::remove(err);
+  ASSERT_TRUE(started) << "no progress line within 120 s, or the run ended first";
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   status = wait_for(pid, 60);
   ASSERT_NE(status, -1);
-  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_TRUE(WIFEXITED(status)) << "dlap was killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_TRUE(listing(dir).empty()) << "left behind: " << ::testing::PrintToString(listing(dir));
   fs::remove_all(dir);

@@ -36,7 +36,7 @@ fs::path temp_dir(const std::string& name) {
 }
 
 TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
-  const auto j = json("laplace --h 0.1");
+  auto j = json("laplace --h 0.1");
   for (const char* key : {"surfels", "t", "seconds", "method", "linf", "mean_error", "alpha", "c", "normals", "function",
                           "extension", "area", "h"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -56,7 +56,7 @@ TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
 TEST(CliLaplace, ConvergesOnTheUnitSphereWithTrueNormals) {
   // h = 0.05, t = 0.1 h^(1/3) ≈ 0.037: L_h z ≈ -2z, to about 2 h |z| (the centroids lie up to
   // h/2 off the sphere, see doc/e1.md): measured l∞ 0.106 of max |Δ_S z| = 2.
-  const auto j = json("laplace --h 0.05 --normals true --function z");
+  auto j = json("laplace --h 0.05 --normals true --function z");
   EXPECT_EQ(j["surfels"], 7542);
   EXPECT_EQ(j["truth_linf"].get<double>(), 2.0);
   EXPECT_LT(j["linf"].get<double>(), 0.12);
@@ -64,9 +64,9 @@ TEST(CliLaplace, ConvergesOnTheUnitSphereWithTrueNormals) {
   // Finer is better (α = 1/3 lies in the convergence range).
   EXPECT_LT(json("laplace --h 0.025 --normals true --function z")["linf"].get<double>(), j["linf"].get<double>());
   // II normals also converge; trivial normals overestimate the area (Σ μ -> 6π) and do not.
-  const auto ii = json("laplace --h 0.05 --function z");
+  auto ii = json("laplace --h 0.05 --function z");
   EXPECT_LT(ii["linf"].get<double>(), 0.2);
-  const auto trivial = json("laplace --h 0.05 --normals trivial --function z");
+  auto trivial = json("laplace --h 0.05 --normals trivial --function z");
   EXPECT_GT(trivial["linf"].get<double>(), ii["linf"].get<double>());
   // The other functions of E1 (with the O(t) kernel bias of their l = 2 parts: about 8t for x^2;
   // measured 0.48 and 0.63 of max |Δ_S u| = 4 and 5.4) and a formula.
@@ -131,9 +131,9 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
   EXPECT_LT(dense_gap, 1e-10);
   EXPECT_LT(sparse_gap, 1e-8);
   // The JSON errors agree as well.
-  const auto jf = json("laplace --h 0.1 --method fast"), jd = json("laplace --h 0.1 --method dense");
+  auto jf = json("laplace --h 0.1 --method fast"), jd = json("laplace --h 0.1 --method dense");
   EXPECT_NEAR(jf["linf"].get<double>(), jd["linf"].get<double>(), 1e-10);
-  const auto js = json("laplace --h 0.1 --method sparse --tolerance 1e-6");
+  auto js = json("laplace --h 0.1 --method sparse --tolerance 1e-6");
   EXPECT_GT(js["nonzeros"].get<double>(), 0);
   EXPECT_NEAR(js["cutoff"].get<double>(), std::sqrt(4 * js["t"].get<double>() * std::log(1e6)), 1e-12);
   EXPECT_NEAR(js["linf"].get<double>(), jf["linf"].get<double>(), 1e-4);
@@ -155,7 +155,7 @@ TEST(CliLaplace, PlyFaceProperties) {
   const std::string b((std::istreambuf_iterator<char>(bunny)), {});
   EXPECT_NE(b.find("property double lu\n"), std::string::npos);
   EXPECT_EQ(b.find("property double truth\n"), std::string::npos);
-  const auto j = json("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --radius-k 3");
+  auto j = json("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --radius-k 3");
   EXPECT_EQ(j["extension"], "ambient");
   EXPECT_FALSE(j.contains("linf"));
   EXPECT_GT(j["surfels"].get<int>(), 0);

@@ -27,7 +27,7 @@ nlohmann::json json(const std::string& args) {
 
 TEST(CliOperators, EveryOperatorReportsTheSameKeys) {
   for (const char* op : {"lh", "combi", "cot", "cot-p", "mesh", "mesh-p"}) {
-    const auto j = json(std::string("laplace --h 0.2 --operator ") + op);
+    auto j = json(std::string("laplace --h 0.2 --operator ") + op);
     for (const char* key : {"surfels", "seconds", "linf", "mean_error", "truth_linf", "operator", "sites", "h"})
       EXPECT_TRUE(j.contains(key)) << op << ": " << key;
     EXPECT_EQ(j["operator"], op);
@@ -65,7 +65,7 @@ TEST(CliOperators, BadOperatorRequestsAreRejected) {
   EXPECT_EQ(run("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot-p", &err).code, 2);
   EXPECT_NE(err.find("needs the true surface"), std::string::npos) << err;
   // ... but the unprojected operators run on it.
-  const auto bunny = json("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot");
+  auto bunny = json("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot");
   EXPECT_EQ(bunny["surfels"], json("surface --input " DLAP_DATA_DIR "/bunny-32.vol")["surfels"]);
   EXPECT_FALSE(bunny.contains("linf"));
 }
@@ -73,7 +73,7 @@ TEST(CliOperators, BadOperatorRequestsAreRejected) {
 TEST(CliOperators, ComparisonStudyWritesTablesAndRates) {
   const fs::path dir = fs::temp_directory_path() / ("dlap_cli_e2_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const auto j = json("study comparison --h-list 0.2,0.15,0.1 --operators lh,cot,mesh-p --c 0.1 --no-plot --out " +
+  auto j = json("study comparison --h-list 0.2,0.15,0.1 --operators lh,cot,mesh-p --c 0.1 --no-plot --out " +
                       dir.string());
   EXPECT_EQ(j["rows"], 27);  // 3 h x 3 operators x 3 functions
   ASSERT_EQ(j["gamma"].size(), 9u);

@@ -46,7 +46,7 @@ void expect_sphere_spectrum(const std::vector<double>& values, double tolerance1
 
 TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   // L_h at t = h (α = 1, c = 1) on the unit sphere at h = 0.1: 1902 surfels.
-  const auto lh = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1");
+  auto lh = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1");
   for (const char* key : {"surfels", "seconds", "eigenvalues", "operator", "t", "mode", "restarts", "operations", "residual",
                           "sphere_eigenvalues", "area", "normals"})
     EXPECT_TRUE(lh.contains(key)) << key;
@@ -62,14 +62,14 @@ TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   EXPECT_DOUBLE_EQ(json("spectrum --h 0.1 --count 2 --t-coefficient 1 --alpha 1")["t"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(json("spectrum --h 0.1 --count 2 --t 0.05")["t"].get<double>(), 0.05);
   // The truncated matrix gives the same eigenvalues.
-  const auto sparse = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1 --evaluation sparse --mode cholesky");
+  auto sparse = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1 --evaluation sparse --mode cholesky");
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(eigenvalues(sparse)[i], eigenvalues(lh)[i], 1e-7);
   // L_COT on Γ^P (shift-invert) is close to exact already at h = 0.1; on Γ the staircase biases it.
-  const auto cot_p = json("spectrum --h 0.1 --count 9 --operator cot-p");
+  auto cot_p = json("spectrum --h 0.1 --count 9 --operator cot-p");
   EXPECT_EQ(cot_p["mode"], "shift-invert");
   EXPECT_GT(cot_p["shift"].get<double>(), 0.0);
   expect_sphere_spectrum(eigenvalues(cot_p), 0.01, 0.01, "cot-p");
-  const auto cot = json("spectrum --h 0.1 --count 9 --operator cot");
+  auto cot = json("spectrum --h 0.1 --count 9 --operator cot");
   expect_sphere_spectrum(eigenvalues(cot), 0.15, 0.15, "cot");
   EXPECT_NEAR(cot_p["area"].get<double>(), 4 * M_PI, 0.05);
 }
@@ -177,7 +177,7 @@ TEST(CliSpectrum, Errors) {
 
 TEST(CliSpectrum, StudyWritesTablesAndClusters) {
   const fs::path dir = temp_dir("study");
-  const auto j = json("study spectrum --h-list 0.2,0.1 --count 9 --no-plot -q --out " + dir.string());
+  auto j = json("study spectrum --h-list 0.2,0.1 --count 9 --no-plot -q --out " + dir.string());
   EXPECT_EQ(j["out"], dir.string());
   EXPECT_EQ(j["h"], 0.1);
   EXPECT_EQ(j["plotted"], false);
