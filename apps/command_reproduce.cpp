@@ -35,34 +35,26 @@ struct Experiment {
   std::string name;                // output subdirectory and the name in --only
   std::string title;               // shown in progress lines
   std::vector<std::string> study;  // `dlap study ...` arguments, without --out
+  std::vector<std::string> quick;  // added with --quick: shorter h lists
+  std::vector<std::string> full;   // added with --full
 };
 
 // The runs behind the Results section: E2 twice, with the METHOD's literal t = h^(1/3)
 // (c = 1) and with t = 0.1 h^(1/3), because the two tell different stories (doc/e2.md).
 // --full uses each study's default h list (the article's range); --quick stops a few steps
 // earlier: enough points for a slope, about three minutes in all on 2 cores.
-std::vector<Experiment> experiments(bool full) {
-  auto steps = [full](std::vector<std::string> quick_flags) {
-    return full ? std::vector<std::string>{} : quick_flags;
+const std::vector<Experiment>& experiments() {
+  static const std::vector<Experiment> runs = {
+      {"e1", "E1: consistency of L_h for several alpha", {"consistency"},
+       {"--normals", "ii", "--h-list", "0.1,0.07,0.05,0.035,0.025,0.02"}, {"--normals", "both"}},
+      {"e2", "E2: L_h against the other operators, t = h^(1/3)", {"comparison", "--c", "1"},
+       {"--h-list", "0.1,0.07,0.05,0.035"}, {}},
+      {"e2-c0.1", "E2: the same with t = 0.1 h^(1/3)", {"comparison", "--c", "0.1"},
+       {"--h-list", "0.1,0.07,0.05,0.035"}, {}},
+      {"e3", "E3: mean curvature estimators", {"curvature"},
+       {"--goursat-h", "0.5,0.4,0.3,0.2", "--h-list", "0.1,0.07,0.05,0.035"}, {}},
+      {"e4", "E4: spectra, heat diffusion and geodesics", {"spectrum"}, {"--h-list", "0.2,0.1,0.07,0.05"}, {}},
   };
-  std::vector<Experiment> runs = {
-      {"e1", "E1: consistency of L_h for several alpha", {"consistency", "--normals", full ? "both" : "ii"}},
-      {"e2", "E2: L_h against the other operators, t = h^(1/3)", {"comparison", "--c", "1"}},
-      {"e2-c0.1", "E2: the same with t = 0.1 h^(1/3)", {"comparison", "--c", "0.1"}},
-      {"e3", "E3: mean curvature estimators", {"curvature"}},
-      {"e4", "E4: spectra, heat diffusion and geodesics", {"spectrum"}},
-  };
-  const std::vector<std::vector<std::string>> quick = {
-      {"--h-list", "0.1,0.07,0.05,0.035,0.025,0.02"},
-      {"--h-list", "0.1,0.07,0.05,0.035"},
-      {"--h-list", "0.1,0.07,0.05,0.035"},
-      {"--goursat-h", "0.5,0.4,0.3,0.2", "--h-list", "0.1,0.07,0.05,0.035"},
-      {"--h-list", "0.2,0.1,0.07,0.05"},
-  };
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::vector<std::string> extra = steps(quick[i]);
-    runs[i].study.insert(runs[i].study.end(), extra.begin(), extra.end());
-  }
   return runs;
 }
 
@@ -110,21 +102,18 @@ struct Reproduce_command {
 
   int run() const {
     if (quick && full) throw Input_error("--quick and --full exclude each other");
-    const bool at_full_scale = full;
+    for (const std::string& name : only)
+      if (std::none_of(experiments().begin(), experiments().end(), [&](const Experiment& e) { return e.name == name; }))
+        throw Input_error("--only: unknown experiment '" + name + "' (e1, e2, e2-c0.1, e3, e4)");
+    auto wanted = [&](const std::string& name) {
+      return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+    };
     std::vector<Experiment> runs;
-    for (const Experiment& e : experiments(at_full_scale)) {
-      const bool wanted = only.empty() || std::find(only.begin(), only.end(), e.name) != only.end() ||
-                          (e.name == "e2-c0.1" && std::find(only.begin(), only.end(), "e2") != only.end());
-      if (wanted) runs.push_back(e);
-    }
-    for (const std::string& name : only) {
-      bool known = false;
-      for (const Experiment& e : experiments(at_full_scale)) known = known || e.name == name;
-      if (!known) throw Input_error("--only: unknown experiment '" + name + "' (e1, e2, e2-c0.1, e3, e4)");
-    }
+    for (const Experiment& e : experiments())
+      if (wanted(e.name) || (e.name == "e2-c0.1" && wanted("e2"))) runs.push_back(e);
     const fs::path dir = make_output_directory(out);
     const std::string exe = self_executable();
-    const std::string scale = at_full_scale ? "full" : "quick";
+    const std::string scale = full ? "full" : "quick";
 
     nlohmann::json record = {{"scale", scale}, {"out", dir.string()}, {"experiments", nlohmann::json::array()}};
     int failures = 0;
@@ -133,6 +122,8 @@ struct Reproduce_command {
       const Experiment& e = runs[i];
       std::vector<std::string> argv = {exe, "study"};
       argv.insert(argv.end(), e.study.begin(), e.study.end());
+      const std::vector<std::string>& scaled = full ? e.full : e.quick;
+      argv.insert(argv.end(), scaled.begin(), scaled.end());
       argv.insert(argv.end(), {"--out", (dir / e.name).string()});
       if (no_plot) argv.push_back("--no-plot");
       if (quiet) argv.push_back("--quiet");
