@@ -47,7 +47,7 @@ find_package(muparser REQUIRED)
 
 # ---------------------------------------------------------------- the library
 # Templates live in include/dlap; what needs no template (IO, formulas) is compiled here.
-file(GLOB DLAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE DLAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(dlap ${DLAP_SOURCES})
 add_library(dlap::dlap ALIAS dlap)
 target_include_directories(dlap PUBLIC
@@ -60,7 +60,7 @@ target_compile_options(dlap PRIVATE -Wall -Wextra)
 if(DLAP_SANITIZE)
   # CGAL 5.5's Eigen_sparse_matrix leaves its bool m_is_symmetric uninitialised and
   # Heat_method_3::build() swaps it: UBSan's bool check aborts there (a CGAL bug, not ours).
-  set_source_files_properties(src/geodesics.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+  set_source_files_properties(src/applications/geodesics.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
 endif()
 set_target_properties(dlap PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -7,10 +7,10 @@
 
 #include "commands.h"
 #include "curvature_estimators.h"
-#include "dlap/digital_surface.h"
-#include "dlap/errors.h"
-#include "dlap/mesh_output.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/io/mesh_output.h"
+#include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
 
 namespace dlap::cli {

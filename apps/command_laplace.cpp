@@ -6,14 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "dlap/ambient_functions.h"
-#include "dlap/digital_surface.h"
-#include "dlap/errors.h"
-#include "dlap/heat_laplacian.h"
-#include "dlap/mesh_output.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/ground_truth.h"
-#include "dlap/surface_functions.h"
+#include "dlap/shapes/ambient_functions.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/io/mesh_output.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/shapes/ground_truth.h"
+#include "dlap/surface/surface_functions.h"
 #include "inputs.h"
 #include "operators.h"
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "dlap/errors.h"
+#include "dlap/support/errors.h"
 #include "study_tools.h"
 
 extern char** environ;

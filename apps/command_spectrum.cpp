@@ -10,14 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "dlap/digital_surface.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/errors.h"
-#include "dlap/heat_laplacian.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/mesh_output.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/spectrum.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/support/errors.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/io/mesh_output.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/applications/spectrum.h"
 #include "inputs.h"
 
 namespace dlap::cli {

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "dlap/digital_surface.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/errors.h"
-#include "dlap/mesh_output.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/support/errors.h"
+#include "dlap/io/mesh_output.h"
 #include "inputs.h"
 
 namespace dlap::cli {

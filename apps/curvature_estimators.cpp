@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dlap/corrected_curvature.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/errors.h"
-#include "dlap/heat_laplacian.h"
-#include "dlap/mean_curvature.h"
-#include "dlap/jet_curvature.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/rloc_laplacian.h"
+#include "dlap/estimation/corrected_curvature.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/support/errors.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/applications/mean_curvature.h"
+#include "dlap/estimation/jet_curvature.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/rloc_laplacian.h"
 
 namespace dlap::cli {
 namespace {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "dlap/binary_volume.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/kernel.h"
+#include "dlap/volume/binary_volume.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/support/kernel.h"
 #include "inputs.h"
 
 namespace dlap::cli {

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
-#include "dlap/digitization.h"
-#include "dlap/errors.h"
-#include "dlap/volume_io.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/support/errors.h"
+#include "dlap/io/volume_io.h"
 
 namespace dlap::cli {
 

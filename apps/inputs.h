@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "dlap/binary_volume.h"
-#include "dlap/digital_surface.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/mesh_input.h"
+#include "dlap/volume/binary_volume.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/io/mesh_input.h"
 
 namespace dlap::cli {
 

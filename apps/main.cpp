@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "dlap/errors.h"
-#include "dlap/interrupt.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/interrupt.h"
 
 int main(int argc, char** argv) {
   dlap::install_interrupt_handlers();  // SIGINT/SIGTERM: remove temporaries, exit 130/143

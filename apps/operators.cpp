@@ -5,14 +5,14 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 
-#include "dlap/classical_laplacians.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/errors.h"
-#include "dlap/heat_laplacian.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/polygonal_laplacians.h"
-#include "dlap/rloc_laplacian.h"
-#include "dlap/surface_functions.h"
+#include "dlap/operators/classical_laplacians.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/support/errors.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/polygonal_laplacians.h"
+#include "dlap/operators/rloc_laplacian.h"
+#include "dlap/surface/surface_functions.h"
 
 namespace dlap::cli {
 namespace {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "dlap/kernel.h"
+#include "dlap/support/kernel.h"
 
 namespace dlap::cli {
 

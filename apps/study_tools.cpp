@@ -9,8 +9,8 @@
 #include <fstream>
 #include <numeric>
 
-#include "dlap/errors.h"
-#include "dlap/mesh_output.h"
+#include "dlap/support/errors.h"
+#include "dlap/io/mesh_output.h"
 
 namespace dlap::cli {
 

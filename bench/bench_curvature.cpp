@@ -22,13 +22,13 @@
 #include <string>
 #include <vector>
 
-#include "dlap/corrected_curvature.h"
-#include "dlap/digitization.h"
-#include "dlap/ii_curvature.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/jet_curvature.h"
-#include "dlap/mean_curvature.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/estimation/corrected_curvature.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/estimation/ii_curvature.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/jet_curvature.h"
+#include "dlap/applications/mean_curvature.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

@@ -3,9 +3,9 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-#include "dlap/digital_surface.h"
-#include "dlap/digitization.h"
-#include "dlap/implicit_shapes.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/shapes/implicit_shapes.h"
 
 namespace {
 

@@ -9,11 +9,11 @@
 #include <map>
 #include <memory>
 
-#include "dlap/digital_surface.h"
-#include "dlap/digitization.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/polygonal_laplacians.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/polygonal_laplacians.h"
 
 namespace {
 

@@ -12,12 +12,12 @@
 #include <map>
 #include <memory>
 
-#include "dlap/classical_laplacians.h"
-#include "dlap/digital_surface.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/rloc_laplacian.h"
+#include "dlap/operators/classical_laplacians.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/operators/rloc_laplacian.h"
 
 namespace {
 

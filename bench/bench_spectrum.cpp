@@ -14,14 +14,14 @@
 #include <map>
 #include <memory>
 
-#include "dlap/digital_surface.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/geodesics.h"
-#include "dlap/heat_laplacian.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/spectrum.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/applications/geodesics.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/applications/spectrum.h"
 
 namespace {
 

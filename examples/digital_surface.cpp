@@ -5,11 +5,11 @@
 // of quads with face properties: surfel centroid, trivial normal and the voxel it bounds.
 //
 //   usage: digital_surface [DATA_DIR]
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/dual_triangulation.h>
-#include <dlap/implicit_shapes.h>
-#include <dlap/volume_io.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/surface/dual_triangulation.h>
+#include <dlap/shapes/implicit_shapes.h>
+#include <dlap/io/volume_io.h>
 
 #include <iostream>
 #include <string>

@@ -6,13 +6,13 @@
 // of the staircase, triangulated) gets the same values: its error grows as h decreases.
 //
 //   usage: formula_laplacian [DATA_DIR]   (no data needed)
-#include <dlap/classical_laplacians.h>
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/dual_triangulation.h>
-#include <dlap/heat_laplacian.h>
-#include <dlap/normal_estimation.h>
-#include <dlap/surface_functions.h>
+#include <dlap/operators/classical_laplacians.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/surface/dual_triangulation.h>
+#include <dlap/operators/heat_laplacian.h>
+#include <dlap/estimation/normal_estimation.h>
+#include <dlap/surface/surface_functions.h>
 
 #include <cstdio>
 

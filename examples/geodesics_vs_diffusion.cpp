@@ -7,15 +7,15 @@
 // direction of ∇u; Varadhan's formula needs the heat kernel's tail, so it is the rougher one.
 //
 //   usage: geodesics_vs_diffusion [DATA_DIR]   (no data needed)
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/dual_triangulation.h>
-#include <dlap/geodesics.h>
-#include <dlap/heat_diffusion.h>
-#include <dlap/heat_laplacian.h>
-#include <dlap/implicit_shapes.h>
-#include <dlap/normal_estimation.h>
-#include <dlap/surface_functions.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/surface/dual_triangulation.h>
+#include <dlap/applications/geodesics.h>
+#include <dlap/applications/heat_diffusion.h>
+#include <dlap/operators/heat_laplacian.h>
+#include <dlap/shapes/implicit_shapes.h>
+#include <dlap/estimation/normal_estimation.h>
+#include <dlap/surface/surface_functions.h>
 
 #include <algorithm>
 #include <cmath>

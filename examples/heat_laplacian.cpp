@@ -4,11 +4,11 @@
 // t = 0.1 h^(1/3), apply it to u = z extended by u(ξ(ṡ)) and compare with Δ_S z = -2z.
 //
 //   usage: heat_laplacian [DATA_DIR]   (no data needed)
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/heat_laplacian.h>
-#include <dlap/normal_estimation.h>
-#include <dlap/surface_functions.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/operators/heat_laplacian.h>
+#include <dlap/estimation/normal_estimation.h>
+#include <dlap/surface/surface_functions.h>
 
 #include <iostream>
 

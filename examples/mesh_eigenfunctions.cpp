@@ -7,14 +7,14 @@
 // crossings), which lifts the smoothest modes well above the tube's own.
 //
 //   usage: mesh_eigenfunctions [DATA_DIR [OUT.ply]]   (defaults: data, tref-eigenfunctions.ply)
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/heat_laplacian.h>
-#include <dlap/mesh_input.h>
-#include <dlap/mesh_output.h>
-#include <dlap/normal_estimation.h>
-#include <dlap/spectrum.h>
-#include <dlap/surface_functions.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/operators/heat_laplacian.h>
+#include <dlap/io/mesh_input.h>
+#include <dlap/io/mesh_output.h>
+#include <dlap/estimation/normal_estimation.h>
+#include <dlap/applications/spectrum.h>
+#include <dlap/surface/surface_functions.h>
 
 #include <cmath>
 #include <cstdio>

@@ -5,12 +5,12 @@
 // them as face properties of a PLY file that MeshLab or ParaView colour-maps.
 //
 //   usage: vol_curvature DATA_DIR [OUT.ply]   (default OUT: bunny-64-curvature.ply)
-#include <dlap/corrected_curvature.h>
-#include <dlap/digital_surface.h>
-#include <dlap/mean_curvature.h>
-#include <dlap/mesh_output.h>
-#include <dlap/normal_estimation.h>
-#include <dlap/volume_io.h>
+#include <dlap/estimation/corrected_curvature.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/applications/mean_curvature.h>
+#include <dlap/io/mesh_output.h>
+#include <dlap/estimation/normal_estimation.h>
+#include <dlap/io/volume_io.h>
 
 #include <algorithm>
 #include <iostream>

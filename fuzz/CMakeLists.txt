@@ -17,11 +17,11 @@ set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula)
 # The sources of the readers and what they use (no point-set normals, no output), and the
 # targets themselves (fuzz_entry.cpp); each program only adds its LLVMFuzzerTestOneInput.
 set(DLAP_FUZZ_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/volume_io.cpp
-  ${PROJECT_SOURCE_DIR}/src/mesh_input.cpp
-  ${PROJECT_SOURCE_DIR}/src/formula.cpp
-  ${PROJECT_SOURCE_DIR}/src/implicit_shapes.cpp
-  ${PROJECT_SOURCE_DIR}/src/resources.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/volume_io.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/mesh_input.cpp
+  ${PROJECT_SOURCE_DIR}/src/shapes/formula.cpp
+  ${PROJECT_SOURCE_DIR}/src/shapes/implicit_shapes.cpp
+  ${PROJECT_SOURCE_DIR}/src/support/resources.cpp
   fuzz_entry.cpp)
 add_library(dlap_fuzz_readers STATIC ${DLAP_FUZZ_SOURCES})
 target_include_directories(dlap_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)

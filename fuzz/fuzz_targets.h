@@ -29,12 +29,12 @@
 
 #include <CGAL/boost/graph/helpers.h>
 
-#include "dlap/digitization.h"
-#include "dlap/errors.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/mesh_input.h"
-#include "dlap/resources.h"
-#include "dlap/volume_io.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/support/errors.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/io/mesh_input.h"
+#include "dlap/support/resources.h"
+#include "dlap/io/volume_io.h"
 
 namespace dlap_fuzz {
 

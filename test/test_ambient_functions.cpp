@@ -1,7 +1,7 @@
-// Tests of include/dlap/ambient_functions.h: the built-in functions, the factory, and the
+// Tests of include/dlap/shapes/ambient_functions.h: the built-in functions, the factory, and the
 // numerical derivatives and thread safety of Formula_function.
-#include <dlap/ambient_functions.h>
-#include <dlap/errors.h>
+#include <dlap/shapes/ambient_functions.h>
+#include <dlap/support/errors.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests of classical_laplacians.h: L_COT against independent cotangent computations, on a
 // planar grid where it is the 5-point stencil, L_COMBI on the surfel graph, all three on the
 // flat top of a digital slab, and L_COT and L_MESH converging on icospheres.
-#include "dlap/classical_laplacians.h"
+#include "dlap/operators/classical_laplacians.h"
 
 #include <gtest/gtest.h>
 
@@ -15,11 +15,11 @@
 
 #include <Eigen/Geometry>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/internal/icosphere.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "fixtures/icosphere.h"
 
 namespace {
 

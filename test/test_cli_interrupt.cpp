@@ -1,5 +1,5 @@
 // Interrupting the dlap tool (SIGINT, SIGTERM) leaves no output file and no temporary, and the
-// tool exits with 128 + the signal number (dlap/interrupt.h). The tool is started with
+// tool exits with 128 + the signal number (dlap/support/interrupt.h). The tool is started with
 // fork/exec, the signal sent while it writes its output (the temporary is seen in the folder)
 // or while it computes.
 #include <gtest/gtest.h>

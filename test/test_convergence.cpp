@@ -1,5 +1,5 @@
 // Tests of convergence.h.
-#include "dlap/convergence.h"
+#include "dlap/support/convergence.h"
 
 #include <gtest/gtest.h>
 

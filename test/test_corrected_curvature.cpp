@@ -1,6 +1,6 @@
 // Tests of corrected_curvature.h: the corrected normal current measures (CNC, ICNC) and Ĥ from
 // their ball ratio, with II normals, on spheres, the Goursat surface, moved shapes, bad input.
-#include "dlap/corrected_curvature.h"
+#include "dlap/estimation/corrected_curvature.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <iostream>
 #include <vector>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Tests of digital_surface.h and dual_triangulation.h: the quad mesh ∂_h M and Γ, Γ^P.
-#include "dlap/digital_surface.h"
+#include "dlap/surface/digital_surface.h"
 
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "dlap/dual_triangulation.h"
+#include "dlap/surface/dual_triangulation.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Tests of digitization.h and binary_volume.h: Gauss digitization of implicit shapes and meshes.
-#include "dlap/digitization.h"
+#include "dlap/volume/digitization.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <limits>
 #include <string>
 
-#include "dlap/digital_surface.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/mesh_input.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/io/mesh_input.h"
 
 namespace {
 

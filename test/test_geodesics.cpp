@@ -1,15 +1,15 @@
 // Tests of geodesics.h: CGAL's heat method (direct and intrinsic Delaunay) and exact
 // polyhedral geodesics on the triangulated digital surface, Γ and Γ^P of the unit sphere,
 // against the great-circle distance.
-#include "dlap/geodesics.h"
+#include "dlap/applications/geodesics.h"
 
 #include <gtest/gtest.h>
 
 #include <iostream>
 
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
 
 namespace {
 

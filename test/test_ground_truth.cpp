@@ -1,7 +1,7 @@
-// Tests of include/dlap/ground_truth.h (METHOD §4): Delta_S u on the sphere (closed forms),
+// Tests of include/dlap/shapes/ground_truth.h (METHOD §4): Delta_S u on the sphere (closed forms),
 // on the torus (closed forms derived from the parametrisation), and against an
 // independent numerical Laplace-Beltrami computed from a parametrisation's metric.
-#include <dlap/ground_truth.h>
+#include <dlap/shapes/ground_truth.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests of heat_diffusion.h: conservation of the heat 1ᵀ M u, decrease of the Dirichlet
 // energy, decay of an eigenfunction, agreement of the sparse and matrix-free solvers,
 // the factor-size prediction, and the errors.
-#include "dlap/heat_diffusion.h"
+#include "dlap/applications/heat_diffusion.h"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <cmath>
 #include <random>
 
-#include "dlap/classical_laplacians.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/operators/classical_laplacians.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

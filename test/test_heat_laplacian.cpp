@@ -1,16 +1,16 @@
 // Tests of heat_laplacian.h: fast path vs dense reference, structure (constants, symmetry,
 // A 1 = 0), truncation bound, convergence on the unit sphere, bad input.
-#include "dlap/heat_laplacian.h"
+#include "dlap/operators/heat_laplacian.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "dlap/digitization.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
-#include "dlap/volume_io.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/io/volume_io.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
-// Tests of include/dlap/implicit_shapes.h: the §1 inside test under rounding, the §4
+// Tests of include/dlap/shapes/implicit_shapes.h: the §1 inside test under rounding, the §4
 // projection xi, normals and mean curvature, Formula_shape and make_shape.
-#include <dlap/errors.h>
-#include <dlap/implicit_shapes.h>
+#include <dlap/support/errors.h>
+#include <dlap/shapes/implicit_shapes.h>
 
 #include <gtest/gtest.h>
 

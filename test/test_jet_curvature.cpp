@@ -1,6 +1,6 @@
 // Tests of jet_curvature.h: CGAL jet fitting on surfel centroids, oriented by II normals:
 // spheres, a torus's principal directions, the Goursat surface, moved shapes, bad input.
-#include "dlap/jet_curvature.h"
+#include "dlap/estimation/jet_curvature.h"
 
 #include <gtest/gtest.h>
 
@@ -8,11 +8,11 @@
 #include <iostream>
 #include <vector>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/errors.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/support/errors.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Tests of mean_curvature.h (Ĥ_{L_h}) and of the II curvatures (Ĥ_II of normal_estimation.h,
 // principal curvatures of ii_curvature.h): spheres, a torus, the Goursat surface's convergence
 // and signs, moved shapes, bad input.
-#include "dlap/mean_curvature.h"
+#include "dlap/applications/mean_curvature.h"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <iostream>
 #include <vector>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/ii_curvature.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/estimation/ii_curvature.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

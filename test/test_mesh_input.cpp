@@ -1,7 +1,7 @@
-// Tests of dlap/mesh_input.h: tref.off, repairs and rejections of read_closed_mesh, and
+// Tests of dlap/io/mesh_input.h: tref.off, repairs and rejections of read_closed_mesh, and
 // Mesh_shape (inside test against an independent winding number, projection, normals,
 // concurrent calls, throughput).
-#include "dlap/mesh_input.h"
+#include "dlap/io/mesh_input.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -24,8 +24,8 @@
 #include <Eigen/Geometry>
 #include <CGAL/boost/graph/helpers.h>
 
-#include "dlap/errors.h"
-#include "dlap/resources.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
 
 namespace fs = std::filesystem;
 namespace PMP = CGAL::Polygon_mesh_processing;

@@ -1,6 +1,6 @@
 // Tests of normal_estimation.h: II normals (fast vs brute force, convergence, DGtal), Ĥ_II,
 // surfel measures, point-set estimators, bad parameters.
-#include "dlap/normal_estimation.h"
+#include "dlap/estimation/normal_estimation.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <sstream>
 #include <string>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/volume_io.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/io/volume_io.h"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // plain and with corrected normals. Reduction to L_COT on triangles, exactness on planar
 // meshes, convergence on a quad sphere, structure of Q and D, corrected = face normals, the
 // digital sphere with II normals (errors reported), and bad input.
-#include "dlap/polygonal_laplacians.h"
+#include "dlap/operators/polygonal_laplacians.h"
 
 #include <gtest/gtest.h>
 
@@ -12,13 +12,13 @@
 #include <map>
 #include <random>
 
-#include "dlap/classical_laplacians.h"
-#include "dlap/convergence.h"
-#include "dlap/digital_surface.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/operators/classical_laplacians.h"
+#include "dlap/support/convergence.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Tests of rloc_laplacian.h: L_R-LOC = Φ L_COT against a dense Φ, on a flat digital patch, on
 // icospheres (exact vertices on the unit sphere) and on Γ^P of the digital unit sphere.
-#include "dlap/rloc_laplacian.h"
+#include "dlap/operators/rloc_laplacian.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -10,11 +10,11 @@
 #include <limits>
 #include <random>
 
-#include "dlap/convergence.h"
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/internal/icosphere.h"
+#include "dlap/support/convergence.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "fixtures/icosphere.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Tests of spectrum.h: the Lanczos solvers against a dense reference, the unit sphere's
 // spectrum -l(l+1) (multiplicity 2l + 1) for L_h and L_COT, and the errors.
-#include "dlap/spectrum.h"
+#include "dlap/applications/spectrum.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <iostream>
 #include <memory>
 
-#include "dlap/digitization.h"
-#include "dlap/dual_triangulation.h"
-#include "dlap/implicit_shapes.h"
-#include "dlap/normal_estimation.h"
+#include "dlap/volume/digitization.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace {
 

@@ -1,9 +1,9 @@
-// Tests of include/dlap/surface_functions.h on the digitized unit sphere: centroids, u(ṡ),
+// Tests of include/dlap/surface/surface_functions.h on the digitized unit sphere: centroids, u(ṡ),
 // the tube extension u(ξ(ṡ)) and Δ_S u(ξ(ṡ)) against the closed forms of METHOD §4
 // (ξ(x) = x / |x|; Δ_S z = -2z, Δ_S x^2 = 2 - 6x^2, Δ_S e^x = e^x (1 - 2x - x^2)).
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/surface_functions.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/surface/surface_functions.h>
 
 #include <gtest/gtest.h>
 

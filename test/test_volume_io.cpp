@@ -1,6 +1,6 @@
-// Tests of dlap/volume_io.h: the real .vol images, round trips, ImageIO and raw inputs, and
+// Tests of dlap/io/volume_io.h: the real .vol images, round trips, ImageIO and raw inputs, and
 // every corruption the readers must reject. Bad files are generated into a temporary folder.
-#include "dlap/volume_io.h"
+#include "dlap/io/volume_io.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "dlap/errors.h"
+#include "dlap/support/errors.h"
 
 namespace fs = std::filesystem;
 using namespace dlap;

@@ -1,7 +1,7 @@
 // Uses the installed package: digitize the unit sphere, build its digital surface, check it.
-#include <dlap/digital_surface.h>
-#include <dlap/digitization.h>
-#include <dlap/implicit_shapes.h>
+#include <dlap/surface/digital_surface.h>
+#include <dlap/volume/digitization.h>
+#include <dlap/shapes/implicit_shapes.h>
 
 #include <iostream>
 

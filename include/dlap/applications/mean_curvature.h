@@ -1,0 +1,89 @@
+/// \file
+/// Mean curvature through a Laplace–Beltrami operator (METHOD §7): Δ_S x = -2 H n for the
+/// embedding x, so Ĥ_L(s) = -1/2 n̂(s) · (L x)(s), x taken at the surfel centroids (real data
+/// has no ξ). H > 0 on a sphere with the outward normal.
+#ifndef DLAP_MEAN_CURVATURE_H
+#define DLAP_MEAN_CURVATURE_H
+
+#include <Eigen/Core>
+#include <string>
+
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/operators/heat_laplacian.h"
+
+namespace dlap {
+
+/// The centroids ṡ of a digital surface as an n x 3 matrix (row i = face i): the embedding x
+/// that the operators are applied to.
+inline Eigen::MatrixXd centroid_matrix(const Surface_mesh& digital_surface) {
+  const auto centroids = centroid_map(digital_surface);
+  if (!centroids) throw Input_error("mean curvature: the mesh is not a digital surface (no \"f:centroid\" property)");
+  const std::size_t n = digital_surface.number_of_faces();
+  Eigen::MatrixXd x(Eigen::Index(n), 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
+    x.row(Eigen::Index(i)) << c.x(), c.y(), c.z();
+  }
+  return x;
+}
+
+/// Ĥ_L(s) = -1/2 n̂(s) · (L x)(s) for any operator L, given `lx` = L x (n x 3, row i = face i,
+/// e.g. L.apply(centroid_matrix(surface))), the estimated normals `normals` (Face_index ->
+/// Vector_3) into `mean_curvatures` (Face_index -> double). Throws Input_error when `lx` has
+/// the wrong size or non-finite values.
+template <class NormalMap, class CurvatureMap>
+void mean_curvature_from_laplacian_of_embedding(const Surface_mesh& digital_surface, const Eigen::MatrixXd& lx,
+                                                const NormalMap& normals, CurvatureMap mean_curvatures) {
+  const std::size_t n = digital_surface.number_of_faces();
+  if (std::size_t(lx.rows()) != n || lx.cols() != 3)
+    throw Input_error("mean curvature: L x must have one row of 3 coordinates per face (" + std::to_string(n) +
+                      " x 3), not " + std::to_string(lx.rows()) + " x " + std::to_string(lx.cols()));
+  if (!lx.allFinite()) throw Input_error("mean curvature: L x has non-finite values");
+  for (std::size_t i = 0; i < n; ++i) {
+    const Face_index f(static_cast<Surface_mesh::size_type>(i));
+    const Vector_3 nf = get(normals, f);
+    const Eigen::Index r = Eigen::Index(i);
+    put(mean_curvatures, f, -0.5 * (nf.x() * lx(r, 0) + nf.y() * lx(r, 1) + nf.z() * lx(r, 2)));
+  }
+}
+
+/// Ĥ_{L_h}: L_h applied to the three centroid coordinates at once, projected on the estimated
+/// normals `normals` (Face_index -> Vector_3), written to `mean_curvatures` (Face_index -> double).
+template <class NormalMap, class CurvatureMap>
+void estimate_heat_laplacian_mean_curvature(const Surface_mesh& digital_surface, const Heat_laplacian& L,
+                                            const NormalMap& normals, CurvatureMap mean_curvatures) {
+  if (digital_surface.number_of_faces() != L.size())
+    throw Input_error("mean curvature: the operator does not match the surface");
+  mean_curvature_from_laplacian_of_embedding(digital_surface, L.apply(centroid_matrix(digital_surface)), normals,
+                                             mean_curvatures);
+}
+
+/// The heat-kernel time for Ĥ_{L_h}: `t`, or t_coefficient h^alpha with c = 0.5 and α = 1/3 by
+/// default (not L_h's c = 0.1). Two errors compete: x is sampled at the centroids, up to about
+/// h/2 off the surface along the normal, and L_h turns an offset δ into an error δ / (2t) of Ĥ;
+/// the kernel's bias grows like t / ρ^2 (ρ the smallest radius of curvature, relative error),
+/// so the best c grows like ρ^(3/2): t has the units of a length squared. Measured l∞ errors
+/// (II normals): unit sphere, h = 0.04 and 0.02: 0.28, 0.17 with c = 0.1; 0.037, 0.022 with
+/// c = 0.5 (II: 0.149, 0.131). Goursat surface (ρ ≈ 2.5), h = 0.3, 0.2, 0.1: 0.98, 0.90, 0.59
+/// with c = 0.1; 0.28, 0.20, 0.11 with c = 0.5; 0.082, 0.069, 0.062 with c = 1.5 (II: 0.47, 0.35, 0.32).
+/// Throws as heat_kernel_time().
+inline double heat_mean_curvature_time(double h, const Named_parameters& np = {}) {
+  return heat_kernel_time(h, np.t_coefficient_value() ? np : np.t_coefficient(0.5));
+}
+
+/// One call: L_h with t = heat_mean_curvature_time(h, np) on the measures `measures` (Face_index
+/// -> double, μ(s)), then Ĥ_{L_h} with `normals` into `mean_curvatures`. Returns t.
+template <class MeasureMap, class NormalMap, class CurvatureMap>
+double estimate_heat_laplacian_mean_curvature(const Surface_mesh& digital_surface, double h, const MeasureMap& measures,
+                                              const NormalMap& normals, CurvatureMap mean_curvatures,
+                                              const Named_parameters& np = {}) {
+  const double t = heat_mean_curvature_time(h, np);
+  const Heat_laplacian L(digital_surface, h, measures, parameters::t(t));
+  estimate_heat_laplacian_mean_curvature(digital_surface, L, normals, mean_curvatures);
+  return t;
+}
+
+}  // namespace dlap
+
+#endif

@@ -1,0 +1,369 @@
+/// \file
+/// Corrected normal current curvature measures (METHOD §7; Lachaud, Romon, Thibert, "Corrected
+/// curvature measures", DCG 2022; Lachaud, Romon, Thibert, Coeurjolly, "Interpolated corrected
+/// curvature measures for polygonal surfaces", SGP 2020), with the II normals (or any estimated
+/// normals) as the corrected normal field u on the digital surface ∂_h M.
+///
+/// A corrected normal current pairs each point x of the surface with a corrected unit normal
+/// u(x). Its Lipschitz–Killing measures are, on a face parametrised by x(s, t) with u(s, t):
+///
+///     μ0 = ∫∫ < u | x_s × x_t > ds dt                      (corrected area),
+///     μ1 = ∫∫ < u | u_s × x_t + x_s × u_t > ds dt          (twice the corrected mean curvature, ∫ 2H),
+///
+/// and, where u jumps across an edge [a, b] from u_f (face f, whose boundary runs a -> b
+/// counter-clockwise) to u_g (the face across), the edge carries
+///
+///     μ1(e) = Ψ < b - a | k >,  k = u_f × u_g / |u_f × u_g|,  Ψ = angle(u_f, u_g)
+///
+/// (positive on a convex edge). The mean curvature at a surfel s is the ratio over the ball
+/// B_R(ṡ):  Ĥ(s) = μ1(B_R(ṡ)) / (2 μ0(B_R(ṡ))). Normals must agree with the faces' orientation
+/// (outward on a digital surface): flipping u alone makes μ0 < 0 (such balls are "degenerate").
+///
+/// Two corrected fields:
+///  - CNC (constant): u = n̂(s) on each surfel. μ0(s) = h^2 <n̂(s) | n_s>, μ1 lives on the
+///    linels; each linel's μ1(e) is given half to each of its two surfels (a shift of at most h/2,
+///    below the O(h) blur of the ball weights), so that both measures are face maps.
+///  - ICNC (interpolated): u at each pointel (mesh vertex) is the normalised mean of n̂ over its
+///    incident surfels (as DGtal's SurfaceMesh::computeVertexNormalsFromFaceNormals; each face's
+///    own normal at its vertices would give back the constant field, and u must be continuous
+///    across the linels for μ1 to be a face density),
+///    interpolated over each face: bilinearly on quads (x and u bilinear in (s, t); the integrals
+///    are degree <= 2 in each variable, so a 2 x 2 Gauss rule is exact), linearly on triangles
+///    (the edge-midpoint rule is exact). u is not renormalised inside the face (as in the paper).
+///
+/// Ball measure: μ(B_R(p)) = Σ_f w_f μ(f), with w_f an approximation of Area(f ∩ B) / Area(f)
+/// (DGtal's): 1 if the farthest vertex of f is within R, 0 if the nearest of its vertices and
+/// centroid is beyond R, linear in R between the two. The faces are reached by a breadth-first
+/// walk across edges from s (the part of the ball's surface connected to s: thin parts of the
+/// shape across the ball are left out).
+///
+/// Radius: R = radius, or radius_k h^(1/3), radius_k = 1 (the scale of METHOD §3). The ratio's
+/// error is about O(R) (curvature varying over the ball) + O(ε_n / R) (normal error ε_n, O(h^(2/3))
+/// for II), balanced at R ~ h^(1/3). DGtal 2.1's examples comparing II and CNC
+/// (curvature-comparator-ii-cnc-3d: `cnc_mr = 1.0 * sqrt(h)`; the CNC polyscope demo: "r-radius" 1,
+/// "alpha" 0.5) use R = h^(1/2), i.e. parameters::radius(std::sqrt(h)). On the Goursat surface with
+/// II normals of radius 3 h^(1/3), l∞ errors at h = 0.3, 0.2, 0.1: 0.083, 0.057, 0.027 with h^(1/3),
+/// 0.096, 0.074, 0.030 with h^(1/2) (DGtal 2.1: 0.099, 0.082, 0.028).
+#ifndef DLAP_CORRECTED_CURVATURE_H
+#define DLAP_CORRECTED_CURVATURE_H
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/kernel.h"
+#include "dlap/support/named_parameters.h"
+
+namespace dlap {
+
+namespace property_names {
+inline constexpr const char* cnc_mu0 = "f:cnc_mu0";                          ///< double, μ0 of the CNC
+inline constexpr const char* cnc_mu1 = "f:cnc_mu1";                          ///< double, μ1 of the CNC
+inline constexpr const char* icnc_mu0 = "f:icnc_mu0";                        ///< double, μ0 of the ICNC
+inline constexpr const char* icnc_mu1 = "f:icnc_mu1";                        ///< double, μ1 of the ICNC
+inline constexpr const char* cnc_mean_curvature = "f:cnc_mean_curvature";    ///< double, Ĥ_CNC
+inline constexpr const char* icnc_mean_curvature = "f:icnc_mean_curvature";  ///< double, Ĥ_ICNC
+}  // namespace property_names
+
+/// Which corrected normal field (see the file comment).
+enum class Corrected_normal_field {
+  constant,     ///< CNC: u = n̂ on each face, μ1 on the edges
+  interpolated  ///< ICNC: u interpolated from vertex normals (normalised means of n̂)
+};
+
+/// What estimate_corrected_mean_curvatures() did.
+struct Corrected_curvature_summary {
+  double radius = 0.0;          ///< R used
+  std::size_t min_faces = 0;    ///< fewest faces with w_f > 0 in a ball
+  std::size_t max_faces = 0;    ///< most faces with w_f > 0 in a ball
+  std::size_t degenerate = 0;   ///< balls with μ0 <= 0 (normals opposite to the faces): Ĥ = 0
+};
+
+/// The measuring radius for step h: `radius` (absolute) or radius_k h^(1/3) (radius_k = 1).
+/// Throws Input_error if h or R is not a positive finite number.
+inline double corrected_curvature_radius(double h, const Named_parameters& np = {}) {
+  if (!(h > 0) || !std::isfinite(h)) throw Input_error("corrected curvature: the grid step h must be a positive finite number");
+  const double k = np.radius_k_or(1.0);
+  if (!np.radius_value() && (!(k > 0) || !std::isfinite(k)))
+    throw Input_error("corrected curvature: radius_k must be a positive finite number");
+  const double R = np.radius_value() ? *np.radius_value() : k * std::cbrt(h);
+  if (!(R > 0) || !std::isfinite(R)) throw Input_error("corrected curvature: the radius must be a positive finite number");
+  return R;
+}
+
+namespace internal {
+
+inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
+inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+inline void check_measure_input(const Surface_mesh& mesh, const char* what) {
+  if (mesh.number_of_faces() == 0) throw Input_error(std::string(what) + ": the surface is empty");
+  if (mesh.has_garbage()) throw Input_error(std::string(what) + ": the mesh has removed elements; collect_garbage() first");
+}
+
+// The unit normal of a face from a normal map, checked (a zero or non-finite normal has no meaning
+// as a corrected normal).
+template <class NormalMap>
+Eigen::Vector3d corrected_normal(const NormalMap& normals, Face_index f) {
+  Eigen::Vector3d u = to_eigen(Vector_3(get(normals, f)));
+  const double length = u.norm();
+  if (!(length > 0) || !std::isfinite(length))
+    throw Input_error("corrected curvature: face " + std::to_string(std::size_t(f)) + " has a zero or non-finite normal");
+  return u / length;
+}
+
+// μ0 and μ1 densities of a face parametrised by x(s, t), u(s, t) at one point (file comment).
+inline void add_densities(const Eigen::Vector3d& u, const Eigen::Vector3d& us, const Eigen::Vector3d& ut,
+                          const Eigen::Vector3d& xs, const Eigen::Vector3d& xt, double weight, double& mu0, double& mu1) {
+  mu0 += weight * u.dot(xs.cross(xt));
+  mu1 += weight * u.dot(us.cross(xt) + xs.cross(ut));
+}
+
+// ICNC measures of a triangle (u linear) or a quad (x and u bilinear), vertices counter-clockwise.
+inline void interpolated_face_measures(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& u,
+                                       double& mu0, double& mu1) {
+  mu0 = mu1 = 0.0;
+  if (x.size() == 3) {
+    // x = x0 + s (x1 - x0) + t (x2 - x0): constant derivatives, integrands of degree 1; the
+    // edge midpoints (weights 1/6 on the reference triangle of area 1/2) are exact.
+    const Eigen::Vector3d xs = x[1] - x[0], xt = x[2] - x[0], us = u[1] - u[0], ut = u[2] - u[0];
+    const double st[3][2] = {{0.5, 0.0}, {0.5, 0.5}, {0.0, 0.5}};
+    for (const auto& q : st) add_densities(u[0] + q[0] * us + q[1] * ut, us, ut, xs, xt, 1.0 / 6.0, mu0, mu1);
+    return;
+  }
+  // Bilinear patch over [0,1]^2, corners 0 (0,0), 1 (1,0), 2 (1,1), 3 (0,1).
+  const double g[2] = {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)};
+  for (double s : g)
+    for (double t : g) {
+      auto at = [&](const std::vector<Eigen::Vector3d>& v) {
+        return Eigen::Vector3d((1 - s) * (1 - t) * v[0] + s * (1 - t) * v[1] + s * t * v[2] + (1 - s) * t * v[3]);
+      };
+      auto d_s = [&](const std::vector<Eigen::Vector3d>& v) { return Eigen::Vector3d((1 - t) * (v[1] - v[0]) + t * (v[2] - v[3])); };
+      auto d_t = [&](const std::vector<Eigen::Vector3d>& v) { return Eigen::Vector3d((1 - s) * (v[3] - v[0]) + s * (v[2] - v[1])); };
+      add_densities(at(u), d_s(u), d_t(u), d_s(x), d_t(x), 0.25, mu0, mu1);
+    }
+}
+
+}  // namespace internal
+
+/// CNC measures (constant corrected normal u = n̂ per face) into the face maps `mu0` and `mu1`
+/// (Face_index -> double): μ0(f) = < n̂(f) | vector area of f > (h^2 <n̂ | n_s> on a surfel),
+/// μ1(f) = half the sum of μ1(e) over the edges of f. Any polygon faces.
+/// Throws Input_error for an empty mesh or a zero normal.
+template <class NormalMap, class Mu0Map, class Mu1Map>
+void compute_constant_corrected_measures(const Surface_mesh& mesh, const NormalMap& normals, Mu0Map mu0, Mu1Map mu1) {
+  internal::check_measure_input(mesh, "CNC measures");
+  const std::size_t n = mesh.number_of_faces();
+  std::vector<Eigen::Vector3d> u(n);
+  for (std::size_t i = 0; i < n; ++i) u[i] = internal::corrected_normal(normals, Face_index(Surface_mesh::size_type(i)));
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    const Face_index f(static_cast<Surface_mesh::size_type>(i));
+    Eigen::Vector3d area = Eigen::Vector3d::Zero();
+    double m1 = 0.0;
+    for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+      const Eigen::Vector3d a = internal::to_eigen(mesh.point(mesh.source(hh))), b = internal::to_eigen(mesh.point(mesh.target(hh)));
+      area += 0.5 * a.cross(b);
+      const Face_index g = mesh.face(mesh.opposite(hh));
+      if (g == Surface_mesh::null_face()) continue;  // border edge: no jump of u to measure
+      const Eigen::Vector3d axis = u[i].cross(u[std::size_t(g)]);
+      const double sine = axis.norm();
+      if (!(sine > 0)) continue;
+      const double angle = std::atan2(sine, u[i].dot(u[std::size_t(g)]));
+      m1 += 0.5 * angle * (b - a).dot(axis) / sine;  // half of μ1(e) to each side
+    }
+    put(mu0, f, u[i].dot(area));
+    put(mu1, f, m1);
+  });
+}
+
+/// ICNC measures into `mu0`, `mu1`: u at each vertex is the normalised mean of `normals` over the
+/// faces around it, interpolated over the faces (file comment). Triangles and quads.
+/// Throws Input_error for an empty mesh, a zero normal or a face of another degree.
+template <class NormalMap, class Mu0Map, class Mu1Map>
+void compute_interpolated_corrected_measures(const Surface_mesh& mesh, const NormalMap& normals, Mu0Map mu0, Mu1Map mu1) {
+  internal::check_measure_input(mesh, "ICNC measures");
+  const std::size_t n = mesh.number_of_faces();
+  std::vector<Eigen::Vector3d> u(n);
+  for (std::size_t i = 0; i < n; ++i) u[i] = internal::corrected_normal(normals, Face_index(Surface_mesh::size_type(i)));
+  std::vector<Eigen::Vector3d> vertex_u(mesh.number_of_vertices(), Eigen::Vector3d::Zero());
+  for (Vertex_index v : mesh.vertices()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (Face_index f : CGAL::faces_around_target(mesh.halfedge(v), mesh))
+      if (f != Surface_mesh::null_face()) sum += u[std::size_t(f)];
+    const double length = sum.norm();
+    vertex_u[std::size_t(v)] = length > 0 ? Eigen::Vector3d(sum / length) : sum;
+  }
+  for (Face_index f : mesh.faces()) {
+    const std::size_t degree = CGAL::halfedges_around_face(mesh.halfedge(f), mesh).size();
+    if (degree != 3 && degree != 4)
+      throw Input_error("ICNC measures: face " + std::to_string(std::size_t(f)) + " has " + std::to_string(degree) +
+                        " vertices; only triangles and quads are supported");
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<Eigen::Vector3d> x, uv;
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      const Face_index f(static_cast<Surface_mesh::size_type>(i));
+      x.clear();
+      uv.clear();
+      for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+        x.push_back(internal::to_eigen(mesh.point(mesh.source(hh))));
+        uv.push_back(vertex_u[std::size_t(mesh.source(hh))]);
+      }
+      double m0, m1;
+      internal::interpolated_face_measures(x, uv, m0, m1);
+      put(mu0, f, m0);
+      put(mu1, f, m1);
+    }
+  });
+}
+
+/// Ĥ(s) = μ1(B_R(c_s)) / (2 μ0(B_R(c_s))) for every face s, from face measures `mu0`, `mu1`
+/// (Face_index -> double), with c_s the face centroid ("f:centroid" if the mesh has it, ṡ on a
+/// digital surface, else the mean of the vertices) and the ball weights of the file comment.
+/// R from corrected_curvature_radius(h, np). Parallel (parallel = true), deterministic.
+/// Named parameters: radius, radius_k, parallel. Throws Input_error for a bad radius or an
+/// empty mesh, or non-finite measures.
+template <class Mu0Map, class Mu1Map, class CurvatureMap>
+Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Surface_mesh& mesh, double h, const Mu0Map& mu0,
+                                                                   const Mu1Map& mu1, CurvatureMap mean_curvatures,
+                                                                   const Named_parameters& np = {}) {
+  internal::check_measure_input(mesh, "corrected curvature");
+  Corrected_curvature_summary summary;
+  const double R = corrected_curvature_radius(h, np);
+  summary.radius = R;
+  const std::size_t n = mesh.number_of_faces();
+  // Flat copies: the walk below touches each face many times.
+  std::vector<double> m0(n), m1(n);
+  std::vector<Eigen::Vector3d> centre(n);
+  std::vector<std::uint32_t> first(n + 1, 0), corner, neighbour;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(mesh.number_of_vertices());
+  for (Vertex_index v : mesh.vertices()) points.push_back(internal::to_eigen(mesh.point(v)));
+  const auto centroids = mesh.property_map<Face_index, Point_3>(property_names::centroid);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Face_index f(static_cast<Surface_mesh::size_type>(i));
+    m0[i] = get(mu0, f);
+    m1[i] = get(mu1, f);
+    if (!std::isfinite(m0[i]) || !std::isfinite(m1[i]))
+      throw Input_error("corrected curvature: face " + std::to_string(i) + " has a non-finite measure");
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+      corner.push_back(std::uint32_t(mesh.target(hh)));
+      sum += points[std::size_t(mesh.target(hh))];
+      const Face_index g = mesh.face(mesh.opposite(hh));
+      neighbour.push_back(g == Surface_mesh::null_face() ? std::uint32_t(i) : std::uint32_t(g));
+    }
+    first[i + 1] = std::uint32_t(corner.size());
+    centre[i] = centroids.second ? internal::to_eigen(centroids.first[f]) : Eigen::Vector3d(sum / double(first[i + 1] - first[i]));
+  }
+  // Area(f ∩ B) / Area(f), approximated by a ramp between the nearest and farthest of its points.
+  // Faces wholly inside or outside (by the distance to the centre and the face's own radius) skip
+  // the vertices: same result, about three times faster on wide balls.
+  std::vector<double> face_radius(n, 0.0);
+  for (std::size_t f = 0; f < n; ++f)
+    for (std::uint32_t k = first[f]; k < first[f + 1]; ++k)
+      face_radius[f] = std::max(face_radius[f], (points[corner[k]] - centre[f]).norm());
+  auto weight = [&](const Eigen::Vector3d& p, std::size_t f) {
+    const double d_centre = (centre[f] - p).norm();
+    if (d_centre + face_radius[f] <= R) return 1.0;
+    if (d_centre - face_radius[f] >= R) return 0.0;
+    double d_min = d_centre, d_max = d_min;
+    for (std::uint32_t k = first[f]; k < first[f + 1]; ++k) {
+      const double d = (points[corner[k]] - p).norm();
+      d_min = std::min(d_min, d);
+      d_max = std::max(d_max, d);
+    }
+    if (d_max <= R) return 1.0;
+    if (d_min >= R) return 0.0;
+    return (R - d_min) / (d_max - d_min);
+  };
+
+  std::vector<double> result(n, 0.0);
+  std::vector<std::uint32_t> faces_in(n, 0);
+  std::vector<char> degenerate(n, 0);
+  // Per thread: a visit stamp per face (no clearing between balls) and the walk's queue.
+  struct Scratch {
+    std::vector<std::uint32_t> stamp;
+    std::uint32_t current = 0;
+    std::vector<std::uint32_t> queue;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  auto measure_range = [&](std::size_t begin, std::size_t end) {
+    Scratch& local = scratch.local();
+    if (local.stamp.size() != n) local.stamp.assign(n, 0), local.current = 0;
+    for (std::size_t s = begin; s < end; ++s) {
+      if (++local.current == 0) std::fill(local.stamp.begin(), local.stamp.end(), 0), local.current = 1;
+      const Eigen::Vector3d& p = centre[s];
+      double a = 0.0, b = 0.0;
+      std::uint32_t count = 0;
+      local.queue.assign(1, std::uint32_t(s));
+      local.stamp[s] = local.current;
+      for (std::size_t q = 0; q < local.queue.size(); ++q) {
+        const std::size_t f = local.queue[q];
+        const double w = weight(p, f);
+        if (w <= 0.0) continue;
+        a += w * m0[f];
+        b += w * m1[f];
+        ++count;
+        for (std::uint32_t k = first[f]; k < first[f + 1]; ++k) {
+          const std::uint32_t g = neighbour[k];
+          if (local.stamp[g] != local.current) {
+            local.stamp[g] = local.current;
+            local.queue.push_back(g);
+          }
+        }
+      }
+      faces_in[s] = count;
+      if (a > 0.0)
+        result[s] = b / (2.0 * a);
+      else
+        degenerate[s] = 1;
+    }
+  };
+  if (np.parallel_or(true))
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) { measure_range(r.begin(), r.end()); });
+  else
+    measure_range(0, n);
+  summary.min_faces = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    put(mean_curvatures, Face_index(Surface_mesh::size_type(i)), result[i]);
+    summary.min_faces = std::min<std::size_t>(summary.min_faces, faces_in[i]);
+    summary.max_faces = std::max<std::size_t>(summary.max_faces, faces_in[i]);
+    summary.degenerate += std::size_t(degenerate[i]);
+  }
+  return summary;
+}
+
+/// One call: the CNC or ICNC measures of `normals` (kept in the face maps "f:cnc_mu0",
+/// "f:cnc_mu1" or "f:icnc_mu0", "f:icnc_mu1" of the mesh, created if absent) and Ĥ into
+/// `mean_curvatures`. Named parameters as estimate_mean_curvatures_from_measures().
+template <class NormalMap, class CurvatureMap>
+Corrected_curvature_summary estimate_corrected_mean_curvatures(Surface_mesh& mesh, double h, const NormalMap& normals,
+                                                               CurvatureMap mean_curvatures,
+                                                               Corrected_normal_field field = Corrected_normal_field::constant,
+                                                               const Named_parameters& np = {}) {
+  const bool constant = field == Corrected_normal_field::constant;
+  auto mu0 = mesh.add_property_map<Face_index, double>(constant ? property_names::cnc_mu0 : property_names::icnc_mu0, 0.0).first;
+  auto mu1 = mesh.add_property_map<Face_index, double>(constant ? property_names::cnc_mu1 : property_names::icnc_mu1, 0.0).first;
+  if (constant)
+    compute_constant_corrected_measures(mesh, normals, mu0, mu1);
+  else
+    compute_interpolated_corrected_measures(mesh, normals, mu0, mu1);
+  return estimate_mean_curvatures_from_measures(mesh, h, mu0, mu1, mean_curvatures, np);
+}
+
+}  // namespace dlap
+
+#endif

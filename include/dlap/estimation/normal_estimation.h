@@ -1,0 +1,395 @@
+/// \file
+/// Normal estimators and surfel measures on the digital surface (METHOD §3).
+///
+/// Every estimator writes a face property map of the digital surface (a writable property
+/// map from Face_index to Vector_3, e.g. `mesh.add_property_map<Face_index, Vector_3>("f:normal")`),
+/// with unit normals pointing outward:
+///  - estimate_trivial_normals: n_s = σ e_i;
+///  - estimate_true_normals: the normal of the true surface at ξ(ṡ) (implicit shapes, meshes);
+///  - estimate_ii_normals: Integral Invariants (Coeurjolly, Lachaud, Levallois 2014), with the
+///    II mean curvature Ĥ_II from the same pass; exact row sums, O((R/h)^2) per surfel;
+///  - estimate_ii_normals_brute_force: the same by scanning the ball, O((R/h)^3), the reference;
+///  - estimate_jet_normals, estimate_vcm_normals: CGAL's point-set estimators on the centroids.
+///
+/// compute_surfel_measures then gives μ(s) = h^2 |n̂(s) · n_s| and the estimated area Σ μ.
+#ifndef DLAP_NORMAL_ESTIMATION_H
+#define DLAP_NORMAL_ESTIMATION_H
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dlap/volume/binary_volume.h"
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/kernel.h"
+#include "dlap/support/named_parameters.h"
+
+namespace dlap {
+
+namespace property_names {
+inline constexpr const char* normal = "f:normal";                         ///< Vector_3, estimated normal
+inline constexpr const char* measure = "f:mu";                            ///< double, μ(s)
+inline constexpr const char* ii_mean_curvature = "f:ii_mean_curvature";  ///< double, Ĥ_II
+}  // namespace property_names
+
+/// What estimate_ii_normals() did.
+struct II_summary {
+  double radius = 0.0;          ///< R used
+  std::size_t fallbacks = 0;    ///< surfels whose covariance was degenerate: trivial normal used
+  double min_ball_volume_fraction = 1.0;  ///< min over surfels of |X_R| h^3 / (4/3 π R^3)
+  double max_ball_volume_fraction = 0.0;  ///< max over surfels of the same
+};
+
+/// The II radius for step h: parameters radius (absolute) or radius_k (R = k h^(1/3), k = 2).
+/// Throws Input_error if R is not finite or R < h (the ball would hold a handful of voxels).
+inline double ii_radius(double h, const Named_parameters& np = {}) {
+  const double k = np.radius_k_or(2.0);
+  const double R = np.radius_value() ? *np.radius_value() : k * std::cbrt(h);
+  if (!(R > 0.0) || !std::isfinite(R)) throw Input_error("the II radius must be a positive finite number");
+  if (R < h)
+    throw Input_error("the II radius R = " + std::to_string(R) + " is smaller than the grid step h = " + std::to_string(h) +
+                      "; use R >= h (R = k h^(1/3) with k >= h^(2/3))");
+  return R;
+}
+
+namespace internal {
+
+// Integer moments of X_R about the voxel m (the inside/outside voxel of the surfel with the
+// lower coordinate along its axis), in voxel units: count, Σ d, Σ d d^T (xx, xy, xz, yy, yz, zz).
+struct Ball_moments {
+  std::int64_t count = 0;
+  std::array<std::int64_t, 3> first{0, 0, 0};
+  std::array<std::int64_t, 6> second{0, 0, 0, 0, 0, 0};
+};
+
+// A digital ball of radius rho (in voxels) around the point c + e / 2 (e in {0, 1}^3): voxel
+// c + d is in it iff |2d - e|^2 <= 4 rho^2 (doubled coordinates keep the test exact). With
+// e = e_axis and c the lower voxel of a surfel, it is the ball around the surfel centroid;
+// with e = 0, the ball around the voxel c. Stored as rows along x: for each (dy, dz), the
+// range [x0, x1] of dx.
+struct Ball_rows {
+  struct Row {
+    int dy, dz, x0, x1;
+  };
+  std::vector<Row> rows;
+  std::array<int, 3> e{0, 0, 0};
+  double rho = 0.0;
+  int reach = 0;  // max |d| component
+
+  Ball_rows(double radius, const std::array<int, 3>& offset) : e(offset), rho(radius) {
+    reach = int(std::ceil(rho)) + 1;
+    for (int dz = -reach; dz <= reach; ++dz)
+      for (int dy = -reach; dy <= reach; ++dy) {
+        int x0 = -reach, x1 = reach;
+        while (x0 <= x1 && !contains(x0, dy, dz)) ++x0;
+        while (x1 >= x0 && !contains(x1, dy, dz)) --x1;
+        if (x0 <= x1) rows.push_back({dy, dz, x0, x1});
+      }
+  }
+  bool contains(int dx, int dy, int dz) const {
+    const double rx = 2.0 * dx - e[0], ry = 2.0 * dy - e[1], rz = 2.0 * dz - e[2];
+    return rx * rx + ry * ry + rz * rz <= 4.0 * rho * rho;
+  }
+};
+
+// Runs of inside voxels along x for every row (y, z) of a volume, in box coordinates.
+class Row_runs {
+ public:
+  template <class Storage>
+  explicit Row_runs(const Binary_volume<Storage>& volume) : dims_(volume.dims()) {
+    const std::size_t nx = std::size_t(dims_[0]), rows = std::size_t(dims_[1]) * std::size_t(dims_[2]);
+    offsets_.assign(rows + 1, 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t base = r * nx;
+      bool inside = false;
+      for (std::size_t x = 0; x < nx; ++x) {
+        const bool v = volume.at(base + x);
+        if (v && !inside) runs_.push_back({int(x), 0});
+        if (!v && inside) runs_.back()[1] = int(x) - 1;
+        inside = v;
+      }
+      if (inside) runs_.back()[1] = int(nx) - 1;
+      offsets_[r + 1] = runs_.size();
+    }
+  }
+
+  // Adds the moments of the inside voxels of row (y, z) with x in [x0, x1] (box coordinates),
+  // relative to the voxel (mx, my, mz).
+  void accumulate(int y, int z, int x0, int x1, int mx, int my, int mz, Ball_moments& m) const {
+    if (y < 0 || z < 0 || y >= dims_[1] || z >= dims_[2]) return;
+    x0 = std::max(x0, 0);
+    x1 = std::min(x1, dims_[0] - 1);
+    const std::size_t r = std::size_t(y) + std::size_t(dims_[1]) * std::size_t(z);
+    std::int64_t c = 0, sx = 0, sxx = 0;
+    for (std::size_t i = offsets_[r]; i < offsets_[r + 1]; ++i) {
+      const std::int64_t a = std::max(runs_[i][0], x0) - mx, b = std::min(runs_[i][1], x1) - mx;
+      if (a > b) continue;
+      // Sums of 1, x, x^2 over the integers a..b.
+      c += b - a + 1;
+      sx += (b * (b + 1) - (a - 1) * a) / 2;
+      sxx += (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+    }
+    if (c == 0) return;
+    const std::int64_t dy = y - my, dz = z - mz;
+    m.count += c;
+    m.first[0] += sx;
+    m.first[1] += dy * c;
+    m.first[2] += dz * c;
+    m.second[0] += sxx;
+    m.second[1] += dy * sx;
+    m.second[2] += dz * sx;
+    m.second[3] += dy * dy * c;
+    m.second[4] += dy * dz * c;
+    m.second[5] += dz * dz * c;
+  }
+
+ private:
+  std::array<int, 3> dims_;
+  std::vector<std::size_t> offsets_;
+  std::vector<std::array<int, 2>> runs_;
+};
+
+// The voxel m of a surfel: the lower of its two voxels along its axis.
+inline Lattice_point lower_voxel(const Surfel& s) {
+  Lattice_point m = s.voxel;
+  if (s.sign < 0) m[s.axis] -= 1;
+  return m;
+}
+
+struct II_estimate {
+  Eigen::Vector3d normal;
+  double mean_curvature;
+  double volume;  // h^3 |X_R|
+  bool fallback;
+};
+
+// Centred covariance Σ (d - mean)(d - mean)^T of the moments, in voxel units.
+inline Eigen::Matrix3d centred_covariance(const Ball_moments& m, Eigen::Vector3d& mean) {
+  const double n = double(m.count);
+  mean = Eigen::Vector3d(double(m.first[0]) / n, double(m.first[1]) / n, double(m.first[2]) / n);
+  Eigen::Matrix3d J;
+  J(0, 0) = double(m.second[0]) - n * mean[0] * mean[0];
+  J(0, 1) = J(1, 0) = double(m.second[1]) - n * mean[0] * mean[1];
+  J(0, 2) = J(2, 0) = double(m.second[2]) - n * mean[0] * mean[2];
+  J(1, 1) = double(m.second[3]) - n * mean[1] * mean[1];
+  J(1, 2) = J(2, 1) = double(m.second[4]) - n * mean[1] * mean[2];
+  J(2, 2) = double(m.second[5]) - n * mean[2] * mean[2];
+  return J;
+}
+
+// Normal and Ĥ_II of one surfel (METHOD §3): normal = eigenvector of the smallest eigenvalue
+// of J (its scale h^5 does not change it), oriented along `outward` (ṡ - b, or the trivial
+// normal when that is ambiguous); Ĥ_II = 8/(3R) - 4V/(πR^4) with V = h^3 count.
+inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count,
+                                      const Surfel& s, double h, double R) {
+  II_estimate e;
+  e.volume = count * h * h * h;
+  e.mean_curvature = 8.0 / (3.0 * R) - 4.0 * e.volume / (M_PI * R * R * R * R);
+  Eigen::Vector3d trivial = Eigen::Vector3d::Zero();
+  trivial[s.axis] = s.sign;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(J);
+  const Eigen::Vector3d values = solver.eigenvalues();
+  const Eigen::Vector3d normal = solver.eigenvectors().col(0);
+  e.fallback = !(solver.info() == Eigen::Success) || !normal.allFinite() || !(count > 0) ||
+               !(values[1] - values[0] > 1e-12 * std::abs(values[2]));
+  if (e.fallback) {
+    e.normal = trivial;
+    return e;
+  }
+  const double side = normal.dot(outward);
+  const double orientation = std::abs(side) > 1e-9 ? side : normal.dot(trivial);
+  e.normal = orientation < 0 ? Eigen::Vector3d(-normal) : normal;
+  return e;
+}
+
+// Shared driver of the fast and brute-force II estimators.
+template <bool brute_force, class Storage, class NormalMap, class CurvatureMap>
+II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
+                       CurvatureMap* curvatures, const Named_parameters& np) {
+  const double h = volume.h();
+  II_summary summary;
+  summary.radius = ii_radius(h, np);
+  const double R = summary.radius, rho = R / h;
+  const auto cells = surfel_map(surface);
+  if (!cells) throw Input_error("the mesh is not a digital surface (no \"f:surfel\" property)");
+  const std::size_t n = surface.number_of_faces();
+  if (n == 0) throw Input_error("the digital surface is empty");
+  {
+    // R larger than the object: every ball would cover it whole and measure nothing local.
+    Lattice_point lo = cells[Face_index(0)].voxel, hi = lo;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Lattice_point& z = cells[Face_index(Surface_mesh::size_type(i))].voxel;
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], z[a]), hi[a] = std::max(hi[a], z[a]);
+    }
+    const int extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) + 1;
+    if (rho > double(extent))
+      throw Input_error("the II radius R = " + std::to_string(R) + " is larger than the shape (" +
+                        std::to_string(extent * h) + " across); use a smaller R");
+  }
+  const II_kernel kernel = np.ii_kernel_or(II_kernel::centroid);
+  const Ball_rows centroid_balls[3] = {Ball_rows(rho, {1, 0, 0}), Ball_rows(rho, {0, 1, 0}), Ball_rows(rho, {0, 0, 1})};
+  const Ball_rows voxel_ball(rho, {0, 0, 0});
+  std::unique_ptr<Row_runs> runs;
+  if constexpr (!brute_force) runs = std::make_unique<Row_runs>(volume);
+  std::vector<II_estimate> estimates(n);
+  const Lattice_point lower = volume.lower();
+  // Moments of X_R for the ball `ball` placed at voxel c, about c.
+  auto moments_at = [&](const Lattice_point& c, const Ball_rows& ball) {
+    Ball_moments moments;
+    if constexpr (brute_force) {
+      for (int dz = -ball.reach; dz <= ball.reach; ++dz)
+        for (int dy = -ball.reach; dy <= ball.reach; ++dy)
+          for (int dx = -ball.reach; dx <= ball.reach; ++dx) {
+            if (!ball.contains(dx, dy, dz) || !volume.contains({c[0] + dx, c[1] + dy, c[2] + dz})) continue;
+            moments.count += 1;
+            moments.first[0] += dx, moments.first[1] += dy, moments.first[2] += dz;
+            moments.second[0] += dx * dx, moments.second[1] += dx * dy, moments.second[2] += dx * dz;
+            moments.second[3] += dy * dy, moments.second[4] += dy * dz, moments.second[5] += dz * dz;
+          }
+    } else {
+      const int cx = c[0] - lower[0], cy = c[1] - lower[1], cz = c[2] - lower[2];
+      for (const auto& row : ball.rows) runs->accumulate(cy + row.dy, cz + row.dz, cx + row.x0, cx + row.x1, cx, cy, cz, moments);
+    }
+    return moments;
+  };
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> cancelled{false};
+  const auto& callback = np.callback_value();
+  auto estimate_range = [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last && !cancelled; ++i) {
+      const Surfel s = cells[Face_index(Surface_mesh::size_type(i))];
+      Eigen::Vector3d mean;
+      if (kernel == II_kernel::centroid) {
+        const Ball_moments m = moments_at(lower_voxel(s), centroid_balls[s.axis]);
+        const Eigen::Matrix3d J = centred_covariance(m, mean);
+        Eigen::Vector3d towards_centroid = -mean;  // ṡ - b, about the lower voxel
+        towards_centroid[s.axis] += 0.5;
+        estimates[i] = ii_from_covariance(J, towards_centroid, double(m.count), s, h, R);
+      } else {
+        Lattice_point outer = s.voxel;
+        outer[s.axis] += s.sign;
+        const Ball_moments in = moments_at(s.voxel, voxel_ball), out = moments_at(outer, voxel_ball);
+        Eigen::Vector3d mean_out;
+        const Eigen::Matrix3d J = 0.5 * (centred_covariance(in, mean) + centred_covariance(out, mean_out));
+        Eigen::Vector3d trivial = Eigen::Vector3d::Zero();
+        trivial[s.axis] = s.sign;
+        estimates[i] = ii_from_covariance(J, trivial, 0.5 * double(in.count + out.count), s, h, R);
+      }
+    }
+    const std::size_t total = done += last - first;
+    if (callback && *callback && !(*callback)(double(total) / double(n))) cancelled = true;
+  };
+  if (np.parallel_or(true))
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) { estimate_range(r.begin(), r.end()); });
+  else
+    for (std::size_t i = 0; i < n; i += 256) estimate_range(i, std::min(n, i + 256));
+  if (cancelled) throw Error("integral invariant estimation cancelled");
+  const double ball = 4.0 / 3.0 * M_PI * R * R * R;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Face_index f{Surface_mesh::size_type(i)};
+    const II_estimate& e = estimates[i];
+    put(normals, f, Vector_3(e.normal[0], e.normal[1], e.normal[2]));
+    if (curvatures) put(*curvatures, f, e.mean_curvature);
+    summary.fallbacks += e.fallback ? 1 : 0;
+    summary.min_ball_volume_fraction = std::min(summary.min_ball_volume_fraction, e.volume / ball);
+    summary.max_ball_volume_fraction = std::max(summary.max_ball_volume_fraction, e.volume / ball);
+  }
+  return summary;
+}
+
+}  // namespace internal
+
+/// Trivial normals n_s = σ e_i.
+template <class NormalMap>
+void estimate_trivial_normals(const Surface_mesh& surface, NormalMap normals) {
+  const auto trivial = trivial_normal_map(surface);
+  for (Face_index f : surface.faces()) put(normals, f, trivial[f]);
+}
+
+/// True normals: `shape.normal(shape.project(ṡ))`, for a Shape with Eigen::Vector3d
+/// project(x) and normal(p) (Implicit_shape, Mesh_shape).
+template <class Shape, class NormalMap>
+void estimate_true_normals(const Surface_mesh& surface, const Shape& shape, NormalMap normals,
+                           const Named_parameters& np = {}) {
+  const auto centroids = centroid_map(surface);
+  const std::size_t n = surface.number_of_faces();
+  std::vector<Vector_3> result(n);
+  auto run = [&](std::size_t i) {
+    const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
+    const Eigen::Vector3d p = shape.project(Eigen::Vector3d(c.x(), c.y(), c.z()));
+    const Eigen::Vector3d v = shape.normal(p);
+    result[i] = Vector_3(v[0], v[1], v[2]);
+  };
+  if (np.parallel_or(true))
+    tbb::parallel_for(std::size_t(0), n, run);
+  else
+    for (std::size_t i = 0; i < n; ++i) run(i);
+  for (std::size_t i = 0; i < n; ++i) put(normals, Face_index(Surface_mesh::size_type(i)), result[i]);
+}
+
+/// Integral Invariant normals (METHOD §3) of the digital surface of `volume`, and Ĥ_II in
+/// `mean_curvatures` (a writable Face_index -> double map). X_R(s) is the set of inside voxels
+/// whose centre lies in the ball of radius R around the centroid ṡ, R = radius or
+/// radius_k h^(1/3) (radius_k = 2). The ball is summed row by row from the runs of inside
+/// voxels along x, in exact integer arithmetic: O((R/h)^2) per surfel, parallel (parallel = true).
+/// Fallback: a surfel whose covariance has a double smallest eigenvalue gets its trivial
+/// normal (counted in II_summary::fallbacks). Throws Input_error for R < h or R larger than the shape.
+/// ii_kernel = II_kernel::dgtal reproduces DGtal 2.1 (balls on the inner and outer voxels,
+/// covariances averaged, oriented by the trivial normal; V is the mean of the two counts).
+template <class Storage, class NormalMap, class CurvatureMap>
+II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
+                               CurvatureMap mean_curvatures, const Named_parameters& np = {}) {
+  return internal::estimate_ii<false>(surface, volume, normals, &mean_curvatures, np);
+}
+/// The same without Ĥ_II.
+template <class Storage, class NormalMap>
+II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
+                               const Named_parameters& np = {}) {
+  return internal::estimate_ii<false>(surface, volume, normals, static_cast<Surface_mesh::Property_map<Face_index, double>*>(nullptr), np);
+}
+
+/// The same estimate by scanning every voxel of the ball's bounding cube: O((R/h)^3) per
+/// surfel. The reference of the tests; results equal estimate_ii_normals' exactly.
+template <class Storage, class NormalMap, class CurvatureMap>
+II_summary estimate_ii_normals_brute_force(const Surface_mesh& surface, const Binary_volume<Storage>& volume,
+                                           NormalMap normals, CurvatureMap mean_curvatures,
+                                           const Named_parameters& np = {}) {
+  return internal::estimate_ii<true>(surface, volume, normals, &mean_curvatures, np);
+}
+
+/// μ(s) = h^2 |n̂(s) · n_s| into `measures`; returns the estimated area Σ μ (METHOD §3).
+template <class NormalMap, class MeasureMap>
+double compute_surfel_measures(const Surface_mesh& surface, double h, const NormalMap& normals, MeasureMap measures) {
+  const auto trivial = trivial_normal_map(surface);
+  double area = 0.0;
+  for (Face_index f : surface.faces()) {
+    const double mu = h * h * std::abs(get(normals, f) * trivial[f]);
+    put(measures, f, mu);
+    area += mu;
+  }
+  return area;
+}
+
+/// CGAL's jet_estimate_normals (degree 2) on the surfel centroids: the `neighbors` nearest
+/// (default 48), or all centroids within `radius` if given (then `neighbors` caps their
+/// number, 0 = no cap); oriented outward (towards the trivial normal).
+void estimate_jet_normals(const Surface_mesh& surface, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+                          const Named_parameters& np = {});
+/// CGAL's vcm_estimate_normals on the surfel centroids, offset radius R = radius or
+/// radius_k h^(1/3) (k = 2), Voronoi covariances (CGAL::compute_vcm) averaged over the
+/// centroids within R / 2; oriented outward (towards the trivial normal).
+void estimate_vcm_normals(const Surface_mesh& surface, double h, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+                          const Named_parameters& np = {});
+
+}  // namespace dlap
+
+#endif

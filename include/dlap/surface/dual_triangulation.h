@@ -1,0 +1,150 @@
+/// \file
+/// The dual triangulation Γ of a digital surface and its projection Γ^P (METHOD §2).
+///
+/// Vertex i of Γ is the centroid of surfel i (face i of the quad mesh); each vertex of the
+/// quad mesh (a pointel umbrella of 3 to 6 surfels, in cyclic order) becomes one polygon of Γ,
+/// triangulated without new vertices by the triangulation of least total diagonal length
+/// (for a quad: the shorter diagonal). Triangles are counter-clockwise seen from outside.
+/// Γ^P has the same connectivity with vertex i moved to ξ(ṡ_i).
+#ifndef DLAP_DUAL_TRIANGULATION_H
+#define DLAP_DUAL_TRIANGULATION_H
+
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <unordered_set>
+#include <vector>
+
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/kernel.h"
+
+namespace dlap {
+
+namespace internal {
+
+// Triangulation of the polygon `ring` (indices into `points`) of least total diagonal length,
+// by dynamic programming over sub-polygons (rings here have at most a dozen vertices).
+// Diagonals already in `edges` (linels, or diagonals of other rings) are not allowed, since
+// they would give an edge three or more triangles; the chosen diagonals are added to `edges`.
+// Returns false when every triangulation of the ring needs such a diagonal.
+inline bool triangulate_ring(const std::vector<std::size_t>& ring, const std::vector<Point_3>& points,
+                             std::unordered_set<std::uint64_t>& edges,
+                             std::vector<std::array<std::size_t, 3>>& triangles) {
+  const std::size_t k = ring.size();
+  auto edge_key = [&](std::size_t a, std::size_t b) {
+    const std::uint64_t u = ring[a], v = ring[b];
+    return std::min(u, v) << 32 | std::max(u, v);
+  };
+  const double forbidden = std::numeric_limits<double>::infinity();
+  auto diagonal_cost = [&](std::size_t a, std::size_t b) {
+    if (edges.count(edge_key(a, b))) return forbidden;
+    return std::sqrt(CGAL::squared_distance(points[ring[a]], points[ring[b]]));
+  };
+  // cost[i][j]: least diagonal length inside the sub-polygon i..j; split[i][j]: its apex.
+  std::vector<std::vector<double>> cost(k, std::vector<double>(k, 0.0));
+  std::vector<std::vector<std::size_t>> split(k, std::vector<std::size_t>(k, 0));
+  for (std::size_t gap = 2; gap < k; ++gap)
+    for (std::size_t i = 0; i + gap < k; ++i) {
+      const std::size_t j = i + gap;
+      cost[i][j] = forbidden;
+      for (std::size_t m = i + 1; m < j; ++m) {
+        double c = cost[i][m] + cost[m][j];
+        if (m - i > 1) c += diagonal_cost(i, m);
+        if (j - m > 1) c += diagonal_cost(m, j);
+        if (c < cost[i][j]) {
+          cost[i][j] = c;
+          split[i][j] = m;
+        }
+      }
+    }
+  if (k > 3 && cost[0][k - 1] == forbidden) return false;
+  std::function<void(std::size_t, std::size_t)> emit = [&](std::size_t i, std::size_t j) {
+    if (j - i < 2) return;
+    const std::size_t m = split[i][j];
+    triangles.push_back({ring[i], ring[m], ring[j]});
+    if (m - i > 1) edges.insert(edge_key(i, m));
+    if (j - m > 1) edges.insert(edge_key(m, j));
+    emit(i, m);
+    emit(m, j);
+  };
+  emit(0, k - 1);
+  return true;
+}
+
+}  // namespace internal
+
+/// The umbrella of every quad-mesh vertex: the faces around it, counter-clockwise seen from
+/// outside (the orbit opposite(next(h)) turns clockwise, so it is reversed).
+inline std::vector<std::vector<std::size_t>> pointel_umbrellas(const Surface_mesh& quad_mesh) {
+  std::vector<std::vector<std::size_t>> umbrellas;
+  umbrellas.reserve(quad_mesh.number_of_vertices());
+  for (Vertex_index v : quad_mesh.vertices()) {
+    std::vector<std::size_t> ring;
+    const auto start = quad_mesh.halfedge(v);
+    auto h = start;
+    do {
+      ring.push_back(std::size_t(quad_mesh.face(h)));
+      h = quad_mesh.opposite(quad_mesh.next(h));
+    } while (h != start);
+    std::reverse(ring.begin(), ring.end());
+    umbrellas.push_back(std::move(ring));
+  }
+  return umbrellas;
+}
+
+/// Builds Γ with vertex i at `vertex_position(i)` (a surfel's centroid for Γ, ξ of it for Γ^P).
+/// Throws Error if the triangulated umbrellas do not form a polygon mesh.
+template <class VertexPosition>
+void make_dual_triangulation(const Surface_mesh& quad_mesh, VertexPosition vertex_position, Surface_mesh& gamma) {
+  const std::size_t n = quad_mesh.number_of_faces();
+  std::vector<Point_3> points(n);
+  for (std::size_t i = 0; i < n; ++i) points[i] = vertex_position(i);
+  std::vector<std::array<std::size_t, 3>> triangles;
+  triangles.reserve(2 * n);
+  // The triangulation is chosen on the unprojected centroids so that Γ and Γ^P share it.
+  const auto centroids = centroid_map(quad_mesh);
+  std::vector<Point_3> centres(n);
+  for (std::size_t i = 0; i < n; ++i) centres[i] = centroids[Face_index(Surface_mesh::size_type(i))];
+  const auto umbrellas = pointel_umbrellas(quad_mesh);
+  std::unordered_set<std::uint64_t> edges;  // linels first: they are edges of Γ whatever the diagonals
+  for (const auto& ring : umbrellas)
+    for (std::size_t a = 0; a < ring.size(); ++a) {
+      const std::uint64_t u = ring[a], v = ring[(a + 1) % ring.size()];
+      edges.insert(std::min(u, v) << 32 | std::max(u, v));
+    }
+  for (const auto& ring : umbrellas)
+    if (!internal::triangulate_ring(ring, centres, edges, triangles))
+      throw Error("a pointel umbrella of this digital surface cannot be triangulated without a repeated edge");
+  if (!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(triangles))
+    throw Error("the dual triangulation of this digital surface is not a polygon mesh");
+  gamma.clear();
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, gamma);
+}
+
+/// Γ: vertex i at the centroid of surfel i.
+inline Surface_mesh make_dual_triangulation(const Surface_mesh& quad_mesh) {
+  const auto centroids = centroid_map(quad_mesh);
+  Surface_mesh gamma;
+  make_dual_triangulation(
+      quad_mesh, [&](std::size_t i) { return centroids[Face_index(Surface_mesh::size_type(i))]; }, gamma);
+  return gamma;
+}
+
+/// Γ^P: vertex i at projection(centroid of surfel i), e.g. ξ of an implicit shape.
+template <class Projection>
+Surface_mesh make_projected_dual_triangulation(const Surface_mesh& quad_mesh, Projection projection) {
+  const auto centroids = centroid_map(quad_mesh);
+  Surface_mesh gamma;
+  make_dual_triangulation(
+      quad_mesh, [&](std::size_t i) { return projection(centroids[Face_index(Surface_mesh::size_type(i))]); },
+      gamma);
+  return gamma;
+}
+
+}  // namespace dlap
+
+#endif

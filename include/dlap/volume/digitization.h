@@ -1,0 +1,105 @@
+/// \file
+/// Gauss digitization (METHOD §1): D_h(M) = { z in Z^3 : h z in M }.
+///
+/// Works with any `Shape` that models the concept
+///
+///     Bounding_box bounding_box() const;          // a box containing M
+///     bool contains(const Eigen::Vector3d&) const; // p in M (points on the boundary are inside);
+///                                                 // must be safe to call from several threads
+///
+/// e.g. the implicit shapes of implicit_shapes.h and Mesh_shape of mesh_input.h.
+#ifndef DLAP_DIGITIZATION_H
+#define DLAP_DIGITIZATION_H
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "dlap/volume/binary_volume.h"
+#include "dlap/volume/bounding_box.h"
+#include "dlap/support/errors.h"
+
+namespace dlap {
+
+/// Options of gauss_digitize(); the defaults are what the experiments use.
+struct Digitization_options {
+  /// Empty voxels added around the box of the shape, so that its surface is closed.
+  int margin = 1;
+  /// Evaluate the shape on all cores (TBB). Turn off for a shape that is not thread-safe.
+  bool parallel = true;
+};
+
+/// Lattice box [lower, lower + dims) covering `box` at step h plus `margin` voxels on each side.
+/// Throws Input_error for a bad h or box, Resource_error when the box has too many voxels.
+template <class Storage = Byte_storage>
+Binary_volume<Storage> make_empty_volume(const Bounding_box& box, double h, int margin = 1) {
+  if (!(h > 0.0) || !std::isfinite(h))
+    throw Input_error("grid step h must be a positive finite number (got " + std::to_string(h) + ")");
+  if (!box.is_valid()) throw Input_error("the shape's bounding box is empty or not finite");
+  if (margin < 0) throw Input_error("digitization margin must be >= 0");
+  Lattice_point lower;
+  std::array<int, 3> dims;
+  double voxels = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = std::floor(box.min[a] / h) - margin;
+    const double hi = std::ceil(box.max[a] / h) + margin;
+    if (!(lo > -2e9 && hi < 2e9 && hi - lo + 1 < 2e9))
+      throw Resource_error("the grid of step h = " + std::to_string(h) + " has too many voxels along an axis");
+    lower[a] = int(lo);
+    dims[a] = int(hi - lo + 1);
+    voxels *= double(dims[a]);
+  }
+  // Voxel count grows as h^-3: tell the user which step would fit.
+  const double limit_voxels = double(memory_limit_bytes()) / Storage::bytes_per_voxel;
+  char hint[128];
+  std::snprintf(hint, sizeof hint, "a step h >= %.3g would fit", h * std::cbrt(voxels / limit_voxels) * 1.01);
+  check_memory(voxels * Storage::bytes_per_voxel,
+               "digitizing at h = " + std::to_string(h) + " (" + std::to_string(dims[0]) + " x " +
+                   std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " voxels)",
+               hint);
+  return Binary_volume<Storage>(lower, dims, h);
+}
+
+/// Gauss digitization of `shape` at step h: voxel z is inside iff shape.contains(h z).
+/// The result covers the shape's bounding box plus options.margin empty voxels.
+template <class Storage = Byte_storage, class Shape>
+Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digitization_options& options = {}) {
+  Binary_volume<Storage> volume = make_empty_volume<Storage>(shape.bounding_box(), h, options.margin);
+  const std::size_t n = volume.size();
+  // Chunks are multiples of the storage's write granularity so that threads never share a word.
+  const std::size_t chunk = std::size_t(64) * 1024;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  auto digitize_chunks = [&](std::size_t first, std::size_t last) {
+    for (std::size_t c = first; c < last; ++c) {
+      const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
+      Lattice_point z = volume.point(begin);
+      const Lattice_point lo = volume.lower(), hi = volume.upper();
+      for (std::size_t i = begin; i < end; ++i) {
+        volume.set_at(i, shape.contains(Eigen::Vector3d(h * z[0], h * z[1], h * z[2])));
+        if (++z[0] > hi[0]) {
+          z[0] = lo[0];
+          if (++z[1] > hi[1]) {
+            z[1] = lo[1];
+            ++z[2];
+          }
+        }
+      }
+    }
+  };
+  static_assert(std::size_t(64) * 1024 % Storage::write_granularity == 0, "chunk must align with storage words");
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks),
+                      [&](const tbb::blocked_range<std::size_t>& r) { digitize_chunks(r.begin(), r.end()); });
+  else
+    digitize_chunks(0, chunks);
+  return volume;
+}
+
+}  // namespace dlap
+
+#endif

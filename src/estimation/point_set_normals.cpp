@@ -1,0 +1,119 @@
+// CGAL's point-set normal estimators on surfel centroids (kept in one translation unit:
+// these headers are slow to compile).
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/property_map.h>
+#include <CGAL/vcm_estimate_normals.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+
+#include <cmath>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "dlap/internal/cell_grid.h"
+#include "dlap/estimation/normal_estimation.h"
+
+namespace dlap {
+namespace {
+
+// The face index travels with each point: CGAL's estimators may reorder the range.
+using Point_with_normal = std::tuple<Point_3, Vector_3, std::size_t>;
+using Point_map = CGAL::Nth_of_tuple_property_map<0, Point_with_normal>;
+using Normal_map = CGAL::Nth_of_tuple_property_map<1, Point_with_normal>;
+
+std::vector<Point_with_normal> centroids_of(const Surface_mesh& surface) {
+  const auto centroids = centroid_map(surface);
+  if (!centroids) throw Input_error("the mesh is not a digital surface (no \"f:centroid\" property)");
+  if (surface.number_of_faces() < 6) throw Input_error("too few surfels for a point-set normal estimator");
+  std::vector<Point_with_normal> points;
+  points.reserve(surface.number_of_faces());
+  for (Face_index f : surface.faces()) points.emplace_back(centroids[f], Vector_3(0, 0, 0), std::size_t(f));
+  return points;
+}
+
+// Unit normals, flipped towards the sum of the trivial normals of the surfel and of its four
+// edge neighbours (CGAL's estimators leave the sign free; the surfel's own trivial normal alone
+// can be orthogonal to the true one, e.g. a side surfel at a pole of a sphere). A degenerate
+// estimate falls back to the trivial normal.
+void store_oriented(const Surface_mesh& surface, const std::vector<Point_with_normal>& points,
+                    Surface_mesh::Property_map<Face_index, Vector_3> normals) {
+  const auto trivial = trivial_normal_map(surface);
+  for (const Point_with_normal& p : points) {
+    const Face_index f{Surface_mesh::size_type(std::get<2>(p))};
+    Vector_3 n = std::get<1>(p);
+    const double length = std::sqrt(n.squared_length());
+    if (!(length > 0) || !std::isfinite(length)) {
+      normals[f] = trivial[f];
+      continue;
+    }
+    n = n / length;
+    Vector_3 outward = trivial[f];
+    for (auto h : CGAL::halfedges_around_face(surface.halfedge(f), surface))
+      outward = outward + trivial[surface.face(surface.opposite(h))];
+    normals[f] = n * outward < 0 ? -n : n;
+  }
+}
+
+}  // namespace
+
+void estimate_jet_normals(const Surface_mesh& surface, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+                          const Named_parameters& np) {
+  std::vector<Point_with_normal> points = centroids_of(surface);
+  const int k = np.neighbors_or(np.radius_value() ? 0 : 48);
+  if (k < 6 && !(np.radius_value() && k == 0)) throw Input_error("jet fitting needs at least 6 neighbours");
+  const auto maps = CGAL::parameters::point_map(Point_map()).normal_map(Normal_map());
+  if (np.radius_value())
+    CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(points, unsigned(k),
+                                                                maps.neighbor_radius(*np.radius_value()));
+  else
+    CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(points, unsigned(k), maps);
+  store_oriented(surface, points, normals);
+}
+
+// CGAL 5.5's vcm_estimate_normals is not used directly: its neighbour-count convolution sums
+// into covariance arrays it never zeroes (internal::vcm_convolve), and at some convolution
+// radii it returned null normals on lattice-aligned centroids. We take CGAL's Voronoi
+// covariances (compute_vcm, no convolution) and average them over the centroids within the
+// convolution radius here, with a uniform grid of cells of that size. On digital surfaces (many
+// cospherical centroids) compute_vcm also returns some impossible covariances (traces far above
+// that of the whole offset ball, 4 π R^5 / 5): those are left out of the averages.
+void estimate_vcm_normals(const Surface_mesh& surface, double h, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+                          const Named_parameters& np) {
+  std::vector<Point_with_normal> points = centroids_of(surface);
+  const double R = ii_radius(h, np);
+  const double r = R / 2;  // convolution radius
+  std::vector<std::array<double, 6>> covariances;
+  CGAL::compute_vcm(points, covariances, R, 0.0, CGAL::parameters::point_map(Point_map()));
+  const double max_trace = 4.0 * M_PI * std::pow(R, 5) / 5.0 * (1.0 + 1e-6);
+  std::vector<char> valid(covariances.size());
+  for (std::size_t i = 0; i < covariances.size(); ++i) {
+    const auto& a = covariances[i];
+    const double trace = a[0] + a[3] + a[5];
+    valid[i] = std::all_of(a.begin(), a.end(), [](double x) { return std::isfinite(x); }) && trace >= 0 &&
+               trace <= max_trace;
+  }
+
+  auto cell_of = [r](const Point_3& p) {
+    return internal::Cell_grid::Cell{long(std::floor(p.x() / r)), long(std::floor(p.y() / r)), long(std::floor(p.z() / r))};
+  };
+  const internal::Cell_grid grid(points.size(), [&](std::size_t i) { return cell_of(std::get<0>(points[i])); });
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point_3& p = std::get<0>(points[i]);
+    std::array<double, 6> sum{0, 0, 0, 0, 0, 0};
+    grid.for_each_around(cell_of(p), [&](std::size_t j) {
+      if (valid[j] && CGAL::squared_distance(p, std::get<0>(points[j])) <= r * r)
+        for (int k = 0; k < 6; ++k) sum[k] += covariances[j][k];
+    });
+    Eigen::Matrix3d m;
+    m << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
+    const Eigen::Vector3d n = solver.eigenvectors().col(2);  // Voronoi cells stretch along the normal
+    std::get<1>(points[i]) = Vector_3(n[0], n[1], n[2]);
+  }
+  store_oriented(surface, points, normals);
+}
+
+}  // namespace dlap

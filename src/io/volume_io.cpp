@@ -1,0 +1,615 @@
+// Voxel images in (see include/dlap/io/volume_io.h and doc/input_formats.md).
+//
+// Payloads are decoded in chunks straight into the Binary_volume: no buffer of the size of
+// the image is ever allocated for .vol, .longvol and raw files, and the only large
+// allocation (the volume) is checked against the memory limit first, with the file's name in
+// the message. CGAL's ImageIO reads its payload into its own buffer; its size is checked
+// before ImageIO is asked to read the data.
+#include "dlap/io/volume_io.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <type_traits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CGAL/ImageIO.h>
+
+#include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
+
+namespace dlap {
+namespace {
+
+constexpr std::size_t chunk_bytes = std::size_t(1) << 16;  // a multiple of every word size
+constexpr std::size_t max_header_line = 4096;
+constexpr int max_header_lines = 256;
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem) {
+  throw Input_error(path + ": " + problem);
+}
+
+std::string dims_text(const std::array<int, 3>& d) {
+  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
+}
+
+void check_selection(const std::string& path, const Voxel_selection& sel) {
+  if (std::isnan(sel.lower) || std::isnan(sel.upper) || sel.lower > sel.upper)
+    fail(path, "invalid voxel selection [" + std::to_string(sel.lower) + ", " + std::to_string(sel.upper) +
+                   "] (need lower <= upper, no NaN)");
+}
+
+/// Size of a regular, readable file; Input_error otherwise.
+std::uintmax_t regular_file_size(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) fail(path, "cannot open: no such file");
+  if (!fs::is_regular_file(st)) fail(path, "cannot open: not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot open: " + ec.message());
+  return size;
+}
+
+void open_input(const std::string& path, std::ifstream& in) {
+  in.open(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
+}
+
+/// Checks the memory of the volume before anything large exists. Also guards the products
+/// below: after this, X * Y * Z * 8 fits in 64 bits.
+void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0) {
+  const double voxels = double(dims[0]) * double(dims[1]) * double(dims[2]);
+  check_memory(voxels * (Binary_volume<>::memory_bytes({1, 1, 1}) + extra_bytes_per_voxel),
+               path + ": a voxel image of " + dims_text(dims) + " voxels");
+}
+
+// ------------------------------------------------------------------ the volume being filled
+class Volume_builder {
+ public:
+  Volume_builder(const std::string& path, const std::array<int, 3>& dims, const Voxel_selection& sel)
+      : path_(path), sel_(sel), volume_({0, 0, 0}, dims, 1.0) {}
+
+  void push(double value) {
+    if (!std::isfinite(value)) {
+      const Lattice_point z = volume_.point(next_);
+      fail(path_, "voxel (" + std::to_string(z[0]) + ", " + std::to_string(z[1]) + ", " + std::to_string(z[2]) +
+                      ") has the non-finite value " + std::to_string(value));
+    }
+    min_ = std::min(min_, value);
+    max_ = std::max(max_, value);
+    if (sel_.lower <= value && value <= sel_.upper) {
+      volume_.set_at(next_, true);
+      ++selected_;
+    }
+    ++next_;
+  }
+
+  std::size_t pushed() const { return next_; }
+
+  Binary_volume<> finish(const std::string& format, const std::array<double, 3>& spacing, Image_info* info) {
+    if (info) {
+      info->format = format;
+      info->dims = volume_.dims();
+      info->spacing = spacing;
+      info->min_value = min_;
+      info->max_value = max_;
+      info->selected_voxels = selected_;
+    }
+    return std::move(volume_);
+  }
+
+ private:
+  std::string path_;
+  Voxel_selection sel_;
+  Binary_volume<> volume_;
+  std::size_t next_ = 0, selected_ = 0;
+  double min_ = std::numeric_limits<double>::infinity();
+  double max_ = -std::numeric_limits<double>::infinity();
+};
+
+// ------------------------------------------------------------------ payload byte sources
+class Byte_source {
+ public:
+  virtual ~Byte_source() = default;
+  /// Fills up to n bytes; returns fewer only when the data ends.
+  virtual std::size_t read(unsigned char* out, std::size_t n) = 0;
+  /// Called after the declared payload was read: Input_error if more data follows.
+  virtual void expect_end() = 0;
+};
+
+class File_source final : public Byte_source {
+ public:
+  File_source(std::istream& in, const std::string& path) : in_(in), path_(path) {}
+  std::size_t read(unsigned char* out, std::size_t n) override {
+    in_.read(reinterpret_cast<char*>(out), std::streamsize(n));
+    return std::size_t(in_.gcount());
+  }
+  void expect_end() override {
+    std::size_t extra = 0;
+    char buffer[4096];
+    while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) extra += std::size_t(in_.gcount());
+    if (extra > 0)
+      fail(path_, "payload longer than declared: " + std::to_string(extra) +
+                      " bytes follow the declared voxels (wrong dimensions?)");
+  }
+
+ private:
+  std::istream& in_;
+  std::string path_;
+};
+
+/// Inflates a zlib (or gzip) stream read from `in`.
+class Zlib_source final : public Byte_source {
+ public:
+  Zlib_source(std::istream& in, const std::string& path) : in_(in), path_(path), input_(chunk_bytes) {
+    std::memset(&zs_, 0, sizeof zs_);
+    if (inflateInit2(&zs_, 15 + 32) != Z_OK) fail(path_, "cannot initialise zlib");
+  }
+  ~Zlib_source() override { inflateEnd(&zs_); }
+  Zlib_source(const Zlib_source&) = delete;
+  Zlib_source& operator=(const Zlib_source&) = delete;
+
+  std::size_t read(unsigned char* out, std::size_t n) override {
+    zs_.next_out = out;
+    zs_.avail_out = static_cast<uInt>(n);
+    while (zs_.avail_out > 0 && !stream_end_) {
+      if (zs_.avail_in == 0 && !input_eof_) {
+        in_.read(reinterpret_cast<char*>(input_.data()), std::streamsize(input_.size()));
+        zs_.next_in = input_.data();
+        zs_.avail_in = static_cast<uInt>(in_.gcount());
+        if (zs_.avail_in == 0) input_eof_ = true;
+      }
+      const uInt in_before = zs_.avail_in, out_before = zs_.avail_out;
+      const int r = inflate(&zs_, Z_NO_FLUSH);
+      if (r == Z_STREAM_END) {
+        stream_end_ = true;
+      } else if (r == Z_NEED_DICT || r == Z_DATA_ERROR || r == Z_STREAM_ERROR) {
+        fail(path_, std::string("corrupt zlib stream in the payload (") + (zs_.msg ? zs_.msg : "bad data") + ")");
+      } else if (r == Z_MEM_ERROR) {
+        throw Resource_error(path_ + ": zlib ran out of memory");
+      } else if (zs_.avail_in == in_before && zs_.avail_out == out_before && input_eof_) {
+        // Z_BUF_ERROR (or no progress) with the input exhausted: the stream was cut.
+        fail(path_, "truncated compressed payload: the zlib stream ends before its end marker after " +
+                        std::to_string(zs_.total_out) + " decompressed bytes");
+      }
+    }
+    return n - zs_.avail_out;
+  }
+
+  void expect_end() override {
+    unsigned char probe;
+    if (!stream_end_ && read(&probe, 1) == 1)
+      fail(path_, "payload longer than declared: the zlib stream holds more bytes than the declared voxels "
+                  "(wrong dimensions?)");
+    std::size_t trailing = zs_.avail_in;
+    char buffer[4096];
+    while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) trailing += std::size_t(in_.gcount());
+    if (trailing > 0)
+      fail(path_, std::to_string(trailing) + " bytes of unexpected data follow the zlib stream");
+  }
+
+ private:
+  std::istream& in_;
+  std::string path_;
+  std::vector<unsigned char> input_;
+  z_stream zs_;
+  bool stream_end_ = false, input_eof_ = false;
+};
+
+// ------------------------------------------------------------------ word decoding
+template <class T, bool Big_endian>
+double decode_word(const unsigned char* p) {
+  constexpr std::size_t n = sizeof(T);
+  unsigned char bytes[n];
+  // Assemble the value in little-endian order, then copy into the host's (checked below).
+  for (std::size_t i = 0; i < n; ++i) bytes[i] = Big_endian ? p[n - 1 - i] : p[i];
+  std::uint64_t bits = 0;
+  for (std::size_t i = 0; i < n; ++i) bits |= std::uint64_t(bytes[i]) << (8 * i);
+  if constexpr (std::is_same_v<T, float>) {
+    const std::uint32_t b32 = static_cast<std::uint32_t>(bits);
+    float f;
+    std::memcpy(&f, &b32, sizeof f);
+    return f;
+  } else if constexpr (std::is_same_v<T, double>) {
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+  } else if constexpr (std::is_signed_v<T>) {
+    using U = std::make_unsigned_t<T>;
+    return double(static_cast<T>(static_cast<U>(bits)));
+  } else {
+    return double(static_cast<T>(bits));
+  }
+}
+
+using Word_decoder = double (*)(const unsigned char*);
+
+/// Decodes `count` words of `word_size` bytes from `src` into `builder`.
+void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
+                    Word_decoder decode, Volume_builder& builder) {
+  std::vector<unsigned char> buffer(chunk_bytes);
+  const std::size_t total = count * word_size;  // fits: check_volume_memory was called
+  std::size_t done = 0;
+  while (done < total) {
+    const std::size_t want = std::min(chunk_bytes, total - done);
+    const std::size_t got = src.read(buffer.data(), want);
+    const std::size_t words = got / word_size;
+    for (std::size_t w = 0; w < words; ++w) builder.push(decode(buffer.data() + w * word_size));
+    done += got;
+    if (got < want)
+      fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
+                     std::to_string(total) + " declared (" + std::to_string(count) + " voxels of " +
+                     std::to_string(word_size) + " byte" + (word_size > 1 ? "s" : "") + ")");
+  }
+  src.expect_end();
+}
+
+// ------------------------------------------------------------------ DGtal .vol / .longvol
+struct Vol_header {
+  std::vector<std::pair<std::string, std::string>> fields;
+  const std::string* find(const std::string& key) const {
+    for (const auto& f : fields)
+      if (f.first == key) return &f.second;
+    return nullptr;
+  }
+};
+
+std::string trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  return s.substr(b, e - b);
+}
+
+Vol_header read_vol_header(std::istream& in, const std::string& path, const std::string& kind) {
+  Vol_header header;
+  const std::string not_vol = "not a DGtal ." + kind + " file (it must start with 'Key: value' header lines ended by a '.' line)";
+  for (int line_number = 1;; ++line_number) {
+    std::string line;
+    bool newline = false;
+    for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+      if (c == '\n') {
+        newline = true;
+        break;
+      }
+      if (line.size() == max_header_line) fail(path, line_number == 1 ? not_vol : "header line " + std::to_string(line_number) + " is too long");
+      line.push_back(char(c));
+    }
+    if (!newline) {
+      if (line_number == 1 && line.empty()) fail(path, "empty file");
+      fail(path, line_number == 1 ? not_vol : "the header is not ended by a '.' line (end of file in the header)");
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == ".") break;
+    const std::size_t colon = line.find(':');
+    const bool printable =
+        std::all_of(line.begin(), line.end(), [](char ch) { return std::isprint(static_cast<unsigned char>(ch)) || ch == '\t'; });
+    if (colon == std::string::npos || colon == 0 || !printable || trim(line.substr(0, colon)).empty())
+      fail(path, line_number == 1 ? not_vol
+                                  : "header line " + std::to_string(line_number) + " is not 'Key: value' ('" +
+                                        line.substr(0, 60) + "')");
+    std::string key = trim(line.substr(0, colon)), value = trim(line.substr(colon + 1));
+    if (header.find(key)) fail(path, "header field '" + key + "' appears twice");
+    if (line_number > max_header_lines) fail(path, "more than " + std::to_string(max_header_lines) + " header lines");
+    header.fields.emplace_back(std::move(key), std::move(value));
+  }
+  return header;
+}
+
+long long parse_integer(const std::string& path, const std::string& key, const std::string& value) {
+  long long v = 0;
+  const char* first = value.data();
+  const char* last = value.data() + value.size();
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec == std::errc::result_out_of_range)
+    fail(path, "header field " + key + " = '" + value + "' overflows");
+  if (ec != std::errc() || ptr != last || value.empty())
+    fail(path, "header field " + key + " = '" + value + "' is not an integer");
+  return v;
+}
+
+int parse_dimension(const std::string& path, const Vol_header& header, const std::string& key) {
+  const std::string* value = header.find(key);
+  if (!value) fail(path, "missing header field '" + key + "'");
+  const long long v = parse_integer(path, key, *value);
+  if (v <= 0) fail(path, "header field " + key + " = " + *value + " must be positive");
+  if (v > std::numeric_limits<int>::max())
+    fail(path, "header field " + key + " = " + *value + " overflows (largest dimension: " +
+                   std::to_string(std::numeric_limits<int>::max()) + ")");
+  return int(v);
+}
+
+Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const Voxel_selection& sel, Image_info* info) {
+  const std::string kind = longvol ? "longvol" : "vol";
+  const std::uintmax_t file_size = regular_file_size(path);
+  std::ifstream in;
+  open_input(path, in);
+  const Vol_header header = read_vol_header(in, path, kind);
+
+  const std::array<int, 3> dims{parse_dimension(path, header, "X"), parse_dimension(path, header, "Y"),
+                                parse_dimension(path, header, "Z")};
+  int version = 1;  // the version-less layout: a binary block of the three sizes before the payload
+  if (const std::string* v = header.find("Version")) {
+    if (*v == "2")
+      version = 2;
+    else if (*v == "3")
+      version = 3;
+    else
+      fail(path, "unsupported Version '" + *v + "' (supported: 2, 3, or none)");
+  }
+  if (!longvol) {
+    if (const std::string* s = header.find("Voxel-Size")) {
+      if (parse_integer(path, "Voxel-Size", *s) != 1)
+        fail(path, "Voxel-Size " + *s + " is not supported (a .vol voxel is one byte; use .longvol for 64-bit values)");
+    }
+  }
+
+  check_volume_memory(path, dims);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  const std::size_t word = longvol ? 8 : 1;
+
+  if (version == 1) {
+    unsigned char block[13];
+    in.read(reinterpret_cast<char*>(block), sizeof block);
+    if (in.gcount() != std::streamsize(sizeof block))
+      fail(path, "truncated file: the binary size block of a version-less ." + kind + " is missing");
+    std::array<int, 3> raw{};
+    for (int a = 0; a < 3; ++a) {
+      std::uint32_t u = 0;
+      for (int i = 0; i < 4; ++i) u |= std::uint32_t(block[4 * a + i]) << (8 * i);
+      raw[a] = static_cast<std::int32_t>(u);
+    }
+    if (raw != dims)
+      fail(path, "the binary size block (" + dims_text(raw) + ") disagrees with the header (" + dims_text(dims) + ")");
+    if (block[12] != '\n') fail(path, "malformed version-less header: no newline after the binary size block");
+  }
+
+  if (version == 3) {
+    // Deflate expands at most 1032 times: a stream too short for the declared voxels is
+    // rejected before the volume is allocated (a 100-byte file must not cost gigabytes).
+    const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
+    const double available = file_size >= offset ? double(file_size - offset) : 0.0;
+    const double needed = double(count) * double(word);
+    if (available * 1032.0 + 64.0 < needed)
+      fail(path, "truncated compressed payload: " + std::to_string(std::uintmax_t(available)) +
+                     " bytes of zlib data cannot hold the " + std::to_string(std::uintmax_t(needed)) + " bytes of " +
+                     dims_text(dims) + " voxels (deflate expands at most 1032 times)");
+  }
+  Volume_builder builder(path, dims, sel);
+  const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;
+  if (version == 3) {
+    Zlib_source src(in, path);
+    decode_payload(path, src, count, word, decode, builder);
+  } else {
+    const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
+    const std::uintmax_t available = file_size >= offset ? file_size - offset : 0;
+    const std::uintmax_t needed = std::uintmax_t(count) * word;
+    if (available < needed)
+      fail(path, "truncated payload: " + std::to_string(available) + " bytes of voxel data instead of the " +
+                     std::to_string(needed) + " declared (" + dims_text(dims) + " voxels of " + std::to_string(word) +
+                     (word > 1 ? " bytes)" : " byte)"));
+    if (available > needed)
+      fail(path, "payload longer than declared: " + std::to_string(available - needed) +
+                     " bytes follow the declared " + dims_text(dims) + " voxels (wrong dimensions?)");
+    File_source src(in, path);
+    decode_payload(path, src, count, word, decode, builder);
+  }
+  return builder.finish(kind + " v" + std::to_string(version), {1.0, 1.0, 1.0}, info);
+}
+
+// ------------------------------------------------------------------ CGAL ImageIO
+std::mutex imageio_mutex;  // ImageIO keeps its list of formats in unsynchronised globals
+
+template <class T>
+double native_word(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return double(v);
+}
+
+Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+  regular_file_size(path);
+  {
+    std::ifstream probe;
+    open_input(path, probe);
+  }
+  std::lock_guard<std::mutex> lock(imageio_mutex);
+  int error = ImageIO_NO_ERROR;
+  std::unique_ptr<_image, void (*)(_image*)> im(::_readImageHeaderAndGetError(path.c_str(), &error),
+                                                [](_image* p) { ::_freeImage(p); });
+  if (!im) {
+    if (error == ImageIO_OPENING) fail(path, "cannot open");
+    if (error == ImageIO_UNKNOWN_TYPE)
+      fail(path, "unknown image format (neither .vol, .longvol nor a format of CGAL's ImageIO such as .inr, "
+                 ".inr.gz, .hdr/.img, .dim/.ima; for headerless raw data use read_raw_volume)");
+    fail(path, "malformed image header");
+  }
+  const std::string format = std::string("ImageIO ") + (im->imageFormat ? im->imageFormat->realName : "?");
+  const std::size_t max_dim = std::size_t(std::numeric_limits<int>::max());
+  if (im->xdim == 0 || im->ydim == 0 || im->zdim == 0 || im->xdim > max_dim || im->ydim > max_dim || im->zdim > max_dim)
+    fail(path, "invalid image dimensions " + std::to_string(im->xdim) + " x " + std::to_string(im->ydim) + " x " +
+                   std::to_string(im->zdim));
+  if (im->vdim != 1) fail(path, "vector images are not supported (" + std::to_string(im->vdim) + " values per voxel)");
+  const std::array<int, 3> dims{int(im->xdim), int(im->ydim), int(im->zdim)};
+  const std::size_t w = im->wdim;
+  Word_decoder decode = nullptr;
+  if (im->wordKind == WK_FLOAT) {
+    if (w == 4) decode = &native_word<float>;
+    if (w == 8) decode = &native_word<double>;
+  } else if (im->wordKind == WK_FIXED && im->sign == SGN_SIGNED) {
+    if (w == 1) decode = &native_word<std::int8_t>;
+    if (w == 2) decode = &native_word<std::int16_t>;
+    if (w == 4) decode = &native_word<std::int32_t>;
+    if (w == 8) decode = &native_word<std::int64_t>;
+  } else if (im->wordKind == WK_FIXED) {
+    if (w == 1) decode = &native_word<std::uint8_t>;
+    if (w == 2) decode = &native_word<std::uint16_t>;
+    if (w == 4) decode = &native_word<std::uint32_t>;
+    if (w == 8) decode = &native_word<std::uint64_t>;
+  }
+  if (!decode) fail(path, "unsupported voxel type (" + std::to_string(8 * w) + "-bit words of unknown kind)");
+  // ImageIO reads the payload into a buffer of its own: count it with the volume.
+  check_volume_memory(path, dims, double(w));
+
+  if (im->openMode != OM_CLOSE) {
+    if (::_readImageData(im.get()) < 0) fail(path, "truncated or unreadable image data");
+    ::ImageIO_close(im.get());
+  }
+  if (!im->data) fail(path, "no image data");
+  const std::array<double, 3> spacing{im->vx, im->vy, im->vz};
+  for (double s : spacing)
+    if (!(s > 0) || !std::isfinite(s)) fail(path, "invalid voxel size " + std::to_string(s));
+
+  Volume_builder builder(path, dims, sel);
+  const unsigned char* data = static_cast<const unsigned char*>(im->data);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * w));
+  return builder.finish(format, spacing, info);
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+const char* raw_type_name(Raw_type t) {
+  switch (t) {
+    case Raw_type::uint8: return "uint8";
+    case Raw_type::uint16: return "uint16";
+    case Raw_type::int16: return "int16";
+    case Raw_type::uint32: return "uint32";
+    case Raw_type::int32: return "int32";
+    case Raw_type::float32: return "float32";
+    case Raw_type::float64: return "float64";
+  }
+  return "?";
+}
+
+template <class T>
+Word_decoder pick_decoder(bool big_endian) {
+  return big_endian ? &decode_word<T, true> : &decode_word<T, false>;
+}
+
+}  // namespace
+
+Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+  check_selection(path, sel);
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ends_with(lower, ".longvol")) return read_dgtal_volume(path, true, sel, info);
+  if (ends_with(lower, ".vol")) return read_dgtal_volume(path, false, sel, info);
+  if (ends_with(lower, ".raw"))
+    fail(path, "a raw file has no header: read it with read_raw_volume() giving its dimensions and value type");
+  return read_with_imageio(path, sel, info);
+}
+
+Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims, Raw_type type, bool big_endian,
+                                const Voxel_selection& sel, Image_info* info) {
+  check_selection(path, sel);
+  for (int a = 0; a < 3; ++a)
+    if (dims[a] <= 0) fail(path, "raw volume dimensions must be positive (got " + dims_text(dims) + ")");
+  Word_decoder decode = nullptr;
+  std::size_t word = 0;
+  switch (type) {
+    case Raw_type::uint8: decode = pick_decoder<std::uint8_t>(big_endian); word = 1; break;
+    case Raw_type::uint16: decode = pick_decoder<std::uint16_t>(big_endian); word = 2; break;
+    case Raw_type::int16: decode = pick_decoder<std::int16_t>(big_endian); word = 2; break;
+    case Raw_type::uint32: decode = pick_decoder<std::uint32_t>(big_endian); word = 4; break;
+    case Raw_type::int32: decode = pick_decoder<std::int32_t>(big_endian); word = 4; break;
+    case Raw_type::float32: decode = pick_decoder<float>(big_endian); word = 4; break;
+    case Raw_type::float64: decode = pick_decoder<double>(big_endian); word = 8; break;
+  }
+  if (!decode) fail(path, "unknown raw value type");
+  const std::uintmax_t file_size = regular_file_size(path);
+  check_volume_memory(path, dims);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  const std::uintmax_t needed = std::uintmax_t(count) * word;
+  const std::string what = dims_text(dims) + " " + raw_type_name(type) + " values (" + std::to_string(needed) + " bytes)";
+  if (file_size < needed)
+    fail(path, "truncated raw volume: " + std::to_string(file_size) + " bytes for " + what);
+  if (file_size > needed)
+    fail(path, "raw volume longer than declared: " + std::to_string(file_size) + " bytes for " + what +
+                   " (wrong dimensions or type?)");
+  std::ifstream in;
+  open_input(path, in);
+  Volume_builder builder(path, dims, sel);
+  File_source src(in, path);
+  decode_payload(path, src, count, word, decode, builder);
+  return builder.finish(std::string("raw ") + raw_type_name(type) + (word == 1 ? "" : big_endian ? " big-endian" : " little-endian"),
+                        {1.0, 1.0, 1.0}, info);
+}
+
+void write_vol(const std::string& path, const Binary_volume<>& v, int version) {
+  if (version != 2 && version != 3)
+    throw Input_error(path + ": write_vol: unsupported .vol version " + std::to_string(version) + " (2 or 3)");
+  if (v.size() == 0) throw Input_error(path + ": write_vol: the volume is empty");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Input_error(path + ": cannot open for writing: " + std::strerror(errno));
+  const std::array<int, 3>& d = v.dims();
+  const Lattice_point& lo = v.lower();
+  out << "Center-X: " << lo[0] + (d[0] - 1) / 2 << "\n"
+      << "Center-Y: " << lo[1] + (d[1] - 1) / 2 << "\n"
+      << "Center-Z: " << lo[2] + (d[2] - 1) / 2 << "\n"
+      << "X: " << d[0] << "\n"
+      << "Y: " << d[1] << "\n"
+      << "Z: " << d[2] << "\n"
+      << "Voxel-Size: 1\n"
+      << "Alpha-Color: 0\n"
+      << "Voxel-Endian: 0\n"
+      << "Int-Endian: 0123\n"
+      << "Version: " << version << "\n"
+      << ".\n";
+
+  std::vector<unsigned char> chunk(chunk_bytes), packed(chunk_bytes);
+  z_stream zs;
+  std::memset(&zs, 0, sizeof zs);
+  if (version == 3 && deflateInit(&zs, Z_DEFAULT_COMPRESSION) != Z_OK)
+    throw Input_error(path + ": cannot initialise zlib");
+  struct Deflate_end {
+    z_stream* zs;
+    bool active;
+    ~Deflate_end() {
+      if (active) deflateEnd(zs);
+    }
+  } guard{&zs, version == 3};
+
+  const std::size_t total = v.size();
+  for (std::size_t done = 0; done < total || version == 3;) {
+    const std::size_t n = std::min(chunk_bytes, total - done);
+    for (std::size_t i = 0; i < n; ++i) chunk[i] = v.at(done + i) ? 255 : 0;
+    done += n;
+    if (version == 2) {
+      out.write(reinterpret_cast<const char*>(chunk.data()), std::streamsize(n));
+      continue;
+    }
+    const bool last = done == total;
+    zs.next_in = chunk.data();
+    zs.avail_in = static_cast<uInt>(n);
+    int r;
+    do {
+      zs.next_out = packed.data();
+      zs.avail_out = static_cast<uInt>(packed.size());
+      r = deflate(&zs, last ? Z_FINISH : Z_NO_FLUSH);
+      if (r == Z_STREAM_ERROR) throw Input_error(path + ": zlib compression failed");
+      out.write(reinterpret_cast<const char*>(packed.data()), std::streamsize(packed.size() - zs.avail_out));
+    } while (zs.avail_out == 0 || (last && r != Z_STREAM_END));
+    if (last) break;
+  }
+  out.close();
+  if (!out) throw Input_error(path + ": write failed");
+}
+
+}  // namespace dlap

@@ -1,0 +1,75 @@
+// SIGINT/SIGTERM: remove the registered temporaries and exit (see include/dlap/support/interrupt.h).
+#include "dlap/support/interrupt.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+
+namespace dlap {
+namespace {
+
+constexpr int max_slots = 64;
+constexpr std::size_t max_path = 4096;
+
+enum Slot_state : int { free_slot = 0, filling = 1, active = 2 };
+
+struct Slot {
+  std::atomic<int> state{free_slot};
+  char path[max_path];
+};
+
+// Static storage: never freed, so the handler never reads freed memory.
+Slot slots[max_slots];
+std::atomic<bool> installed{false};
+
+extern "C" void on_interrupt(int signal_number) {
+  for (Slot& s : slots)
+    if (s.state.load(std::memory_order_acquire) == active) ::unlink(s.path);
+  ::_exit(128 + signal_number);
+}
+
+}  // namespace
+
+void install_interrupt_handlers() {
+  if (installed.exchange(true)) return;
+  struct sigaction action;
+  std::memset(&action, 0, sizeof action);
+  action.sa_handler = &on_interrupt;
+  sigemptyset(&action.sa_mask);
+  // A second signal while the first is handled waits: the clean-up finishes once.
+  sigaddset(&action.sa_mask, SIGINT);
+  sigaddset(&action.sa_mask, SIGTERM);
+  for (int s : {SIGINT, SIGTERM}) {
+    struct sigaction previous;
+    // Keep "ignored" (e.g. a background job started with nohup): do not override it.
+    if (::sigaction(s, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) continue;
+    ::sigaction(s, &action, nullptr);
+  }
+}
+
+Temporary_file_guard::Temporary_file_guard(const std::string& path) {
+  if (path.empty() || path.size() >= max_path) return;
+  for (int i = 0; i < max_slots; ++i) {
+    int expected = free_slot;
+    if (slots[i].state.compare_exchange_strong(expected, filling, std::memory_order_acq_rel)) {
+      std::memcpy(slots[i].path, path.c_str(), path.size() + 1);
+      slots[i].state.store(active, std::memory_order_release);
+      slot_ = i;
+      return;
+    }
+  }
+}
+
+Temporary_file_guard::~Temporary_file_guard() {
+  if (slot_ >= 0) slots[slot_].state.store(free_slot, std::memory_order_release);
+}
+
+int registered_temporary_count() {
+  int n = 0;
+  for (const Slot& s : slots) n += s.state.load(std::memory_order_acquire) == active;
+  return n;
+}
+
+}  // namespace dlap
