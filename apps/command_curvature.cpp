@@ -29,14 +29,14 @@ struct Curvature_command {
     if (!output.output.empty() && !ends_with(output.output, ".ply") && !ends_with(output.output, ".off"))
       throw Input_error("cannot write " + output.output + ": the output must be a .ply file (or .off, geometry only)");
     const Progress progress(output.quiet || output.json);
-    const Loaded_input in = load_input(input, progress);
+    Loaded_input in = load_input(input, progress);
     if (normals == "true" && !in.shape && !in.mesh)
       throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
-    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
-    Surface_mesh& mesh = surface.mesh;
-    const std::size_t n = mesh.number_of_faces();
+    Digital_surface surface(std::move(in.volume), surface_options(input));
+    Surface_mesh& mesh = surface.mesh();  // carries the output face properties
+    const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
-    const double h = in.volume.h();
+    const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
     if (!in.shape && !in.mesh)
@@ -45,30 +45,29 @@ struct Curvature_command {
 
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II.
     const double start = progress.seconds();
-    auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-    auto ii_map = mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
     if (normals == "ii" || estimator == "ii") {
       Named_parameters ii;
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
       // Ĥ_II needs the II covariance, also when other normals orient the other estimators.
-      auto target = normals == "ii" ? normal_map : mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
-      const II_summary s = estimate_ii_normals(mesh, in.volume, target, ii_map, ii.callback(progress.percent("II normals")));
+      auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
+      auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
+      const II_summary s = estimate_ii_normals(surface, ii_normals, ii_map, ii.callback(progress.percent("II normals")));
       summary["ii_radius"] = s.radius;
+      if (normals == "ii") surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
+      mesh.remove_property_map(ii_normals);
     }
     if (normals == "true") {
       if (in.shape)
-        estimate_true_normals(mesh, *in.shape, normal_map);
+        set_true_normals(surface, *in.shape);
       else
-        estimate_true_normals(mesh, *in.mesh, normal_map);
+        set_true_normals(surface, *in.mesh);
     } else if (normals == "trivial") {
-      estimate_trivial_normals(mesh, normal_map);
+      estimate_normals(surface, Normal_estimator::trivial);
     }
-    auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    compute_surfel_measures(mesh, h, normal_map, mu);
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-    const nlohmann::json info = estimate_mean_curvature(estimator, mesh, in.volume, h, parameters, progress, H);
+    const nlohmann::json info = estimate_mean_curvature(estimator, surface, parameters, H);
     for (const auto& [key, value] : info.items()) summary[key] = value;
     const double seconds = progress.seconds() - start;
     summary["seconds"] = seconds;
@@ -82,15 +81,15 @@ struct Curvature_command {
     summary["min"] = lo;
     summary["max"] = hi;
     if (in.shape) {
-      const Curvature_error e = curvature_error(mesh, *in.shape, H, true);
+      const Curvature_error e = curvature_error(surface, *in.shape, H, true);
       summary["linf"] = e.linf;
       summary["mean_error"] = e.mean;
     }
-    if (estimator != "ii" && normals == "ii") {
-      // Ĥ_II comes for free with the II normals: keep it in the output for comparison.
-    } else {
-      mesh.remove_property_map(ii_map);
-    }
+    // Ĥ_II comes for free with the II normals: kept in the output for comparison, except where
+    // it is the estimate itself (then it is mean_curvature).
+    if (estimator == "ii" || normals != "ii")
+      if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
+        mesh.remove_property_map(ii_map.first);
     if (!output.output.empty()) {
       write_mesh(output.output, mesh, ascii, "dlap curvature (" + estimator + "): " + in.description);
       summary["output"] = output.output;

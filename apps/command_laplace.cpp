@@ -69,38 +69,35 @@ struct Laplace_command {
     }
 
     const Progress progress(output.quiet || output.json);
-    const Loaded_input in = load_input(input, progress);
+    Loaded_input in = load_input(input, progress);
     const auto xi = in.projection();
     const std::string ext = extension.empty() ? (xi ? "tube" : "ambient") : extension;
     if (ext == "tube" && !xi)
       throw Input_error("--extension tube needs a known surface (implicit shape, formula or mesh input); use --extension ambient");
     if (normals == "true" && !xi)
       throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
-    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
-    Surface_mesh& mesh = surface.mesh;
-    const std::size_t n = mesh.number_of_faces();
+    Digital_surface surface(std::move(in.volume), surface_options(input));
+    Surface_mesh& mesh = surface.mesh();  // carries the output face properties
+    const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
-    const double h = in.volume.h();
+    const double h = surface.h();
 
     // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
-    auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},
                               {"normals", normals}, {"extension", ext}, {"method", method}};
     if (normals == "ii") {
       Named_parameters ii;
       if (radius_k) ii = ii.radius_k(*radius_k);
-      const II_summary s = estimate_ii_normals(mesh, in.volume, normal_map, ii.callback(progress.percent("II normals")));
-      summary["radius"] = s.radius;
+      summary["radius"] = estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals"))).radius;
     } else if (normals == "true") {
       if (in.shape)
-        estimate_true_normals(mesh, *in.shape, normal_map);
+        set_true_normals(surface, *in.shape);
       else
-        estimate_true_normals(mesh, *in.mesh, normal_map);
+        set_true_normals(surface, *in.mesh);
     } else {
-      estimate_trivial_normals(mesh, normal_map);
+      estimate_normals(surface, Normal_estimator::trivial);
     }
-    auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    summary["area"] = compute_surfel_measures(mesh, h, normal_map, mu);
+    summary["area"] = surface.normals_info().area;
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     // The operator, timed from its construction to its result.
@@ -111,7 +108,7 @@ struct Laplace_command {
     op.method = method;
     op.tolerance = tolerance;
     op.area_weighted = area_weighted;
-    const Surface_operator L(operator_name, mesh, h, xi, op);
+    const Surface_operator L(operator_name, surface, xi, op);
     summary["operator"] = operator_name;
     for (const auto& [key, value] : L.info().items()) summary[key] = value;
     if (!t) {

@@ -31,51 +31,56 @@ struct Normals_command {
 
   int run() const {
     const Progress progress(output.quiet || output.json);
-    const Loaded_input in = load_input(input, progress);
-    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
-    Surface_mesh& mesh = surface.mesh;
-    progress.step("built the digital surface: " + std::to_string(mesh.number_of_faces()) + " surfels");
-    const double h = in.volume.h();
-    auto normals = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-    nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", mesh.number_of_faces()},
+    Loaded_input in = load_input(input, progress);
+    Digital_surface surface(std::move(in.volume), surface_options(input));
+    Surface_mesh& mesh = surface.mesh();  // carries the output face properties
+    progress.step("built the digital surface: " + std::to_string(surface.number_of_surfels()) + " surfels");
+    const double h = surface.h();
+    nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", surface.number_of_surfels()},
                               {"estimator", estimator}};
     const double start = progress.seconds();
     const Named_parameters np = parameters();
-    auto ii_curvature = mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+    auto ii_curvature = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;
+    auto estimated = mesh.add_property_map<Face_index, Vector_3>("f:estimated_normal").first;
+    Normals_info info{estimator, 0.0, 0, 0.0};
     if (estimator == "ii") {
-      const II_summary ii =
-          estimate_ii_normals(mesh, in.volume, normals, ii_curvature, np.callback(progress.percent("II normals")));
+      const II_summary ii = estimate_ii_normals(surface, estimated, ii_curvature, np.callback(progress.percent("II normals")));
+      info.radius = ii.radius;
+      info.fallbacks = ii.fallbacks;
       summary["radius"] = ii.radius;
       summary["kernel"] = kernel;
       summary["fallbacks"] = ii.fallbacks;
     } else {
       mesh.remove_property_map(ii_curvature);
       if (estimator == "trivial") {
-        estimate_trivial_normals(mesh, normals);
+        estimate_trivial_normals(surface, estimated);
       } else if (estimator == "true") {
         if (in.shape)
-          estimate_true_normals(mesh, *in.shape, normals, np);
+          estimate_true_normals(surface, *in.shape, estimated, np);
         else if (in.mesh)
-          estimate_true_normals(mesh, *in.mesh, normals, np);
+          estimate_true_normals(surface, *in.mesh, estimated, np);
         else
           throw Input_error("--estimator true needs a known surface (implicit shape, formula or mesh input)");
       } else if (estimator == "jet") {
-        estimate_jet_normals(mesh, normals, np);
+        estimate_jet_normals(surface, estimated, np);
       } else {
-        estimate_vcm_normals(mesh, h, normals, np);
-        summary["radius"] = ii_radius(h, np);
+        estimate_vcm_normals(surface, estimated, np);
+        info.radius = ii_radius(h, np);
+        summary["radius"] = info.radius;
       }
     }
     const double seconds = progress.seconds() - start;
     progress.step("estimated " + estimator + " normals in " + std::to_string(seconds) + " s");
-    auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    summary["area"] = compute_surfel_measures(mesh, h, normals, mu);
+    surface.set_normals(estimated, info);
+    mesh.remove_property_map(estimated);
+    const auto normals = surface.normal_map();
+    summary["area"] = surface.normals_info().area;
     summary["seconds"] = seconds;
 
     // Angle to the true normal at the projection of the centroid, when the surface is known.
     const auto xi = in.projection();
     if (xi) {
-      const auto centroids = centroid_map(mesh);
+      const auto centroids = surface.centroid_map();
       auto error = mesh.add_property_map<Face_index, double>("f:angle_error").first;
       double sum = 0, worst = 0;
       for (Face_index f : mesh.faces()) {

@@ -82,45 +82,42 @@ struct Spectrum_command {
   int run() const {
     check_flags();  // before any heavy work
     const Progress progress(output.quiet || output.json);
-    const Loaded_input in = load_input(input, progress);
+    Loaded_input in = load_input(input, progress);
     const auto xi = in.projection();
     if (operator_name == "cot-p" && !xi)
       throw Input_error("--operator cot-p needs a known surface (implicit shape, formula or mesh input) for ξ");
     if (normals == "true" && !xi) throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
-    Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
-    Surface_mesh& mesh = surface.mesh;
-    const std::size_t n = mesh.number_of_faces();
+    Digital_surface surface(std::move(in.volume), surface_options(input));
+    Surface_mesh& mesh = surface.mesh();  // carries the eigenfunctions as face properties
+    const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
     if (std::size_t(count) >= n)
       throw Input_error("--count " + std::to_string(count) + ": the surface has " + std::to_string(n) +
                         " surfels, so at most " + std::to_string(n - 1) + " eigenpairs");
-    const double h = in.volume.h();
+    const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"operator", operator_name}, {"count", count}};
 
     Eigenpairs e;
     double seconds = 0;
     try {
       if (operator_name == "lh") {
-        auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
         if (normals == "ii") {
           Named_parameters ii;
           if (radius_k) ii = ii.radius_k(*radius_k);
-          summary["radius"] = estimate_ii_normals(mesh, in.volume, normal_map, ii.callback(progress.percent("II normals"))).radius;
+          summary["radius"] = estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals"))).radius;
         } else if (normals == "true") {
           if (in.shape)
-            estimate_true_normals(mesh, *in.shape, normal_map);
+            set_true_normals(surface, *in.shape);
           else
-            estimate_true_normals(mesh, *in.mesh, normal_map);
+            set_true_normals(surface, *in.mesh);
         } else {
-          estimate_trivial_normals(mesh, normal_map);
+          estimate_normals(surface, Normal_estimator::trivial);
         }
-        auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-        summary["area"] = compute_surfel_measures(mesh, h, normal_map, mu);
+        summary["area"] = surface.normals_info().area;
         summary["normals"] = normals;
-        mesh.remove_property_map(normal_map);  // a vector: not written to the PLY anyway
         progress.step("estimated " + normals + " normals and the surfel measures");
         const double start = progress.seconds();
-        const Heat_laplacian L(mesh, h, mu, kernel_parameters());
+        const Heat_laplacian L(surface, kernel_parameters());
         summary["t"] = L.t();
         if (!t) {
           summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
@@ -141,7 +138,7 @@ struct Spectrum_command {
       } else {
         const double start = progress.seconds();
         const Surface_mesh gamma =
-            operator_name == "cot" ? make_dual_triangulation(mesh) : make_projected_dual_triangulation(mesh, [&](const Point_3& p) {
+            operator_name == "cot" ? make_dual_triangulation(surface) : make_projected_dual_triangulation(surface, [&](const Point_3& p) {
               const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
               return Point_3(q[0], q[1], q[2]);
             });

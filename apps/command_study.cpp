@@ -148,33 +148,25 @@ struct Consistency_command {
 
     std::vector<E1_row> rows;
     for (double h : hs) {
-      const Binary_volume<> volume = gauss_digitize(sphere, h);
-      Digital_surface surface = make_digital_surface(volume);
-      Surface_mesh& mesh = surface.mesh;
-      const std::size_t n = mesh.number_of_faces();
+      Digital_surface surface(gauss_digitize(sphere, h));
+      const std::size_t n = surface.number_of_surfels();
       // The three functions as the columns of one signal, and their truth at ξ(ṡ).
       Eigen::MatrixXd f(Eigen::Index(n), Eigen::Index(us.size())), truth(Eigen::Index(n), Eigen::Index(us.size()));
       for (std::size_t k = 0; k < us.size(); ++k) {
-        f.col(Eigen::Index(k)) = tube_extension(mesh, sphere, *us[k]);
-        truth.col(Eigen::Index(k)) = true_laplace_beltrami(mesh, sphere, *us[k]);
+        f.col(Eigen::Index(k)) = tube_extension(surface, sphere, *us[k]);
+        truth.col(Eigen::Index(k)) = true_laplace_beltrami(surface, sphere, *us[k]);
       }
       progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels");
       for (const std::string& estimator : estimators()) {
-        auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-        if (estimator == "ii") {
-          Named_parameters ii;
-          if (radius_k) ii = ii.radius_k(*radius_k);
-          estimate_ii_normals(mesh, volume, normal_map, ii);
-        } else {
-          estimate_true_normals(mesh, sphere, normal_map);
-        }
-        auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-        const double area = compute_surfel_measures(mesh, h, normal_map, mu);
+        Named_parameters ii;
+        if (radius_k) ii = ii.radius_k(*radius_k);
+        const double area = (estimator == "ii" ? estimate_normals(surface, Normal_estimator::ii, ii)
+                                               : set_true_normals(surface, sphere)).area;
         progress.step("  " + estimator + " normals, area " + number(area, "%.5f") + " (4π = 12.56637)");
         for (double c : coefficients)
           for (double a : alphas) {
             const double start = progress.seconds();
-            const Heat_laplacian L(mesh, h, mu, parameters::t_coefficient(c).alpha(a));
+            const Heat_laplacian L(surface, parameters::t_coefficient(c).alpha(a));
             const Eigen::MatrixXd lh = L.apply(f);
             const double seconds = progress.seconds() - start;
             std::string line = "    alpha " + fraction_label(a) + ", c " + number(c) + ": t = " + number(L.t(), "%.4g") +
@@ -186,8 +178,6 @@ struct Consistency_command {
             }
             progress.step(line + " (" + number(seconds, "%.2f") + " s)");
           }
-        mesh.remove_property_map(mu);
-        mesh.remove_property_map(normal_map);
       }
       // Rewritten after every step, so that an interrupted study keeps what it computed.
       std::vector<E1_row> sorted = rows;

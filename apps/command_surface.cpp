@@ -39,21 +39,21 @@ struct Surface_command {
 
   int run() const {
     const Progress progress(output.quiet || output.json);
-    const Loaded_input in = load_input(input, progress);
-    const Digital_surface surface = make_digital_surface(in.volume, surface_options(input));
-    Surface_mesh& mesh = const_cast<Surface_mesh&>(surface.mesh);
+    Loaded_input in = load_input(input, progress);
+    Digital_surface surface(std::move(in.volume), surface_options(input));
+    Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     std::vector<std::size_t> component_of(mesh.number_of_faces());
     const std::size_t components =
         CGAL::Polygon_mesh_processing::connected_components(mesh, CGAL::make_property_map(component_of));
     const double seconds = progress.seconds();
     progress.step("built the digital surface: " + std::to_string(mesh.number_of_faces()) + " surfels");
 
-    const double h = in.volume.h();
+    const double h = surface.h();
     nlohmann::json summary = {
         {"input", in.description},
         {"h", h},
-        {"voxels", in.volume.size()},
-        {"inside_voxels", in.volume.count()},
+        {"voxels", surface.volume().size()},
+        {"inside_voxels", surface.volume().count()},
         {"surfels", mesh.number_of_faces()},
         {"vertices", mesh.number_of_vertices()},
         {"edges", mesh.number_of_edges()},
@@ -65,7 +65,7 @@ struct Surface_command {
 
     if (!output.output.empty()) {
       // Face properties as plain numbers so that PLY readers see them.
-      const auto cells = surfel_map(mesh);
+      const auto cells = surface.surfel_map();
       auto axis = mesh.add_property_map<Face_index, std::int8_t>("f:axis").first;
       auto sign = mesh.add_property_map<Face_index, std::int8_t>("f:sign").first;
       auto component = mesh.add_property_map<Face_index, std::int32_t>("f:component").first;
@@ -79,13 +79,13 @@ struct Surface_command {
       progress.step("wrote " + output.output);
     }
     if (!dual.empty()) {
-      write_mesh(dual, make_dual_triangulation(surface.mesh), ascii, "dlap: dual triangulation of " + in.description);
+      write_mesh(dual, make_dual_triangulation(surface), ascii, "dlap: dual triangulation of " + in.description);
       summary["dual"] = dual;
     }
     if (!dual_projected.empty()) {
       const auto xi = in.projection();
       if (!xi) throw Input_error("--dual-projected needs a known surface (implicit shape, formula or mesh input)");
-      const Surface_mesh gamma_p = make_projected_dual_triangulation(surface.mesh, [&](const Point_3& p) {
+      const Surface_mesh gamma_p = make_projected_dual_triangulation(surface, [&](const Point_3& p) {
         const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
         return Point_3(q.x(), q.y(), q.z());
       });
@@ -98,7 +98,7 @@ struct Surface_command {
     } else {
       std::cout << "input                 " << in.description << "\n"
                 << "h                     " << h << "\n"
-                << "voxels (box/inside)   " << in.volume.size() << " / " << summary["inside_voxels"] << "\n"
+                << "voxels (box/inside)   " << surface.volume().size() << " / " << summary["inside_voxels"] << "\n"
                 << "surfels               " << mesh.number_of_faces() << "\n"
                 << "vertices              " << mesh.number_of_vertices() << "\n"
                 << "edges                 " << mesh.number_of_edges() << "\n"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dlap/estimation/corrected_curvature.h"
+#include "dlap/surface/surface_functions.h"
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/support/errors.h"
 #include "dlap/operators/heat_laplacian.h"
@@ -78,13 +79,8 @@ void check_curvature_parameters(const std::string& estimator, const Curvature_pa
   check_positive(p.radius, "--radius");
 }
 
-nlohmann::json estimate_mean_curvature(const std::string& estimator, Surface_mesh& surface, const Binary_volume<>& volume,
-                                       double h, const Curvature_parameters& p, const Progress& progress,
-                                       Curvature_map H) {
-  (void)volume;
-  (void)progress;
-  const auto normals = surface.property_map<Face_index, Vector_3>(property_names::normal);
-  if (!normals.second) throw Error("curvature: the normals are missing");
+nlohmann::json estimate_mean_curvature(const std::string& estimator, const Digital_surface& surface,
+                                       const Curvature_parameters& p, Curvature_map H) {
   nlohmann::json info = nlohmann::json::object();
   if (estimator == "lh") {
     // Curvature needs a wider kernel than Δ_S u (heat_mean_curvature_time: c = 0.5 by default).
@@ -92,42 +88,38 @@ nlohmann::json estimate_mean_curvature(const std::string& estimator, Surface_mes
     if (p.t) np = np.t(*p.t);
     if (p.c) np = np.t_coefficient(*p.c);
     if (p.alpha) np = np.alpha(*p.alpha);
-    const auto mu = surface.property_map<Face_index, double>(property_names::measure);
-    if (!mu.second) throw Error("curvature: the surfel measures are missing");
-    info["t"] = estimate_heat_laplacian_mean_curvature(surface, h, mu.first, normals.first, H, np);
+    info["t"] = estimate_heat_laplacian_mean_curvature(surface, H, np);
   } else if (estimator == "jet") {
-    const Jet_curvature_summary s = estimate_jet_mean_curvatures(surface, h, normals.first, H, radius_parameters(p));
+    const Jet_curvature_summary s = estimate_jet_mean_curvatures(surface, H, radius_parameters(p));
     info = {{"radius", s.radius}, {"min_neighbors", s.min_neighbors}, {"max_neighbors", s.max_neighbors},
             {"widened", s.widened}, {"failures", s.failures}};
   } else if (estimator == "cnc" || estimator == "icnc") {
     const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(
-        surface, h, normals.first, H, estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated,
+        surface, H, estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated,
         radius_parameters(p));
     info = {{"radius", s.radius}};
-    for (const char* name : {property_names::cnc_mu0, property_names::cnc_mu1, property_names::icnc_mu0, property_names::icnc_mu1})
-      if (auto m = surface.property_map<Face_index, double>(name); m.second) surface.remove_property_map(m.first);
   } else if (estimator == "rloc") {
-    const double r = p.radius ? *p.radius : rloc_radius(h);
+    const double r = p.radius ? *p.radius : rloc_radius(surface.h());
     const Rloc_laplacian L(make_dual_triangulation(surface), r);
-    mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_matrix(surface)), normals.first, H);
+    mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
     info = {{"r", r}};
   } else if (estimator == "ii") {
-    const auto ii = surface.property_map<Face_index, double>(property_names::ii_mean_curvature);
+    const auto ii = surface.mesh().property_map<Face_index, double>(ii_mean_curvature_property);
     if (!ii.second) throw Error("curvature: Ĥ_II is missing");
-    for (Face_index f : surface.faces()) H[f] = ii.first[f];
+    for (Face_index f : surface.mesh().faces()) H[f] = ii.first[f];
   }
   return info;
 }
 
-Curvature_error curvature_error(Surface_mesh& surface, const Implicit_shape& shape, Curvature_map H, bool store) {
-  const auto centroids = centroid_map(surface);
+Curvature_error curvature_error(Digital_surface& surface, const Implicit_shape& shape, Curvature_map H, bool store) {
+  const auto centroids = surface.centroid_map();
   Curvature_map truth, error;
   if (store) {
-    truth = surface.add_property_map<Face_index, double>("f:truth").first;
-    error = surface.add_property_map<Face_index, double>("f:error").first;
+    truth = surface.mesh().add_property_map<Face_index, double>("f:truth").first;
+    error = surface.mesh().add_property_map<Face_index, double>("f:error").first;
   }
   Curvature_error e;
-  for (Face_index f : surface.faces()) {
+  for (Face_index f : surface.mesh().faces()) {
     const Point_3& c = centroids[f];
     const double true_h = shape.mean_curvature(shape.project(Eigen::Vector3d(c.x(), c.y(), c.z())));
     const double d = std::abs(H[f] - true_h);
@@ -135,7 +127,7 @@ Curvature_error curvature_error(Surface_mesh& surface, const Implicit_shape& sha
     e.mean += d;
     if (store) truth[f] = true_h, error[f] = d;
   }
-  e.mean /= double(std::max<std::size_t>(1, surface.number_of_faces()));
+  e.mean /= double(std::max<std::size_t>(1, surface.number_of_surfels()));
   return e;
 }
 

@@ -13,6 +13,7 @@
 #include "dlap/volume/binary_volume.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/support/kernel.h"
+#include "dlap/surface/digital_surface.h"
 #include "inputs.h"
 
 namespace dlap::cli {
@@ -31,17 +32,19 @@ void check_curvature_parameters(const std::string& estimator, const Curvature_pa
 
 using Curvature_map = Surface_mesh::Property_map<Face_index, double>;
 
-/// Writes Ĥ to `H`. `surface` holds the orienting normals ("f:normal"), the measures ("f:mu")
-/// and, for ii, Ĥ_II ("f:ii_mean_curvature"). Returns what the estimator used (t, radius...).
-nlohmann::json estimate_mean_curvature(const std::string& estimator, Surface_mesh& surface, const Binary_volume<>& volume,
-                                       double h, const Curvature_parameters& parameters, const Progress& progress,
-                                       Curvature_map H);
+/// The face property of the output meshes that holds Ĥ_II (it comes with the II normals).
+inline constexpr const char* ii_mean_curvature_property = "f:ii_mean_curvature";
+
+/// Writes Ĥ to `H`. `surface` holds the orienting normals and the measures (estimate_normals)
+/// and, for ii, Ĥ_II (ii_mean_curvature_property). Returns what the estimator used (t, radius...).
+nlohmann::json estimate_mean_curvature(const std::string& estimator, const Digital_surface& surface,
+                                       const Curvature_parameters& parameters, Curvature_map H);
 
 struct Curvature_error {
   double linf = 0, mean = 0;
 };
 /// |Ĥ - H(ξ(ṡ))| over the surfels; with `store`, also face properties "f:truth" and "f:error".
-Curvature_error curvature_error(Surface_mesh& surface, const Implicit_shape& shape, Curvature_map H, bool store);
+Curvature_error curvature_error(Digital_surface& surface, const Implicit_shape& shape, Curvature_map H, bool store);
 
 }  // namespace dlap::cli
 

@@ -56,31 +56,31 @@ std::string operator_help() {
   return text;
 }
 
-Surface_operator::Surface_operator(const std::string& name, const Surface_mesh& surface, double h, const Projection& xi,
+Surface_operator::Surface_operator(const std::string& name, const Digital_surface& digital_surface, const Projection& xi,
                                    const Operator_parameters& parameters)
     : name_(name) {
+  const Surface_mesh& surface = digital_surface.mesh();
+  const double h = digital_surface.h();
   const auto& names = operator_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw Input_error("unknown operator '" + name + "'");
   const bool projected = name.size() > 2 && name.compare(name.size() - 2, 2, "-p") == 0;
   if (projected && !xi)
     throw Input_error("operator " + name + " needs the true surface to project on (implicit shape, formula or mesh input)");
-  const Eigen::MatrixXd centroids = centroid_coordinates(surface);
+  const Eigen::MatrixXd centroids = centroid_coordinates(digital_surface);
   sites_ = centroids;
 
   // Γ or Γ^P, shared by the operators on the dual triangulation.
   auto gamma = [&]() {
-    if (!projected) return make_dual_triangulation(surface);
-    return make_projected_dual_triangulation(surface, [&](const Point_3& c) {
+    if (!projected) return make_dual_triangulation(digital_surface);
+    return make_projected_dual_triangulation(digital_surface, [&](const Point_3& c) {
       const Eigen::Vector3d p = xi(Eigen::Vector3d(c.x(), c.y(), c.z()));
       return Point_3(p[0], p[1], p[2]);
     });
   };
 
   if (name == "lh") {
-    auto mu = surface.property_map<Face_index, double>(property_names::measure);
-    if (!mu.second) throw Error("operator lh: the surfel measures are missing");
-    auto L = std::make_shared<Heat_laplacian>(surface, h, mu.first, parameters::t(parameters.t));
+    auto L = std::make_shared<Heat_laplacian>(digital_surface, parameters::t(parameters.t));
     info_ = {{"t", L->t()}, {"method", parameters.method}};
     if (parameters.method == "fast") {
       apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
@@ -130,9 +130,7 @@ Surface_operator::Surface_operator(const std::string& name, const Surface_mesh& 
     const auto points = CGAL::make_property_map(positions);
     Polygonal_laplacian pieces;
     if (name == "degoes") {
-      const auto normals = surface.property_map<Face_index, Vector_3>(property_names::normal);
-      if (!normals.second) throw Error("operator degoes: the estimated normals are missing");
-      pieces = de_goes_laplacian(surface, points, normals.first);
+      pieces = de_goes_laplacian(surface, points, digital_surface.normal_map());
       info_ = {{"lambda", de_goes_default_lambda}, {"corrected_normals", "estimated"}};
     } else {
       pieces = alexa_wardetzky_laplacian(surface, points);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "dlap/support/kernel.h"
+#include "dlap/surface/digital_surface.h"
 
 namespace dlap::cli {
 
@@ -37,10 +38,10 @@ using Projection = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 
 class Surface_operator {
  public:
-  /// `surface` is the digital surface with the estimated normals ("f:normal") and surfel
-  /// measures ("f:mu") already stored; `xi` may be empty unless the operator's name ends
-  /// in -p. Throws Input_error for an unknown name or a missing projection.
-  Surface_operator(const std::string& name, const Surface_mesh& surface, double h, const Projection& xi,
+  /// `surface` is the digital surface with its normals and measures estimated
+  /// (estimate_normals); `xi` may be empty unless the operator's name ends in -p. Throws
+  /// Input_error for an unknown name or a missing projection.
+  Surface_operator(const std::string& name, const Digital_surface& surface, const Projection& xi,
                    const Operator_parameters& parameters);
   const std::string& name() const { return name_; }
   bool on_pointels() const { return on_pointels_; }

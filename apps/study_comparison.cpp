@@ -136,14 +136,9 @@ struct Comparison_command {
 
     std::vector<E2_row> rows;
     for (double h : hs) {
-      const Binary_volume<> volume = gauss_digitize(sphere, h);
-      Digital_surface surface = make_digital_surface(volume);
-      Surface_mesh& mesh = surface.mesh;
-      const std::size_t n = mesh.number_of_faces();
-      auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-      estimate_ii_normals(mesh, volume, normal_map);
-      auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-      compute_surfel_measures(mesh, h, normal_map, mu);
+      Digital_surface surface(gauss_digitize(sphere, h));
+      const std::size_t n = surface.number_of_surfels();
+      estimate_normals(surface, Normal_estimator::ii);
       progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels, II normals");
 
       Operator_parameters parameters;
@@ -156,7 +151,7 @@ struct Comparison_command {
           continue;
         }
         const double start = progress.seconds();
-        const Surface_operator L(op, mesh, h, xi, parameters);
+        const Surface_operator L(op, surface, xi, parameters);
         const Eigen::MatrixXd& sites = L.sites();
         Eigen::MatrixXd f(sites.rows(), Eigen::Index(us.size())), truth(sites.rows(), Eigen::Index(us.size()));
         for (Eigen::Index i = 0; i < sites.rows(); ++i) {

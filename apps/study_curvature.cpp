@@ -160,34 +160,33 @@ struct Curvature_study {
       parameters.radius_k = plan.name == "goursat" ? goursat_radius_k : radius_k;
       parameters.c = plan.name == "goursat" ? goursat_c : c;
       for (double h : plan.steps) {
-        const Binary_volume<> volume = gauss_digitize(*plan.shape, h);
-        Digital_surface surface = make_digital_surface(volume);
-        Surface_mesh& mesh = surface.mesh;
-        const std::size_t n = mesh.number_of_faces();
-        auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-        auto ii_map = mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
+        Digital_surface surface(gauss_digitize(*plan.shape, h));
+        Surface_mesh& mesh = surface.mesh();  // carries Ĥ_II and the estimates
+        const std::size_t n = surface.number_of_surfels();
+        auto normal_map = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
+        auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
         const double ii_start = progress.seconds();
-        estimate_ii_normals(mesh, volume, normal_map, ii_map, parameters::radius_k(*parameters.radius_k));
+        const II_summary ii =
+            estimate_ii_normals(surface, normal_map, ii_map, parameters::radius_k(*parameters.radius_k));
         const double ii_seconds = progress.seconds() - ii_start;
-        auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-        compute_surfel_measures(mesh, h, normal_map, mu);
+        surface.set_normals(normal_map, {"ii", ii.radius, ii.fallbacks});
         progress.step(plan.name + ", h = " + number(h) + ": " + std::to_string(n) + " surfels, II normals in " +
                       number(ii_seconds, "%.2f") + " s");
         std::string line = "  linf";
         for (const std::string& estimator : chosen_estimators()) {
           const double start = progress.seconds();
           auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-          estimate_mean_curvature(estimator, mesh, volume, h, parameters, progress, H);
+          estimate_mean_curvature(estimator, surface, parameters, H);
           // II's time is that of its normals; the others start from the II normals.
           const double seconds = progress.seconds() - start + (estimator == "ii" ? ii_seconds : 0.0);
           const bool picture = plan.name == "goursat" && estimator == "lh" && std::abs(h - picture_h) < 1e-12;
-          const Curvature_error e = curvature_error(mesh, *plan.shape, H, picture);
+          const Curvature_error e = curvature_error(surface, *plan.shape, H, picture);
           rows.push_back({plan.name, h, estimator, n, e.linf, e.mean, seconds});
           line += " " + estimator + " " + number(e.linf, "%.3g");
           if (picture) {
             // Ĥ_{L_h} on the Goursat surface, for the E3 picture (scripts/plot_e3.py renders it).
             Surface_mesh copy = mesh;
-            for (const char* name : {property_names::normal, property_names::measure, property_names::ii_mean_curvature})
+            for (const char* name : {"f:mu", ii_mean_curvature_property})
               if (auto m = copy.property_map<Face_index, double>(name); m.second) copy.remove_property_map(m.first);
             write_mesh((dir / "goursat_lh.ply").string(), copy, false,
                        "dlap study curvature: Ĥ_{L_h} on the Goursat surface, h = " + number(h));

@@ -195,9 +195,9 @@ struct Spectrum_study {
   }
 
   // Heat method (direct, intrinsic Delaunay) and exact distances on the three meshes of one step.
-  void geodesics(double h, const Surface_mesh& digital_surface, const Sphere_shape& sphere, const Progress& progress,
+  void geodesics(double h, const Digital_surface& digital_surface, const Sphere_shape& sphere, const Progress& progress,
                  std::vector<E4_geodesic>& out) const {
-    const Surface_mesh digital = triangulated_copy(digital_surface);
+    const Surface_mesh digital = triangulated_copy(digital_surface.mesh());
     const Surface_mesh gamma = make_dual_triangulation(digital_surface);
     const Surface_mesh gamma_p = make_projected_dual_triangulation(digital_surface, [&](const Point_3& p) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
@@ -278,21 +278,16 @@ struct Spectrum_study {
     Spectrum_options options;
     options.count = count;
     for (double h : hs) {
-      const Binary_volume<> volume = gauss_digitize(sphere, h);
-      Digital_surface surface = make_digital_surface(volume);
-      Surface_mesh& mesh = surface.mesh;
-      const std::size_t n = mesh.number_of_faces();
+      Digital_surface surface(gauss_digitize(sphere, h));
+      const std::size_t n = surface.number_of_surfels();
       if (std::size_t(count) >= n)
         throw Input_error("--count " + std::to_string(count) + " is too large for h = " + e4_number(h) + " (" +
                           std::to_string(n) + " surfels)");
       progress.step("h = " + e4_number(h) + ": " + std::to_string(n) + " surfels");
-      auto normal_map = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
       if (normals == "ii")
-        estimate_ii_normals(mesh, volume, normal_map);
+        estimate_normals(surface, Normal_estimator::ii);
       else
-        estimate_true_normals(mesh, sphere, normal_map);
-      auto mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-      compute_surfel_measures(mesh, h, normal_map, mu);
+        set_true_normals(surface, sphere);
 
       auto report = [&](const std::string& op, const std::string& schedule, double t, const Eigenpairs& e, double seconds) {
         record(e, h, n, op, schedule, t, seconds, rows, clusters);
@@ -303,21 +298,21 @@ struct Spectrum_study {
       };
       for (const Schedule& s : schedules) {
         const double start = progress.seconds();
-        const Heat_laplacian L(mesh, h, mu, parameters::t_coefficient(s.c).alpha(s.alpha));
+        const Heat_laplacian L(surface, parameters::t_coefficient(s.c).alpha(s.alpha));
         const Eigenpairs e = heat_laplacian_eigenpairs(L, options);
         report("lh", s.label, L.t(), e, progress.seconds() - start);
       }
       for (const std::string op : {"cot", "cot-p"}) {
         const double start = progress.seconds();
-        const Surface_mesh gamma = op == "cot" ? make_dual_triangulation(mesh)
-                                               : make_projected_dual_triangulation(mesh, [&](const Point_3& p) {
+        const Surface_mesh gamma = op == "cot" ? make_dual_triangulation(surface)
+                                               : make_projected_dual_triangulation(surface, [&](const Point_3& p) {
                                                    const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
                                                    return Point_3(q[0], q[1], q[2]);
                                                  });
         const Eigenpairs e = cotangent_eigenpairs(gamma, options);
         report(op, "", std::numeric_limits<double>::quiet_NaN(), e, progress.seconds() - start);
       }
-      if (!no_geodesics) geodesics(h, mesh, sphere, progress, geodesic_rows);
+      if (!no_geodesics) geodesics(h, surface, sphere, progress, geodesic_rows);
       // Rewritten after every step, so that an interrupted study keeps what it computed.
       write_tables(dir, rows, clusters, meta);
       if (!no_geodesics) write_geodesics(dir, geodesic_rows);

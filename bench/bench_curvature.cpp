@@ -38,11 +38,9 @@ using namespace dlap;
 struct Case {
   std::unique_ptr<Implicit_shape> shape;
   double h = 0;
-  Binary_volume<> volume;
   Digital_surface surface;
   std::vector<double> truth;
-  Surface_mesh::Property_map<Face_index, Vector_3> normals;
-  Surface_mesh::Property_map<Face_index, double> mu, H;
+  Surface_mesh::Property_map<Face_index, double> H;
 };
 
 Case& case_for(const std::string& shape, double h) {
@@ -52,17 +50,12 @@ Case& case_for(const std::string& shape, double h) {
   c = std::make_unique<Case>();
   c->shape = make_shape(shape, {});
   c->h = h;
-  c->volume = gauss_digitize(*c->shape, h);
-  c->surface = make_digital_surface(c->volume);
-  Surface_mesh& mesh = c->surface.mesh;
-  c->normals = mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(mesh, c->volume, c->normals, parameters::radius_k(3.0));
-  c->mu = mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  compute_surfel_measures(mesh, h, c->normals, c->mu);
-  c->H = mesh.add_property_map<Face_index, double>("f:H").first;
-  const std::size_t n = mesh.number_of_faces();
+  c->surface = Digital_surface(gauss_digitize(*c->shape, h));
+  estimate_normals(c->surface, Normal_estimator::ii, parameters::radius_k(3.0));
+  c->H = c->surface.mesh().add_property_map<Face_index, double>("f:H").first;
+  const std::size_t n = c->surface.number_of_surfels();
   c->truth.resize(n);
-  const auto centroids = centroid_map(mesh);
+  const auto centroids = c->surface.centroid_map();
   const Implicit_shape& s = *c->shape;
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
     const Point_3& p = centroids[Face_index(Surface_mesh::size_type(i))];
@@ -88,43 +81,44 @@ enum Estimator { ii3, ii2, ii_cov, heat_c05, heat_c15, heat_c01, jet, cnc, cnc_d
 
 void BM_MeanCurvature(benchmark::State& state, const std::string& shape, double h, Estimator estimator) {
   Case& c = case_for(shape, h);
-  Surface_mesh& mesh = c.surface.mesh;
+  Surface_mesh& mesh = c.surface.mesh();
+  const Digital_surface& surface = c.surface;
   for (auto _ : state) {
     switch (estimator) {
       case ii3:
       case ii2: {
         auto n = mesh.add_property_map<Face_index, Vector_3>("f:bench_normal").first;
-        estimate_ii_normals(mesh, c.volume, n, c.H, parameters::radius_k(estimator == ii3 ? 3.0 : 2.0));
+        estimate_ii_normals(surface, n, c.H, parameters::radius_k(estimator == ii3 ? 3.0 : 2.0));
         break;
       }
       case ii_cov: {
         auto k1 = mesh.add_property_map<Face_index, double>("f:k1").first, k2 = mesh.add_property_map<Face_index, double>("f:k2").first;
         auto d1 = mesh.add_property_map<Face_index, Vector_3>("f:d1").first, d2 = mesh.add_property_map<Face_index, Vector_3>("f:d2").first;
-        estimate_ii_principal_curvatures(mesh, c.volume, k1, k2, d1, d2, parameters::radius_k(3.0));
+        estimate_ii_principal_curvatures(surface, k1, k2, d1, d2, parameters::radius_k(3.0));
         for (Face_index f : mesh.faces()) c.H[f] = 0.5 * (k1[f] + k2[f]);
         break;
       }
       case heat_c05:
-        estimate_heat_laplacian_mean_curvature(mesh, h, c.mu, c.normals, c.H);
+        estimate_heat_laplacian_mean_curvature(surface, c.H);
         break;
       case heat_c15:
-        estimate_heat_laplacian_mean_curvature(mesh, h, c.mu, c.normals, c.H, parameters::t_coefficient(1.5));
+        estimate_heat_laplacian_mean_curvature(surface, c.H, parameters::t_coefficient(1.5));
         break;
       case heat_c01:
-        estimate_heat_laplacian_mean_curvature(mesh, h, c.mu, c.normals, c.H, parameters::t_coefficient(0.1));
+        estimate_heat_laplacian_mean_curvature(surface, c.H, parameters::t_coefficient(0.1));
         break;
       case jet:
-        estimate_jet_mean_curvatures(mesh, h, c.normals, c.H);
+        estimate_jet_mean_curvatures(surface, c.H);
         break;
       case cnc:
-        estimate_corrected_mean_curvatures(mesh, h, c.normals, c.H, Corrected_normal_field::constant);
+        estimate_corrected_mean_curvatures(surface, c.H, Corrected_normal_field::constant);
         break;
       case cnc_dgtal:
-        estimate_corrected_mean_curvatures(mesh, h, c.normals, c.H, Corrected_normal_field::constant,
+        estimate_corrected_mean_curvatures(surface, c.H, Corrected_normal_field::constant,
                                            parameters::radius(std::sqrt(h)));
         break;
       case icnc:
-        estimate_corrected_mean_curvatures(mesh, h, c.normals, c.H, Corrected_normal_field::interpolated);
+        estimate_corrected_mean_curvatures(surface, c.H, Corrected_normal_field::interpolated);
         break;
     }
   }

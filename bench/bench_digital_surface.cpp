@@ -22,8 +22,8 @@ void BM_DigitizeAndBuildSurface(benchmark::State& state) {
   std::size_t surfels = 0, voxels = 0;
   for (auto _ : state) {
     const auto volume = dlap::gauss_digitize(ball, h);
-    const dlap::Digital_surface surface = dlap::make_digital_surface(volume);
-    surfels = surface.mesh.number_of_faces();
+    const dlap::Digital_surface surface(volume);
+    surfels = surface.number_of_surfels();
     voxels = volume.size();
     benchmark::DoNotOptimize(surfels);
   }
@@ -44,7 +44,7 @@ void BM_BuildSurfaceOnly(benchmark::State& state) {
   const dlap::Sphere_shape ball;
   const double h = 1.0 / double(state.range(0));
   const auto volume = dlap::gauss_digitize(ball, h);
-  for (auto _ : state) benchmark::DoNotOptimize(dlap::make_digital_surface(volume).mesh.number_of_faces());
+  for (auto _ : state) benchmark::DoNotOptimize(dlap::Digital_surface(volume).number_of_surfels());
   state.counters["h"] = h;
 }
 

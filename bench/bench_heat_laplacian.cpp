@@ -29,12 +29,9 @@ const dlap::Heat_laplacian& operator_for(int N) {
   if (!slot) {
     const double h = 1.0 / N;
     const auto volume = dlap::gauss_digitize(dlap::Sphere_shape(), h);
-    dlap::Digital_surface s = dlap::make_digital_surface(volume);
-    auto normals = s.mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
-    dlap::estimate_ii_normals(s.mesh, volume, normals);
-    auto mu = s.mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::measure).first;
-    dlap::compute_surfel_measures(s.mesh, h, normals, mu);
-    slot = std::make_unique<dlap::Heat_laplacian>(s.mesh, h, mu);
+    dlap::Digital_surface s(volume);
+    dlap::estimate_normals(s, dlap::Normal_estimator::ii);
+    slot = std::make_unique<dlap::Heat_laplacian>(s);
   }
   return *slot;
 }

@@ -22,18 +22,18 @@ void BM_IINormals(benchmark::State& state) {
   const dlap::Sphere_shape ball;
   const double h = 1.0 / double(state.range(0));
   const auto volume = dlap::gauss_digitize(ball, h);
-  dlap::Digital_surface surface = dlap::make_digital_surface(volume);
-  auto normals = surface.mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
-  auto curvature = surface.mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::ii_mean_curvature).first;
+  dlap::Digital_surface surface(volume);
+  auto normals = surface.mesh().add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
+  auto curvature = surface.mesh().add_property_map<dlap::Face_index, double>("f:ii_mean_curvature").first;
   dlap::II_summary summary;
   for (auto _ : state) {
     if constexpr (brute_force)
-      summary = dlap::estimate_ii_normals_brute_force(surface.mesh, volume, normals, curvature);
+      summary = dlap::estimate_ii_normals_brute_force(surface, normals, curvature);
     else
-      summary = dlap::estimate_ii_normals(surface.mesh, volume, normals, curvature);
+      summary = dlap::estimate_ii_normals(surface, normals, curvature);
   }
   state.counters["h"] = h;
-  state.counters["surfels"] = double(surface.mesh.number_of_faces());
+  state.counters["surfels"] = double(surface.number_of_surfels());
   state.counters["R_over_h"] = summary.radius / h;
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }

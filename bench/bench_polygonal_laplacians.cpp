@@ -25,7 +25,6 @@ double peak_rss_mib() {
 
 struct Sphere_case {
   dlap::Digital_surface surface;
-  dlap::Surface_mesh::Property_map<dlap::Face_index, dlap::Vector_3> normals;
 };
 
 const Sphere_case& sphere_for(int N) {
@@ -35,10 +34,8 @@ const Sphere_case& sphere_for(int N) {
     const double h = 1.0 / N;
     const auto volume = dlap::gauss_digitize(dlap::Sphere_shape(), h);
     slot = std::make_unique<Sphere_case>();
-    slot->surface = dlap::make_digital_surface(volume);
-    slot->normals =
-        slot->surface.mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
-    dlap::estimate_ii_normals(slot->surface.mesh, volume, slot->normals);
+    slot->surface = dlap::Digital_surface(volume);
+    dlap::estimate_normals(slot->surface, dlap::Normal_estimator::ii);
   }
   return *slot;
 }
@@ -46,14 +43,15 @@ const Sphere_case& sphere_for(int N) {
 enum Operator { quad = 0, de_goes_ii = 1 };
 
 dlap::Polygonal_laplacian build(const Sphere_case& s, Operator op) {
-  return op == quad ? dlap::alexa_wardetzky_laplacian(s.surface.mesh)
-                    : dlap::de_goes_laplacian(s.surface.mesh, s.surface.mesh.points(), s.normals);
+  const dlap::Surface_mesh& mesh = s.surface.mesh();
+  return op == quad ? dlap::alexa_wardetzky_laplacian(mesh)
+                    : dlap::de_goes_laplacian(mesh, mesh.points(), s.surface.normal_map());
 }
 
 void counters(benchmark::State& state, const Sphere_case& s, const dlap::Polygonal_laplacian& P) {
-  state.counters["h"] = s.surface.h;
-  state.counters["pointels"] = double(s.surface.mesh.number_of_vertices());
-  state.counters["surfels"] = double(s.surface.mesh.number_of_faces());
+  state.counters["h"] = s.surface.h();
+  state.counters["pointels"] = double(s.surface.mesh().number_of_vertices());
+  state.counters["surfels"] = double(s.surface.number_of_surfels());
   state.counters["nonzeros"] = double(P.Q.nonZeros());
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
@@ -76,8 +74,8 @@ void BM_ApplyPolygonalLaplacian(benchmark::State& state) {
   const dlap::Polygonal_laplacian P = build(s, op);
   const Eigen::SparseMatrix<double> L = P.laplacian();
   Eigen::MatrixXd f(L.cols(), state.range(1));
-  for (dlap::Vertex_index v : s.surface.mesh.vertices())
-    for (Eigen::Index c = 0; c < f.cols(); ++c) f(Eigen::Index(std::size_t(v)), c) = s.surface.mesh.point(v)[int(c % 3)];
+  for (dlap::Vertex_index v : s.surface.mesh().vertices())
+    for (Eigen::Index c = 0; c < f.cols(); ++c) f(Eigen::Index(std::size_t(v)), c) = s.surface.mesh().point(v)[int(c % 3)];
   Eigen::MatrixXd g;
   for (auto _ : state) {
     g.noalias() = L * f;

@@ -40,10 +40,10 @@ const Projected_dual& projected_dual(int N) {
   if (!slot) {
     const double h = 1.0 / N;
     const dlap::Sphere_shape sphere;
-    const dlap::Digital_surface s = dlap::make_digital_surface(dlap::gauss_digitize(sphere, h));
+    const dlap::Digital_surface s(dlap::gauss_digitize(sphere, h));
     slot = std::make_unique<Projected_dual>();
     slot->h = h;
-    slot->mesh = dlap::make_projected_dual_triangulation(s.mesh, [&](const dlap::Point_3& p) {
+    slot->mesh = dlap::make_projected_dual_triangulation(s, [&](const dlap::Point_3& p) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return dlap::Point_3(q.x(), q.y(), q.z());
     });

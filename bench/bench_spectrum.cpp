@@ -44,20 +44,15 @@ const Sphere& sphere_for(int N) {
   if (!slot) {
     const double h = 1.0 / N;
     const dlap::Sphere_shape shape;
-    const auto volume = dlap::gauss_digitize(shape, h);
     slot = std::make_unique<Sphere>();
-    slot->surface = dlap::make_digital_surface(volume);
-    dlap::Surface_mesh& mesh = slot->surface.mesh;
-    auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
-    dlap::estimate_ii_normals(mesh, volume, normals);
-    auto mu = mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::measure).first;
-    dlap::compute_surfel_measures(mesh, h, normals, mu);
-    slot->mu = dlap::Heat_laplacian::measures_of(mesh, mu);
-    slot->gamma_p = dlap::make_projected_dual_triangulation(mesh, [&](const dlap::Point_3& p) {
+    slot->surface = dlap::Digital_surface(dlap::gauss_digitize(shape, h));
+    dlap::estimate_normals(slot->surface, dlap::Normal_estimator::ii);
+    slot->mu = slot->surface.measures();
+    slot->gamma_p = dlap::make_projected_dual_triangulation(slot->surface, [&](const dlap::Point_3& p) {
       const Eigen::Vector3d q = shape.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return dlap::Point_3(q[0], q[1], q[2]);
     });
-    slot->digital = dlap::triangulated_copy(mesh);
+    slot->digital = dlap::triangulated_copy(slot->surface.mesh());
   }
   return *slot;
 }
@@ -66,7 +61,7 @@ void BM_HeatLaplacianEigenpairs(benchmark::State& state) {
   const int N = int(state.range(0));
   const Sphere& s = sphere_for(N);
   const double h = 1.0 / N, t = state.range(1) == 0 ? h : 0.1 * std::cbrt(h);
-  const dlap::Heat_laplacian L(dlap::Heat_laplacian::half_lattice_of(s.surface.mesh), s.mu, h, t);
+  const dlap::Heat_laplacian L(s.surface.half_lattice(), s.mu, h, t);
   dlap::Spectrum_options o;
   o.count = 16;
   dlap::Eigenpairs e;

@@ -1,8 +1,8 @@
 // Tutorial 1: from shapes and images to digital surfaces.
 //
 // A shape is digitized at step h (Gauss digitization: the voxels whose centre is inside),
-// or read from a voxel image; its boundary, the digital surface, is a CGAL Surface_mesh
-// of quads with face properties: surfel centroid, trivial normal and the voxel it bounds.
+// or read from a voxel image; its boundary, the digital surface, owns the voxels and a CGAL
+// Surface_mesh of quads, with typed maps per surfel: centroid, trivial normal, the voxel it bounds.
 //
 //   usage: digital_surface [DATA_DIR]
 #include <dlap/surface/digital_surface.h>
@@ -25,33 +25,32 @@ int main(int argc, char** argv) {
 
   //! [surface]
   // 2. Its digital surface: face i is surfel i, with property maps for its data.
-  const dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-  const auto centroid = dlap::centroid_map(surface.mesh);
-  const auto normal = dlap::trivial_normal_map(surface.mesh);
-  const dlap::Face_index first = *surface.mesh.faces().begin();
-  std::cout << "torus: " << surface.mesh.number_of_faces() << " surfels, Euler characteristic "
-            << dlap::euler_characteristic(surface.mesh) << "\n"
+  const dlap::Digital_surface surface(voxels);
+  const auto centroid = surface.centroid_map();
+  const auto normal = surface.trivial_normal_map();
+  const dlap::Face_index first = dlap::Digital_surface::face(0);
+  std::cout << "torus: " << surface.number_of_surfels() << " surfels, Euler characteristic "
+            << dlap::euler_characteristic(surface.mesh()) << "\n"
             << "  first surfel: centroid " << centroid[first] << ", trivial normal " << normal[first] << "\n";
   //! [surface]
 
   // 3. From a voxel face back to its mesh face.
-  const dlap::Surfel s = dlap::surfel_map(surface.mesh)[first];
+  const dlap::Surfel s = surface.surfel_map()[first];
   std::cout << "  it bounds voxel (" << s.voxel[0] << ", " << s.voxel[1] << ", " << s.voxel[2]
             << ") on its " << (s.sign > 0 ? "+" : "-") << "xyz"[s.axis] << " side: face "
-            << *surface.index.face(s.voxel, s.axis, s.sign) << "\n";
+            << *surface.index().face(s.voxel, s.axis, s.sign) << "\n";
 
   // 4. The dual triangulation Γ (vertices at centroids) and Γ^P (projected on the torus).
-  const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(surface.mesh);
-  const dlap::Surface_mesh gamma_p = dlap::make_projected_dual_triangulation(surface.mesh, [&](const dlap::Point_3& p) {
+  const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(surface);
+  const dlap::Surface_mesh gamma_p = dlap::make_projected_dual_triangulation(surface, [&](const dlap::Point_3& p) {
     const Eigen::Vector3d q = torus.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
     return dlap::Point_3(q.x(), q.y(), q.z());
   });
   std::cout << "  Γ and Γ^P: " << gamma.number_of_vertices() << " vertices, " << gamma_p.number_of_faces() << " triangles\n";
 
   // 5. A real image: the bunny, voxels of value >= 1.
-  const dlap::Binary_volume<> bunny = dlap::read_voxel_image(data + "/bunny-64.vol");
-  const dlap::Digital_surface bunny_surface = dlap::make_digital_surface(bunny);
-  std::cout << "bunny-64.vol: " << bunny.count() << " voxels, " << bunny_surface.mesh.number_of_faces()
-            << " surfels, Euler characteristic " << dlap::euler_characteristic(bunny_surface.mesh) << "\n";
-  return dlap::euler_characteristic(surface.mesh) == 0 ? 0 : 1;
+  const dlap::Digital_surface bunny(dlap::read_voxel_image(data + "/bunny-64.vol"));
+  std::cout << "bunny-64.vol: " << bunny.volume().count() << " voxels, " << bunny.number_of_surfels()
+            << " surfels, Euler characteristic " << dlap::euler_characteristic(bunny.mesh()) << "\n";
+  return dlap::euler_characteristic(surface.mesh()) == 0 ? 0 : 1;
 }

@@ -5,7 +5,7 @@
 // METHOD §4 computes from the formula's derivatives. The cotangent Laplacian on Γ (the centroids
 // of the staircase, triangulated) gets the same values: its error grows as h decreases.
 //
-//   usage: formula_laplacian [DATA_DIR]   (no data needed)
+//   usage: formula_laplacian   (no data needed)
 #include <dlap/operators/classical_laplacians.h>
 #include <dlap/surface/digital_surface.h>
 #include <dlap/volume/digitization.h>
@@ -27,20 +27,15 @@ int main() {
   double linf[2] = {0, 0}, mean = 0, cot_linf = 0;
   for (int k = 0; k < 2; ++k) {
     const double h = k == 0 ? 0.1 : 0.05;
-    const dlap::Binary_volume<> voxels = dlap::gauss_digitize(shape, h);
-    dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-    dlap::Surface_mesh& mesh = surface.mesh;
-    auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
-    dlap::estimate_ii_normals(mesh, voxels, normals);
-    auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
-    dlap::compute_surfel_measures(mesh, h, normals, mu);
+    dlap::Digital_surface surface(dlap::gauss_digitize(shape, h));
+    dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
     // t = 0.1 h: the kernel's bias, which grows with t and with the bumps' curvature, shrinks with h.
-    const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::alpha(1.0));
+    const dlap::Heat_laplacian L(surface, dlap::parameters::alpha(1.0));
 
     //! [truth]
     // ũ(s) = u(ξ(ṡ)) on the surfels; the truth Δ_S u = Δu - nᵀ(Hess u) n - 2H ∇u·n at ξ(ṡ).
-    const Eigen::VectorXd f = dlap::tube_extension(mesh, shape, *u);
-    const Eigen::VectorXd truth = dlap::true_laplace_beltrami(mesh, shape, *u);
+    const Eigen::VectorXd f = dlap::tube_extension(surface, shape, *u);
+    const Eigen::VectorXd truth = dlap::true_laplace_beltrami(surface, shape, *u);
     const Eigen::VectorXd error = (L.apply(f) - truth).cwiseAbs();
     linf[k] = error.maxCoeff();
     mean = error.mean();
@@ -48,7 +43,7 @@ int main() {
 
     //! [cotangent]
     // L_COT = D^-1 Q on Γ, whose vertex i is the centroid of surfel i: the same unknowns as L_h.
-    const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(mesh);
+    const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(surface);
     const Eigen::SparseMatrix<double> cot = dlap::cotangent_laplacian(gamma);
     cot_linf = (cot * f - truth).cwiseAbs().maxCoeff();
     //! [cotangent]

@@ -6,7 +6,7 @@
 // Both are compared with the exact great-circle distance. The heat method only uses the
 // direction of ∇u; Varadhan's formula needs the heat kernel's tail, so it is the rougher one.
 //
-//   usage: geodesics_vs_diffusion [DATA_DIR]   (no data needed)
+//   usage: geodesics_vs_diffusion   (no data needed)
 #include <dlap/surface/digital_surface.h>
 #include <dlap/volume/digitization.h>
 #include <dlap/surface/dual_triangulation.h>
@@ -25,20 +25,15 @@
 int main() {
   const double h = 0.05;
   const dlap::Sphere_shape sphere;
-  const dlap::Binary_volume<> voxels = dlap::gauss_digitize(sphere, h);
-  dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-  dlap::Surface_mesh& mesh = surface.mesh;
-  auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
-  dlap::estimate_ii_normals(mesh, voxels, normals);
-  auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
-  dlap::compute_surfel_measures(mesh, h, normals, mu);
+  dlap::Digital_surface surface(dlap::gauss_digitize(sphere, h));
+  dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
 
   // Γ rather than the staircase, whose shortest paths are 11-15% too long (doc/e4.md). Vertex i of
   // Γ is the centroid of surfel i: both methods give one distance per surfel.
-  const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(mesh);
+  const dlap::Surface_mesh gamma = dlap::make_dual_triangulation(surface);
   const dlap::Vertex_index source = dlap::nearest_vertex(gamma, dlap::Point_3(0, 0, 1));
-  const Eigen::Index n = Eigen::Index(mesh.number_of_faces()), s = Eigen::Index(std::size_t(source));
-  const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+  const Eigen::Index n = Eigen::Index(surface.number_of_surfels()), s = Eigen::Index(std::size_t(source));
+  const Eigen::MatrixXd x = dlap::centroid_coordinates(surface);
   std::vector<double> truth(std::size_t(n), 0.0);
   for (Eigen::Index i = 0; i < n; ++i) truth[std::size_t(i)] = dlap::great_circle_distance(x.row(i), x.row(s));
 
@@ -51,7 +46,7 @@ int main() {
   //! [diffusion]
   // L_h with a narrow kernel, t = 0.1 h; a unit heat at the source diffused to T = 0.2 by 40
   // implicit Euler steps (matrix-free CG). T ≫ t: L_h damps the source's spike only as exp(-T/t).
-  const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::alpha(1.0));
+  const dlap::Heat_laplacian L(surface, dlap::parameters::alpha(1.0));
   const double T = 0.2;
   const int steps = 40;
   const dlap::Heat_diffusion diffusion(L, T / steps, 1e-8);

@@ -3,7 +3,7 @@
 // Digitize the unit sphere, estimate II normals and the surfel measures μ, build L_h with
 // t = 0.1 h^(1/3), apply it to u = z extended by u(ξ(ṡ)) and compare with Δ_S z = -2z.
 //
-//   usage: heat_laplacian [DATA_DIR]   (no data needed)
+//   usage: heat_laplacian   (no data needed)
 #include <dlap/surface/digital_surface.h>
 #include <dlap/volume/digitization.h>
 #include <dlap/operators/heat_laplacian.h>
@@ -17,28 +17,24 @@ int main() {
   const dlap::Sphere_shape sphere;  // F = |p|^2 - 1
 
   // 1. The digital surface ∂_h M: face i is surfel i.
-  const dlap::Binary_volume<> voxels = dlap::gauss_digitize(sphere, h);
-  dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-  dlap::Surface_mesh& mesh = surface.mesh;
+  dlap::Digital_surface surface(dlap::gauss_digitize(sphere, h));
 
   //! [normals]
-  // 2. II normals (R = 2 h^(1/3)) and μ(s) = h^2 |n̂ · n_s|.
-  auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
-  dlap::estimate_ii_normals(mesh, voxels, normals);
-  auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
-  const double area = dlap::compute_surfel_measures(mesh, h, normals, mu);
+  // 2. II normals (R = 2 h^(1/3)) and μ(s) = h^2 |n̂ · n_s|, kept in the surface.
+  const dlap::Normals_info normals = dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
+  const double area = normals.area;
   //! [normals]
 
   //! [heat_laplacian]
   // 3. L_h with t = c h^alpha (the defaults c = 0.1, alpha = 1/3, written out here).
-  const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::t_coefficient(0.1).alpha(1.0 / 3.0));
+  const dlap::Heat_laplacian L(surface, dlap::parameters::t_coefficient(0.1).alpha(1.0 / 3.0));
 
   // 4. f = z(ξ(ṡ)) (tube extension), L_h f (exact fast evaluation), truth Δ_S z = -2z at ξ(ṡ).
   const auto z = dlap::make_ambient_function("z");
-  const Eigen::VectorXd f = dlap::tube_extension(mesh, sphere, *z);
+  const Eigen::VectorXd f = dlap::tube_extension(surface, sphere, *z);
   const Eigen::VectorXd lh = L.apply(f);
   //! [heat_laplacian]
-  const Eigen::VectorXd truth = dlap::true_laplace_beltrami(mesh, sphere, *z);
+  const Eigen::VectorXd truth = dlap::true_laplace_beltrami(surface, sphere, *z);
   const double linf = (lh - truth).cwiseAbs().maxCoeff();
 
   std::cout << "unit sphere at h = " << h << ": " << L.size() << " surfels, area " << area << " (4π = 12.566)\n"

@@ -29,17 +29,13 @@ int main(int argc, char** argv) {
     // Mesh_shape is the inside test of the Gauss digitization (METHOD §1).
     const dlap::Mesh_shape trefoil(dlap::read_closed_mesh(data + "/tref.off"));
     const double h = 0.25;  // in the mesh's units: the tube's radius 0.98 is 4 voxels
-    const dlap::Binary_volume<> voxels = dlap::gauss_digitize(trefoil, h);
-    dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-    dlap::Surface_mesh& mesh = surface.mesh;
+    dlap::Digital_surface surface(dlap::gauss_digitize(trefoil, h));
+    dlap::Surface_mesh& mesh = surface.mesh();  // the eigenfunctions become its face properties
     //! [voxelize_mesh]
 
     // The defaults R = 2 h^(1/3) and t = 0.1 h^(1/3) are for unit-sized shapes: set both here.
-    auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:normal").first;
-    dlap::estimate_ii_normals(mesh, voxels, normals, dlap::parameters::radius(2 * h));
-    auto mu = mesh.add_property_map<dlap::Face_index, double>("f:mu").first;
-    dlap::compute_surfel_measures(mesh, h, normals, mu);
-    const dlap::Heat_laplacian L(mesh, h, mu, dlap::parameters::t(0.05));
+    dlap::estimate_normals(surface, dlap::Normal_estimator::ii, dlap::parameters::radius(2 * h));
+    const dlap::Heat_laplacian L(surface, dlap::parameters::t(0.05));
 
     //! [eigenpairs]
     // Lanczos (Spectra) on the exact product with L_h: λ in ascending |λ|, φ_iᵀ M φ_j = δ_ij.
@@ -62,7 +58,7 @@ int main(int argc, char** argv) {
     const double residual = (m.cwiseSqrt().asDiagonal() * r).colwise().norm().maxCoeff();  // M-norm
     const auto phi0 = e.vectors.col(0);
     const double spread = (phi0.maxCoeff() - phi0.minCoeff()) / phi0.cwiseAbs().maxCoeff();
-    const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+    const Eigen::MatrixXd x = dlap::centroid_coordinates(surface);
     const double energy = -(x.transpose() * m.asDiagonal() * L.apply(x)).trace() / (2 * m.sum());
     std::printf("tref.off at h = %.2f: %zu surfels, area %.1f; L_h with t = %.2f (%s solver)\n", h, L.size(), m.sum(),
                 L.t(), e.mode.c_str());

@@ -25,28 +25,26 @@ int main(int argc, char** argv) {
   try {
     //! [load_volume]
     // 1. The voxels (value >= 1 is inside) in voxel units: h = 1, so H is per voxel.
-    const dlap::Binary_volume<> voxels = dlap::read_voxel_image(std::string(argv[1]) + "/bunny-64.vol");
-    const double h = voxels.h();
+    dlap::Digital_surface surface(dlap::read_voxel_image(std::string(argv[1]) + "/bunny-64.vol"));
+    dlap::Surface_mesh& mesh = surface.mesh();  // to add the estimates as face properties
     //! [load_volume]
-    dlap::Digital_surface surface = dlap::make_digital_surface(voxels);
-    dlap::Surface_mesh& mesh = surface.mesh;
 
-    // 2. II normals with R = 3 h^(1/3), and Ĥ_II from the same balls.
-    auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>(dlap::property_names::normal).first;
-    auto h_ii = mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::ii_mean_curvature).first;
-    dlap::estimate_ii_normals(mesh, voxels, normals, h_ii, dlap::parameters::radius_k(3));
+    // 2. II normals with R = 3 h^(1/3) and Ĥ_II from the same balls; the surface keeps the
+    // normals with the measures μ(s) for the estimators below.
+    auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:ii_normal").first;
+    auto h_ii = mesh.add_property_map<dlap::Face_index, double>("f:ii_mean_curvature").first;
+    const dlap::II_summary ii = dlap::estimate_ii_normals(surface, normals, h_ii, dlap::parameters::radius_k(3));
+    surface.set_normals(normals, {"ii", ii.radius, ii.fallbacks});
 
     //! [curvature]
     // 3. The corrected normal current (the most accurate estimator in doc/curvature.md), R = 3.
     auto h_cnc = mesh.add_property_map<dlap::Face_index, double>("f:cnc_mean_curvature").first;
-    dlap::estimate_corrected_mean_curvatures(mesh, h, normals, h_cnc, dlap::Corrected_normal_field::constant,
+    dlap::estimate_corrected_mean_curvatures(surface, h_cnc, dlap::Corrected_normal_field::constant,
                                              dlap::parameters::radius(3.0));
 
     // 4. Ĥ_{L_h} = -1/2 n̂ · L_h x; t in voxel units², wide enough for the bunny's features.
-    auto mu = mesh.add_property_map<dlap::Face_index, double>(dlap::property_names::measure).first;
-    dlap::compute_surfel_measures(mesh, h, normals, mu);
     auto h_lh = mesh.add_property_map<dlap::Face_index, double>("f:lh_mean_curvature").first;
-    const double t = dlap::estimate_heat_laplacian_mean_curvature(mesh, h, mu, normals, h_lh, dlap::parameters::t(4.0));
+    const double t = dlap::estimate_heat_laplacian_mean_curvature(surface, h_lh, dlap::parameters::t(4.0));
     //! [curvature]
 
     // 5. Summary and the PLY.

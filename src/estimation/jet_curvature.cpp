@@ -37,14 +37,13 @@ struct Jet_result {
   bool widened = false, failed = false;
 };
 
-Jet_curvature_summary fit_all(const Surface_mesh& surface, double h, Surface_mesh::Property_map<Face_index, Vector_3> normals,
-                              const Named_parameters& np, const Jet_fitting_options& options,
-                              std::vector<Jet_result>& results) {
-  const auto centroids = centroid_map(surface);
-  if (!centroids) throw Input_error("jet fitting: the mesh is not a digital surface (no \"f:centroid\" property)");
-  if (!normals) throw Input_error("jet fitting: the normal map is not valid");
-  const std::size_t n = surface.number_of_faces();
+Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parameters& np,
+                              const Jet_fitting_options& options, std::vector<Jet_result>& results) {
+  const auto centroids = surface.centroid_map();
+  const std::size_t n = surface.number_of_surfels();
   if (n == 0) throw Input_error("jet fitting: the digital surface is empty");
+  const auto normals = surface.normal_map();
+  const double h = surface.h();
   if (options.degree < 1 || options.degree > 4 || options.monge_degree < 2 || options.monge_degree > options.degree)
     throw Input_error("jet fitting: the degrees must satisfy 2 <= monge_degree <= degree <= 4");
   const double R = jet_radius(h, np);
@@ -142,20 +141,18 @@ Jet_curvature_summary fit_all(const Surface_mesh& surface, double h, Surface_mes
 
 }  // namespace
 
-Jet_curvature_summary estimate_jet_mean_curvatures(const Surface_mesh& surface, double h,
-                                                   Surface_mesh::Property_map<Face_index, Vector_3> normals,
+Jet_curvature_summary estimate_jet_mean_curvatures(const Digital_surface& surface,
                                                    Surface_mesh::Property_map<Face_index, double> mean_curvatures,
                                                    const Named_parameters& np, const Jet_fitting_options& options) {
   if (!mean_curvatures) throw Input_error("jet fitting: the output map is not valid");
   std::vector<Jet_result> results;
-  const Jet_curvature_summary summary = fit_all(surface, h, normals, np, options, results);
+  const Jet_curvature_summary summary = fit_all(surface, np, options, results);
   for (std::size_t i = 0; i < results.size(); ++i)
     mean_curvatures[Face_index(Surface_mesh::size_type(i))] = 0.5 * (results[i].k1 + results[i].k2);
   return summary;
 }
 
-Jet_curvature_summary estimate_jet_principal_curvatures(const Surface_mesh& surface, double h,
-                                                        Surface_mesh::Property_map<Face_index, Vector_3> normals,
+Jet_curvature_summary estimate_jet_principal_curvatures(const Digital_surface& surface,
                                                         Surface_mesh::Property_map<Face_index, double> k1,
                                                         Surface_mesh::Property_map<Face_index, double> k2,
                                                         Surface_mesh::Property_map<Face_index, Vector_3> d1,
@@ -163,7 +160,7 @@ Jet_curvature_summary estimate_jet_principal_curvatures(const Surface_mesh& surf
                                                         const Named_parameters& np, const Jet_fitting_options& options) {
   if (!k1 || !k2 || !d1 || !d2) throw Input_error("jet fitting: an output map is not valid");
   std::vector<Jet_result> results;
-  const Jet_curvature_summary summary = fit_all(surface, h, normals, np, options, results);
+  const Jet_curvature_summary summary = fit_all(surface, np, options, results);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const Face_index f(static_cast<Surface_mesh::size_type>(i));
     k1[f] = results[i].k1;

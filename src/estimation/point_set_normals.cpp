@@ -24,13 +24,12 @@ using Point_with_normal = std::tuple<Point_3, Vector_3, std::size_t>;
 using Point_map = CGAL::Nth_of_tuple_property_map<0, Point_with_normal>;
 using Normal_map = CGAL::Nth_of_tuple_property_map<1, Point_with_normal>;
 
-std::vector<Point_with_normal> centroids_of(const Surface_mesh& surface) {
-  const auto centroids = centroid_map(surface);
-  if (!centroids) throw Input_error("the mesh is not a digital surface (no \"f:centroid\" property)");
-  if (surface.number_of_faces() < 6) throw Input_error("too few surfels for a point-set normal estimator");
+std::vector<Point_with_normal> centroids_of(const Digital_surface& surface) {
+  if (surface.number_of_surfels() < 6) throw Input_error("too few surfels for a point-set normal estimator");
+  const auto centroids = surface.centroid_map();
   std::vector<Point_with_normal> points;
-  points.reserve(surface.number_of_faces());
-  for (Face_index f : surface.faces()) points.emplace_back(centroids[f], Vector_3(0, 0, 0), std::size_t(f));
+  points.reserve(surface.number_of_surfels());
+  for (Face_index f : surface.mesh().faces()) points.emplace_back(centroids[f], Vector_3(0, 0, 0), std::size_t(f));
   return points;
 }
 
@@ -38,9 +37,10 @@ std::vector<Point_with_normal> centroids_of(const Surface_mesh& surface) {
 // edge neighbours (CGAL's estimators leave the sign free; the surfel's own trivial normal alone
 // can be orthogonal to the true one, e.g. a side surfel at a pole of a sphere). A degenerate
 // estimate falls back to the trivial normal.
-void store_oriented(const Surface_mesh& surface, const std::vector<Point_with_normal>& points,
+void store_oriented(const Digital_surface& digital_surface, const std::vector<Point_with_normal>& points,
                     Surface_mesh::Property_map<Face_index, Vector_3> normals) {
-  const auto trivial = trivial_normal_map(surface);
+  const auto trivial = digital_surface.trivial_normal_map();
+  const Surface_mesh& surface = digital_surface.mesh();
   for (const Point_with_normal& p : points) {
     const Face_index f{Surface_mesh::size_type(std::get<2>(p))};
     Vector_3 n = std::get<1>(p);
@@ -59,7 +59,7 @@ void store_oriented(const Surface_mesh& surface, const std::vector<Point_with_no
 
 }  // namespace
 
-void estimate_jet_normals(const Surface_mesh& surface, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
   const int k = np.neighbors_or(np.radius_value() ? 0 : 48);
@@ -80,10 +80,10 @@ void estimate_jet_normals(const Surface_mesh& surface, Surface_mesh::Property_ma
 // convolution radius here, with a uniform grid of cells of that size. On digital surfaces (many
 // cospherical centroids) compute_vcm also returns some impossible covariances (traces far above
 // that of the whole offset ball, 4 π R^5 / 5): those are left out of the averages.
-void estimate_vcm_normals(const Surface_mesh& surface, double h, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
-  const double R = ii_radius(h, np);
+  const double R = ii_radius(surface.h(), np);
   const double r = R / 2;  // convolution radius
   std::vector<std::array<double, 6>> covariances;
   CGAL::compute_vcm(points, covariances, R, 0.0, CGAL::parameters::point_map(Point_map()));

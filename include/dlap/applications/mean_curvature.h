@@ -11,31 +11,18 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/operators/heat_laplacian.h"
+#include "dlap/surface/surface_functions.h"
 
 namespace dlap {
 
-/// The centroids ṡ of a digital surface as an n x 3 matrix (row i = face i): the embedding x
-/// that the operators are applied to.
-inline Eigen::MatrixXd centroid_matrix(const Surface_mesh& digital_surface) {
-  const auto centroids = centroid_map(digital_surface);
-  if (!centroids) throw Input_error("mean curvature: the mesh is not a digital surface (no \"f:centroid\" property)");
-  const std::size_t n = digital_surface.number_of_faces();
-  Eigen::MatrixXd x(Eigen::Index(n), 3);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
-    x.row(Eigen::Index(i)) << c.x(), c.y(), c.z();
-  }
-  return x;
-}
-
 /// Ĥ_L(s) = -1/2 n̂(s) · (L x)(s) for any operator L, given `lx` = L x (n x 3, row i = face i,
-/// e.g. L.apply(centroid_matrix(surface))), the estimated normals `normals` (Face_index ->
+/// e.g. L.apply(centroid_coordinates(surface))), the estimated normals `normals` (Face_index ->
 /// Vector_3) into `mean_curvatures` (Face_index -> double). Throws Input_error when `lx` has
 /// the wrong size or non-finite values.
 template <class NormalMap, class CurvatureMap>
-void mean_curvature_from_laplacian_of_embedding(const Surface_mesh& digital_surface, const Eigen::MatrixXd& lx,
+void mean_curvature_from_laplacian_of_embedding(const Digital_surface& surface, const Eigen::MatrixXd& lx,
                                                 const NormalMap& normals, CurvatureMap mean_curvatures) {
-  const std::size_t n = digital_surface.number_of_faces();
+  const std::size_t n = surface.number_of_surfels();
   if (std::size_t(lx.rows()) != n || lx.cols() != 3)
     throw Input_error("mean curvature: L x must have one row of 3 coordinates per face (" + std::to_string(n) +
                       " x 3), not " + std::to_string(lx.rows()) + " x " + std::to_string(lx.cols()));
@@ -48,15 +35,20 @@ void mean_curvature_from_laplacian_of_embedding(const Surface_mesh& digital_surf
   }
 }
 
-/// Ĥ_{L_h}: L_h applied to the three centroid coordinates at once, projected on the estimated
-/// normals `normals` (Face_index -> Vector_3), written to `mean_curvatures` (Face_index -> double).
-template <class NormalMap, class CurvatureMap>
-void estimate_heat_laplacian_mean_curvature(const Surface_mesh& digital_surface, const Heat_laplacian& L,
-                                            const NormalMap& normals, CurvatureMap mean_curvatures) {
-  if (digital_surface.number_of_faces() != L.size())
-    throw Input_error("mean curvature: the operator does not match the surface");
-  mean_curvature_from_laplacian_of_embedding(digital_surface, L.apply(centroid_matrix(digital_surface)), normals,
-                                             mean_curvatures);
+/// The same with the surface's own estimated normals (estimate_normals()).
+template <class CurvatureMap>
+void mean_curvature_from_laplacian_of_embedding(const Digital_surface& surface, const Eigen::MatrixXd& lx,
+                                                CurvatureMap mean_curvatures) {
+  mean_curvature_from_laplacian_of_embedding(surface, lx, surface.normal_map(), mean_curvatures);
+}
+
+/// Ĥ_{L_h}: L_h applied to the three centroid coordinates at once, projected on the surface's
+/// estimated normals, written to `mean_curvatures` (Face_index -> double).
+template <class CurvatureMap>
+void estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, const Heat_laplacian& L,
+                                            CurvatureMap mean_curvatures) {
+  if (surface.number_of_surfels() != L.size()) throw Input_error("mean curvature: the operator does not match the surface");
+  mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), mean_curvatures);
 }
 
 /// The heat-kernel time for Ĥ_{L_h}: `t`, or t_coefficient h^alpha with c = 0.5 and α = 1/3 by
@@ -72,15 +64,14 @@ inline double heat_mean_curvature_time(double h, const Named_parameters& np = {}
   return heat_kernel_time(h, np.t_coefficient_value() ? np : np.t_coefficient(0.5));
 }
 
-/// One call: L_h with t = heat_mean_curvature_time(h, np) on the measures `measures` (Face_index
-/// -> double, μ(s)), then Ĥ_{L_h} with `normals` into `mean_curvatures`. Returns t.
-template <class MeasureMap, class NormalMap, class CurvatureMap>
-double estimate_heat_laplacian_mean_curvature(const Surface_mesh& digital_surface, double h, const MeasureMap& measures,
-                                              const NormalMap& normals, CurvatureMap mean_curvatures,
+/// One call: L_h with t = heat_mean_curvature_time(h, np) on the surface's measures μ, then
+/// Ĥ_{L_h} with its normals into `mean_curvatures`. Returns t. Needs estimated normals.
+template <class CurvatureMap>
+double estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, CurvatureMap mean_curvatures,
                                               const Named_parameters& np = {}) {
-  const double t = heat_mean_curvature_time(h, np);
-  const Heat_laplacian L(digital_surface, h, measures, parameters::t(t));
-  estimate_heat_laplacian_mean_curvature(digital_surface, L, normals, mean_curvatures);
+  const double t = heat_mean_curvature_time(surface.h(), np);
+  const Heat_laplacian L(surface, parameters::t(t));
+  estimate_heat_laplacian_mean_curvature(surface, L, mean_curvatures);
   return t;
 }
 

@@ -51,6 +51,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <boost/property_map/property_map.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -66,15 +68,6 @@
 #include "dlap/support/named_parameters.h"
 
 namespace dlap {
-
-namespace property_names {
-inline constexpr const char* cnc_mu0 = "f:cnc_mu0";                          ///< double, μ0 of the CNC
-inline constexpr const char* cnc_mu1 = "f:cnc_mu1";                          ///< double, μ1 of the CNC
-inline constexpr const char* icnc_mu0 = "f:icnc_mu0";                        ///< double, μ0 of the ICNC
-inline constexpr const char* icnc_mu1 = "f:icnc_mu1";                        ///< double, μ1 of the ICNC
-inline constexpr const char* cnc_mean_curvature = "f:cnc_mean_curvature";    ///< double, Ĥ_CNC
-inline constexpr const char* icnc_mean_curvature = "f:icnc_mean_curvature";  ///< double, Ĥ_ICNC
-}  // namespace property_names
 
 /// Which corrected normal field (see the file comment).
 enum class Corrected_normal_field {
@@ -106,6 +99,19 @@ namespace internal {
 
 inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
 inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// A Face_index -> T property map over a vector the caller owns (face i is entry i).
+template <class T>
+struct Face_vector_map {
+  using key_type = Face_index;
+  using value_type = T;
+  using reference = T&;
+  using category = boost::read_write_property_map_tag;
+  std::vector<T>* values;
+  explicit Face_vector_map(std::vector<T>& v) : values(&v) {}
+  friend T get(const Face_vector_map& m, Face_index f) { return (*m.values)[std::size_t(f)]; }
+  friend void put(const Face_vector_map& m, Face_index f, const T& value) { (*m.values)[std::size_t(f)] = value; }
+};
 
 inline void check_measure_input(const Surface_mesh& mesh, const char* what) {
   if (mesh.number_of_faces() == 0) throw Input_error(std::string(what) + ": the surface is empty");
@@ -228,19 +234,19 @@ void compute_interpolated_corrected_measures(const Surface_mesh& mesh, const Nor
   });
 }
 
-/// Ĥ(s) = μ1(B_R(c_s)) / (2 μ0(B_R(c_s))) for every face s, from face measures `mu0`, `mu1`
-/// (Face_index -> double), with c_s the face centroid ("f:centroid" if the mesh has it, ṡ on a
-/// digital surface, else the mean of the vertices) and the ball weights of the file comment.
+/// Ĥ(s) = μ1(B_R(ṡ)) / (2 μ0(B_R(ṡ))) for every surfel s of a digital surface, from face
+/// measures `mu0`, `mu1` (Face_index -> double), with the ball weights of the file comment.
 /// R from corrected_curvature_radius(h, np). Parallel (parallel = true), deterministic.
-/// Named parameters: radius, radius_k, parallel. Throws Input_error for a bad radius or an
-/// empty mesh, or non-finite measures.
+/// Named parameters: radius, radius_k, parallel. Throws Input_error for a bad radius, an
+/// empty surface or non-finite measures.
 template <class Mu0Map, class Mu1Map, class CurvatureMap>
-Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Surface_mesh& mesh, double h, const Mu0Map& mu0,
+Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital_surface& surface, const Mu0Map& mu0,
                                                                    const Mu1Map& mu1, CurvatureMap mean_curvatures,
                                                                    const Named_parameters& np = {}) {
+  const Surface_mesh& mesh = surface.mesh();
   internal::check_measure_input(mesh, "corrected curvature");
   Corrected_curvature_summary summary;
-  const double R = corrected_curvature_radius(h, np);
+  const double R = corrected_curvature_radius(surface.h(), np);
   summary.radius = R;
   const std::size_t n = mesh.number_of_faces();
   // Flat copies: the walk below touches each face many times.
@@ -250,22 +256,20 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Surface
   std::vector<Eigen::Vector3d> points;
   points.reserve(mesh.number_of_vertices());
   for (Vertex_index v : mesh.vertices()) points.push_back(internal::to_eigen(mesh.point(v)));
-  const auto centroids = mesh.property_map<Face_index, Point_3>(property_names::centroid);
+  const auto centroids = surface.centroid_map();
   for (std::size_t i = 0; i < n; ++i) {
     const Face_index f(static_cast<Surface_mesh::size_type>(i));
     m0[i] = get(mu0, f);
     m1[i] = get(mu1, f);
     if (!std::isfinite(m0[i]) || !std::isfinite(m1[i]))
       throw Input_error("corrected curvature: face " + std::to_string(i) + " has a non-finite measure");
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
       corner.push_back(std::uint32_t(mesh.target(hh)));
-      sum += points[std::size_t(mesh.target(hh))];
       const Face_index g = mesh.face(mesh.opposite(hh));
       neighbour.push_back(g == Surface_mesh::null_face() ? std::uint32_t(i) : std::uint32_t(g));
     }
     first[i + 1] = std::uint32_t(corner.size());
-    centre[i] = centroids.second ? internal::to_eigen(centroids.first[f]) : Eigen::Vector3d(sum / double(first[i + 1] - first[i]));
+    centre[i] = internal::to_eigen(centroids[f]);
   }
   // Area(f ∩ B) / Area(f), approximated by a ramp between the nearest and farthest of its points.
   // Faces wholly inside or outside (by the distance to the centre and the face's own radius) skip
@@ -346,22 +350,22 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Surface
   return summary;
 }
 
-/// One call: the CNC or ICNC measures of `normals` (kept in the face maps "f:cnc_mu0",
-/// "f:cnc_mu1" or "f:icnc_mu0", "f:icnc_mu1" of the mesh, created if absent) and Ĥ into
-/// `mean_curvatures`. Named parameters as estimate_mean_curvatures_from_measures().
-template <class NormalMap, class CurvatureMap>
-Corrected_curvature_summary estimate_corrected_mean_curvatures(Surface_mesh& mesh, double h, const NormalMap& normals,
-                                                               CurvatureMap mean_curvatures,
+/// One call on a digital surface: the CNC or ICNC measures of the surface's estimated normals
+/// (estimate_normals() first) and Ĥ into `mean_curvatures`. The measures are kept in this
+/// function (nothing is added to the surface). Named parameters as
+/// estimate_mean_curvatures_from_measures().
+template <class CurvatureMap>
+Corrected_curvature_summary estimate_corrected_mean_curvatures(const Digital_surface& surface, CurvatureMap mean_curvatures,
                                                                Corrected_normal_field field = Corrected_normal_field::constant,
                                                                const Named_parameters& np = {}) {
-  const bool constant = field == Corrected_normal_field::constant;
-  auto mu0 = mesh.add_property_map<Face_index, double>(constant ? property_names::cnc_mu0 : property_names::icnc_mu0, 0.0).first;
-  auto mu1 = mesh.add_property_map<Face_index, double>(constant ? property_names::cnc_mu1 : property_names::icnc_mu1, 0.0).first;
-  if (constant)
-    compute_constant_corrected_measures(mesh, normals, mu0, mu1);
+  const std::size_t n = surface.number_of_surfels();
+  std::vector<double> mu0_values(n, 0.0), mu1_values(n, 0.0);
+  const internal::Face_vector_map<double> mu0(mu0_values), mu1(mu1_values);
+  if (field == Corrected_normal_field::constant)
+    compute_constant_corrected_measures(surface.mesh(), surface.normal_map(), mu0, mu1);
   else
-    compute_interpolated_corrected_measures(mesh, normals, mu0, mu1);
-  return estimate_mean_curvatures_from_measures(mesh, h, mu0, mu1, mean_curvatures, np);
+    compute_interpolated_corrected_measures(surface.mesh(), surface.normal_map(), mu0, mu1);
+  return estimate_mean_curvatures_from_measures(surface, mu0, mu1, mean_curvatures, np);
 }
 
 }  // namespace dlap

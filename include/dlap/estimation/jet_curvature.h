@@ -26,10 +26,6 @@
 
 namespace dlap {
 
-namespace property_names {
-inline constexpr const char* jet_mean_curvature = "f:jet_mean_curvature";  ///< double, Ĥ_jet
-}  // namespace property_names
-
 /// Degrees of the fit (CGAL's d and d').
 struct Jet_fitting_options {
   /// Degree d of the fitted jet (2 to 4 here). Default 2: the centroids deviate from the surface
@@ -61,14 +57,13 @@ double jet_radius(double h, const Named_parameters& np = {});
 /// there are fewer than twice the jet's coefficients ((d+1)(d+2)/2), the nearest centroids up to
 /// that number (among those at most about 3.5 R away: the 27 grid cells of side R around ṡ) are
 /// used instead (counted in `widened`). `neighbors` (named parameter), if given, caps a fit to the
-/// nearest `neighbors` centroids (ṡ included). The Monge normal is oriented along n̂(s) (`normals`).
+/// nearest `neighbors` centroids (ṡ included). The Monge normal is oriented along the surface's estimated n̂(s) (estimate_normals() first).
 /// Parallel with TBB (parallel = true); the result does not depend on the number of threads.
 /// Cost: one least-squares fit of about 1.5 π (R/h)^2 points per surfel (R = h^(1/3): 100 points
 /// at h = 0.1, 2,200 at h = 0.01). Named parameters: radius, radius_k, neighbors, parallel.
-/// Throws Input_error for a surface without "f:centroid", an empty surface, invalid maps, a bad
+/// Throws Input_error for a surface without normals, an empty surface, invalid maps, a bad
 /// radius, degree or neighbour cap.
-Jet_curvature_summary estimate_jet_mean_curvatures(const Surface_mesh& surface, double h,
-                                                   Surface_mesh::Property_map<Face_index, Vector_3> normals,
+Jet_curvature_summary estimate_jet_mean_curvatures(const Digital_surface& surface,
                                                    Surface_mesh::Property_map<Face_index, double> mean_curvatures,
                                                    const Named_parameters& np = {},
                                                    const Jet_fitting_options& options = {});
@@ -76,8 +71,7 @@ Jet_curvature_summary estimate_jet_mean_curvatures(const Surface_mesh& surface, 
 /// The same fit, returning the principal curvatures k1 <= k2 and their unit directions d1, d2
 /// (k1 = -k_max, k2 = -k_min of CGAL's Monge form w.r.t. n̂). H = (k1 + k2) / 2 is what
 /// estimate_jet_mean_curvatures() writes.
-Jet_curvature_summary estimate_jet_principal_curvatures(const Surface_mesh& surface, double h,
-                                                        Surface_mesh::Property_map<Face_index, Vector_3> normals,
+Jet_curvature_summary estimate_jet_principal_curvatures(const Digital_surface& surface,
                                                         Surface_mesh::Property_map<Face_index, double> k1,
                                                         Surface_mesh::Property_map<Face_index, double> k2,
                                                         Surface_mesh::Property_map<Face_index, Vector_3> d1,

@@ -1,9 +1,8 @@
 /// \file
 /// Normal estimators and surfel measures on the digital surface (METHOD §3).
 ///
-/// Every estimator writes a face property map of the digital surface (a writable property
-/// map from Face_index to Vector_3, e.g. `mesh.add_property_map<Face_index, Vector_3>("f:normal")`),
-/// with unit normals pointing outward:
+/// Every estimator takes a Digital_surface and writes a face property map (a writable map
+/// from Face_index to Vector_3), with unit normals pointing outward:
 ///  - estimate_trivial_normals: n_s = σ e_i;
 ///  - estimate_true_normals: the normal of the true surface at ξ(ṡ) (implicit shapes, meshes);
 ///  - estimate_ii_normals: Integral Invariants (Coeurjolly, Lachaud, Levallois 2014), with the
@@ -11,7 +10,13 @@
 ///  - estimate_ii_normals_brute_force: the same by scanning the ball, O((R/h)^3), the reference;
 ///  - estimate_jet_normals, estimate_vcm_normals: CGAL's point-set estimators on the centroids.
 ///
-/// compute_surfel_measures then gives μ(s) = h^2 |n̂(s) · n_s| and the estimated area Σ μ.
+/// The usual way is estimate_normals(surface, estimator) or set_true_normals(surface, shape):
+/// they store the normals in the surface with the measures μ(s) = h^2 |n̂(s) · n_s|, which the
+/// operators and curvature estimators then read from it:
+///
+///     dlap::Digital_surface surface(dlap::gauss_digitize(shape, h));
+///     dlap::estimate_normals(surface);          // II, R = 2 h^(1/3)
+///     const dlap::Heat_laplacian L(surface);    // reads surface.measure_map()
 #ifndef DLAP_NORMAL_ESTIMATION_H
 #define DLAP_NORMAL_ESTIMATION_H
 
@@ -23,6 +28,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,12 +39,6 @@
 #include "dlap/support/named_parameters.h"
 
 namespace dlap {
-
-namespace property_names {
-inline constexpr const char* normal = "f:normal";                         ///< Vector_3, estimated normal
-inline constexpr const char* measure = "f:mu";                            ///< double, μ(s)
-inline constexpr const char* ii_mean_curvature = "f:ii_mean_curvature";  ///< double, Ĥ_II
-}  // namespace property_names
 
 /// What estimate_ii_normals() did.
 struct II_summary {
@@ -210,23 +210,26 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
   return e;
 }
 
-// Shared driver of the fast and brute-force II estimators.
-template <bool brute_force, class Storage, class NormalMap, class CurvatureMap>
-II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
-                       CurvatureMap* curvatures, const Named_parameters& np) {
-  const double h = volume.h();
-  II_summary summary;
-  summary.radius = ii_radius(h, np);
-  const double R = summary.radius, rho = R / h;
-  const auto cells = surfel_map(surface);
-  if (!cells) throw Input_error("the mesh is not a digital surface (no \"f:surfel\" property)");
-  const std::size_t n = surface.number_of_faces();
+// The ball X_R(s) of every surfel, as its covariance: the one driver of the II normals, Ĥ_II
+// and the II principal curvatures. For each surfel i it calls
+// visit(i, surfel, J, outward, count), with J the centred covariance in voxel units, `outward`
+// the direction that orients the normal and `count` the number of voxels |X_R| (the mean
+// of the two balls' counts for II_kernel::dgtal). R and the checks as ii_radius(); parallel
+// and cancellable through np.parallel and np.callback. `brute_force` scans the ball's
+// bounding cube instead of summing rows of runs (the reference, same integers).
+template <bool brute_force, class Visit>
+double for_each_ii_covariance(const Digital_surface& surface, const Named_parameters& np, const char* what, Visit&& visit) {
+  const double h = surface.h();
+  const double R = ii_radius(h, np), rho = R / h;
+  const Binary_volume<>& volume = surface.volume();
+  const auto cells = surface.surfel_map();
+  const std::size_t n = surface.number_of_surfels();
   if (n == 0) throw Input_error("the digital surface is empty");
   {
     // R larger than the object: every ball would cover it whole and measure nothing local.
     Lattice_point lo = cells[Face_index(0)].voxel, hi = lo;
     for (std::size_t i = 0; i < n; ++i) {
-      const Lattice_point& z = cells[Face_index(Surface_mesh::size_type(i))].voxel;
+      const Lattice_point& z = cells[Digital_surface::face(i)].voxel;
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], z[a]), hi[a] = std::max(hi[a], z[a]);
     }
     const int extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) + 1;
@@ -239,7 +242,6 @@ II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>
   const Ball_rows voxel_ball(rho, {0, 0, 0});
   std::unique_ptr<Row_runs> runs;
   if constexpr (!brute_force) runs = std::make_unique<Row_runs>(volume);
-  std::vector<II_estimate> estimates(n);
   const Lattice_point lower = volume.lower();
   // Moments of X_R for the ball `ball` placed at voxel c, about c.
   auto moments_at = [&](const Lattice_point& c, const Ball_rows& ball) {
@@ -265,14 +267,14 @@ II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>
   const auto& callback = np.callback_value();
   auto estimate_range = [&](std::size_t first, std::size_t last) {
     for (std::size_t i = first; i < last && !cancelled; ++i) {
-      const Surfel s = cells[Face_index(Surface_mesh::size_type(i))];
+      const Surfel s = cells[Digital_surface::face(i)];
       Eigen::Vector3d mean;
       if (kernel == II_kernel::centroid) {
         const Ball_moments m = moments_at(lower_voxel(s), centroid_balls[s.axis]);
         const Eigen::Matrix3d J = centred_covariance(m, mean);
         Eigen::Vector3d towards_centroid = -mean;  // ṡ - b, about the lower voxel
         towards_centroid[s.axis] += 0.5;
-        estimates[i] = ii_from_covariance(J, towards_centroid, double(m.count), s, h, R);
+        visit(i, s, J, towards_centroid, double(m.count));
       } else {
         Lattice_point outer = s.voxel;
         outer[s.axis] += s.sign;
@@ -281,7 +283,7 @@ II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>
         const Eigen::Matrix3d J = 0.5 * (centred_covariance(in, mean) + centred_covariance(out, mean_out));
         Eigen::Vector3d trivial = Eigen::Vector3d::Zero();
         trivial[s.axis] = s.sign;
-        estimates[i] = ii_from_covariance(J, trivial, 0.5 * double(in.count + out.count), s, h, R);
+        visit(i, s, J, trivial, 0.5 * double(in.count + out.count));
       }
     }
     const std::size_t total = done += last - first;
@@ -292,10 +294,25 @@ II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>
                       [&](const tbb::blocked_range<std::size_t>& r) { estimate_range(r.begin(), r.end()); });
   else
     for (std::size_t i = 0; i < n; i += 256) estimate_range(i, std::min(n, i + 256));
-  if (cancelled) throw Error("integral invariant estimation cancelled");
+  if (cancelled) throw Error(std::string(what) + " cancelled");
+  return R;
+}
+
+// II normals and Ĥ_II (METHOD §3) from the covariances.
+template <bool brute_force, class NormalMap, class CurvatureMap>
+II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
+  const double h = surface.h();
+  const double R = ii_radius(h, np);
+  std::vector<II_estimate> estimates(surface.number_of_surfels());
+  II_summary summary;
+  summary.radius = for_each_ii_covariance<brute_force>(
+      surface, np, "integral invariant estimation",
+      [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
+        estimates[i] = ii_from_covariance(J, outward, count, s, h, R);
+      });
   const double ball = 4.0 / 3.0 * M_PI * R * R * R;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Face_index f{Surface_mesh::size_type(i)};
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    const Face_index f = Digital_surface::face(i);
     const II_estimate& e = estimates[i];
     put(normals, f, Vector_3(e.normal[0], e.normal[1], e.normal[2]));
     if (curvatures) put(*curvatures, f, e.mean_curvature);
@@ -310,21 +327,21 @@ II_summary estimate_ii(const Surface_mesh& surface, const Binary_volume<Storage>
 
 /// Trivial normals n_s = σ e_i.
 template <class NormalMap>
-void estimate_trivial_normals(const Surface_mesh& surface, NormalMap normals) {
-  const auto trivial = trivial_normal_map(surface);
-  for (Face_index f : surface.faces()) put(normals, f, trivial[f]);
+void estimate_trivial_normals(const Digital_surface& surface, NormalMap normals) {
+  const auto trivial = surface.trivial_normal_map();
+  for (Face_index f : surface.mesh().faces()) put(normals, f, trivial[f]);
 }
 
 /// True normals: `shape.normal(shape.project(ṡ))`, for a Shape with Eigen::Vector3d
 /// project(x) and normal(p) (Implicit_shape, Mesh_shape).
 template <class Shape, class NormalMap>
-void estimate_true_normals(const Surface_mesh& surface, const Shape& shape, NormalMap normals,
+void estimate_true_normals(const Digital_surface& surface, const Shape& shape, NormalMap normals,
                            const Named_parameters& np = {}) {
-  const auto centroids = centroid_map(surface);
-  const std::size_t n = surface.number_of_faces();
+  const auto centroids = surface.centroid_map();
+  const std::size_t n = surface.number_of_surfels();
   std::vector<Vector_3> result(n);
   auto run = [&](std::size_t i) {
-    const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
+    const Point_3& c = centroids[Digital_surface::face(i)];
     const Eigen::Vector3d p = shape.project(Eigen::Vector3d(c.x(), c.y(), c.z()));
     const Eigen::Vector3d v = shape.normal(p);
     result[i] = Vector_3(v[0], v[1], v[2]);
@@ -333,45 +350,45 @@ void estimate_true_normals(const Surface_mesh& surface, const Shape& shape, Norm
     tbb::parallel_for(std::size_t(0), n, run);
   else
     for (std::size_t i = 0; i < n; ++i) run(i);
-  for (std::size_t i = 0; i < n; ++i) put(normals, Face_index(Surface_mesh::size_type(i)), result[i]);
+  for (std::size_t i = 0; i < n; ++i) put(normals, Digital_surface::face(i), result[i]);
 }
 
-/// Integral Invariant normals (METHOD §3) of the digital surface of `volume`, and Ĥ_II in
-/// `mean_curvatures` (a writable Face_index -> double map). X_R(s) is the set of inside voxels
-/// whose centre lies in the ball of radius R around the centroid ṡ, R = radius or
-/// radius_k h^(1/3) (radius_k = 2). The ball is summed row by row from the runs of inside
-/// voxels along x, in exact integer arithmetic: O((R/h)^2) per surfel, parallel (parallel = true).
+/// Integral Invariant normals (METHOD §3) of a digital surface, and Ĥ_II in `mean_curvatures`
+/// (a writable Face_index -> double map). X_R(s) is the set of inside voxels whose centre
+/// lies in the ball of radius R around the centroid ṡ, R = radius or radius_k h^(1/3)
+/// (radius_k = 2). The ball is summed row by row from the runs of inside voxels along x, in
+/// exact integer arithmetic: O((R/h)^2) per surfel, parallel (parallel = true).
 /// Fallback: a surfel whose covariance has a double smallest eigenvalue gets its trivial
 /// normal (counted in II_summary::fallbacks). Throws Input_error for R < h or R larger than the shape.
 /// ii_kernel = II_kernel::dgtal reproduces DGtal 2.1 (balls on the inner and outer voxels,
 /// covariances averaged, oriented by the trivial normal; V is the mean of the two counts).
-template <class Storage, class NormalMap, class CurvatureMap>
-II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
-                               CurvatureMap mean_curvatures, const Named_parameters& np = {}) {
-  return internal::estimate_ii<false>(surface, volume, normals, &mean_curvatures, np);
+template <class NormalMap, class CurvatureMap>
+II_summary estimate_ii_normals(const Digital_surface& surface, NormalMap normals, CurvatureMap mean_curvatures,
+                               const Named_parameters& np = {}) {
+  return internal::estimate_ii<false>(surface, normals, &mean_curvatures, np);
 }
 /// The same without Ĥ_II.
-template <class Storage, class NormalMap>
-II_summary estimate_ii_normals(const Surface_mesh& surface, const Binary_volume<Storage>& volume, NormalMap normals,
-                               const Named_parameters& np = {}) {
-  return internal::estimate_ii<false>(surface, volume, normals, static_cast<Surface_mesh::Property_map<Face_index, double>*>(nullptr), np);
+template <class NormalMap>
+II_summary estimate_ii_normals(const Digital_surface& surface, NormalMap normals, const Named_parameters& np = {}) {
+  return internal::estimate_ii<false>(surface, normals, static_cast<Digital_surface::Measure_map*>(nullptr), np);
 }
 
 /// The same estimate by scanning every voxel of the ball's bounding cube: O((R/h)^3) per
 /// surfel. The reference of the tests; results equal estimate_ii_normals' exactly.
-template <class Storage, class NormalMap, class CurvatureMap>
-II_summary estimate_ii_normals_brute_force(const Surface_mesh& surface, const Binary_volume<Storage>& volume,
-                                           NormalMap normals, CurvatureMap mean_curvatures,
+template <class NormalMap, class CurvatureMap>
+II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, NormalMap normals, CurvatureMap mean_curvatures,
                                            const Named_parameters& np = {}) {
-  return internal::estimate_ii<true>(surface, volume, normals, &mean_curvatures, np);
+  return internal::estimate_ii<true>(surface, normals, &mean_curvatures, np);
 }
 
-/// μ(s) = h^2 |n̂(s) · n_s| into `measures`; returns the estimated area Σ μ (METHOD §3).
+/// μ(s) = h^2 |n̂(s) · n_s| of any normals into `measures`; returns the estimated area Σ μ
+/// (METHOD §3). Digital_surface::set_normals() does the same for the surface's own normals.
 template <class NormalMap, class MeasureMap>
-double compute_surfel_measures(const Surface_mesh& surface, double h, const NormalMap& normals, MeasureMap measures) {
-  const auto trivial = trivial_normal_map(surface);
+double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures) {
+  const double h = surface.h();
+  const auto trivial = surface.trivial_normal_map();
   double area = 0.0;
-  for (Face_index f : surface.faces()) {
+  for (Face_index f : surface.mesh().faces()) {
     const double mu = h * h * std::abs(get(normals, f) * trivial[f]);
     put(measures, f, mu);
     area += mu;
@@ -382,13 +399,65 @@ double compute_surfel_measures(const Surface_mesh& surface, double h, const Norm
 /// CGAL's jet_estimate_normals (degree 2) on the surfel centroids: the `neighbors` nearest
 /// (default 48), or all centroids within `radius` if given (then `neighbors` caps their
 /// number, 0 = no cap); oriented outward (towards the trivial normal).
-void estimate_jet_normals(const Surface_mesh& surface, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
 /// CGAL's vcm_estimate_normals on the surfel centroids, offset radius R = radius or
 /// radius_k h^(1/3) (k = 2), Voronoi covariances (CGAL::compute_vcm) averaged over the
 /// centroids within R / 2; oriented outward (towards the trivial normal).
-void estimate_vcm_normals(const Surface_mesh& surface, double h, Surface_mesh::Property_map<Face_index, Vector_3> normals,
+void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
+
+/// The normal estimators of estimate_normals().
+enum class Normal_estimator {
+  ii,       ///< Integral Invariants (estimate_ii_normals), the default
+  trivial,  ///< σ e_i
+  jet,      ///< CGAL jet fitting on the centroids (estimate_jet_normals)
+  vcm       ///< CGAL Voronoi covariance measure on the centroids (estimate_vcm_normals)
+};
+
+/// Estimates the normals of `surface` with `estimator` (named parameters as the estimator's
+/// function) and stores them in the surface with the measures μ (Digital_surface::set_normals).
+/// Returns what is also kept as surface.normals_info().
+inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator estimator = Normal_estimator::ii,
+                                     const Named_parameters& np = {}) {
+  Digital_surface::Normal_map normals =
+      surface.mesh().add_property_map<Face_index, Vector_3>("dlap:estimated_normal").first;
+  Normals_info info;
+  switch (estimator) {
+    case Normal_estimator::ii: {
+      const II_summary summary = estimate_ii_normals(surface, normals, np);
+      info = {"ii", summary.radius, summary.fallbacks, 0.0};
+      break;
+    }
+    case Normal_estimator::trivial:
+      estimate_trivial_normals(surface, normals);
+      info = {"trivial", 0.0, 0, 0.0};
+      break;
+    case Normal_estimator::jet:
+      estimate_jet_normals(surface, normals, np);
+      info = {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
+      break;
+    case Normal_estimator::vcm:
+      estimate_vcm_normals(surface, normals, np);
+      info = {"vcm", ii_radius(surface.h(), np), 0, 0.0};
+      break;
+  }
+  surface.set_normals(normals, info);
+  surface.mesh().remove_property_map(normals);
+  return surface.normals_info();
+}
+
+/// The true normals of a known shape (estimate_true_normals), stored in `surface` with the
+/// measures μ, as estimate_normals() does.
+template <class Shape>
+Normals_info set_true_normals(Digital_surface& surface, const Shape& shape, const Named_parameters& np = {}) {
+  Digital_surface::Normal_map normals =
+      surface.mesh().add_property_map<Face_index, Vector_3>("dlap:true_normal").first;
+  estimate_true_normals(surface, shape, normals, np);
+  surface.set_normals(normals, {"true", 0.0, 0, 0.0});
+  surface.mesh().remove_property_map(normals);
+  return surface.normals_info();
+}
 
 }  // namespace dlap
 

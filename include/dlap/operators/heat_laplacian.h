@@ -80,12 +80,15 @@ class Heat_laplacian {
     }
   }
 
-  /// From a digital surface (face i = surfel i) and a Face_index -> double map of μ; t from
-  /// the named parameters t, or t_coefficient and alpha (heat_kernel_time).
+  /// L_h of a digital surface with its measures μ (estimate_normals() first); t from the
+  /// named parameters t, or t_coefficient and alpha (heat_kernel_time).
+  explicit Heat_laplacian(const Digital_surface& surface, const Named_parameters& np = {})
+      : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.h(), heat_kernel_time(surface.h(), np)) {}
+  /// The same with other measures: a readable Face_index -> double map of μ.
   template <class MeasureMap>
-  Heat_laplacian(const Surface_mesh& digital_surface, double h, const MeasureMap& measures, const Named_parameters& np = {})
-      : Heat_laplacian(half_lattice_of(digital_surface), measures_of(digital_surface, measures), h,
-                       heat_kernel_time(h, np)) {}
+  Heat_laplacian(const Digital_surface& surface, const MeasureMap& measures, const Named_parameters& np = {})
+      : Heat_laplacian(surface.half_lattice(), measures_of(surface, measures), surface.h(),
+                       heat_kernel_time(surface.h(), np)) {}
 
   /// Number of surfels n.
   std::size_t size() const { return q_.size(); }
@@ -104,12 +107,12 @@ class Heat_laplacian {
   Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const;
   /// L_h of a face property map of the digital surface (Face_index -> double) into `result`.
   template <class InputMap, class OutputMap>
-  void apply(const Surface_mesh& digital_surface, const InputMap& f, OutputMap result) const {
-    if (digital_surface.number_of_faces() != size()) throw Input_error("L_h: the mesh does not match the operator");
+  void apply(const Digital_surface& surface, const InputMap& f, OutputMap result) const {
+    if (surface.number_of_surfels() != size()) throw Input_error("L_h: the surface does not match the operator");
     Eigen::MatrixXd values(Eigen::Index(size()), 1);
-    for (std::size_t i = 0; i < size(); ++i) values(Eigen::Index(i), 0) = get(f, Face_index(Surface_mesh::size_type(i)));
+    for (std::size_t i = 0; i < size(); ++i) values(Eigen::Index(i), 0) = get(f, Digital_surface::face(i));
     const Eigen::MatrixXd out = apply(values);
-    for (std::size_t i = 0; i < size(); ++i) put(result, Face_index(Surface_mesh::size_type(i)), out(Eigen::Index(i), 0));
+    for (std::size_t i = 0; i < size(); ++i) put(result, Digital_surface::face(i), out(Eigen::Index(i), 0));
   }
   /// The same as the pairwise double loop (O(n^2), parallel): the reference.
   Eigen::MatrixXd apply_dense(const Eigen::MatrixXd& f) const;
@@ -119,23 +122,11 @@ class Heat_laplacian {
   /// Symmetric form A = M L_h, truncated the same way (symmetric, A 1 = 0).
   Eigen::SparseMatrix<double> symmetric_matrix(double epsilon = 1e-12) const { return assemble(epsilon, true); }
 
-  /// Lattice coordinates of the faces of a digital surface.
-  static std::vector<std::array<int, 3>> half_lattice_of(const Surface_mesh& digital_surface) {
-    const auto cells = surfel_map(digital_surface);
-    if (!cells) throw Input_error("L_h: the mesh is not a digital surface (no \"f:surfel\" property)");
-    std::vector<std::array<int, 3>> q(digital_surface.number_of_faces());
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const Surfel& s = cells[Face_index(Surface_mesh::size_type(i))];
-      q[i] = {2 * s.voxel[0], 2 * s.voxel[1], 2 * s.voxel[2]};
-      q[i][s.axis] += s.sign;
-    }
-    return q;
-  }
   /// The values of a Face_index -> double map, face by face.
   template <class MeasureMap>
-  static std::vector<double> measures_of(const Surface_mesh& digital_surface, const MeasureMap& measures) {
-    std::vector<double> mu(digital_surface.number_of_faces());
-    for (std::size_t i = 0; i < mu.size(); ++i) mu[i] = get(measures, Face_index(Surface_mesh::size_type(i)));
+  static std::vector<double> measures_of(const Digital_surface& surface, const MeasureMap& measures) {
+    std::vector<double> mu(surface.number_of_surfels());
+    for (std::size_t i = 0; i < mu.size(); ++i) mu[i] = get(measures, Digital_surface::face(i));
     return mu;
   }
 

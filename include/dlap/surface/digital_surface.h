@@ -23,10 +23,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dlap/volume/binary_volume.h"
@@ -58,12 +60,16 @@ struct Digital_surface_options {
   bool parallel = true;  ///< scan the volume on all cores (TBB)
 };
 
-/// Names of the face properties the builder adds to the mesh.
-namespace property_names {
-inline constexpr const char* centroid = "f:centroid";              ///< Point_3, ṡ = h (z + σ e_i / 2)
-inline constexpr const char* trivial_normal = "f:trivial_normal";  ///< Vector_3, σ e_i
-inline constexpr const char* surfel = "f:surfel";                  ///< Surfel
-}  // namespace property_names
+namespace internal {
+// Face properties of the mesh a Digital_surface owns. Only Digital_surface reads them by
+// name; every other module gets typed maps from it. The plain numeric ones ("f:mu") are
+// written to PLY by write_mesh under their name without "f:".
+inline constexpr const char* centroid_property = "f:centroid";              // Point_3, ṡ
+inline constexpr const char* trivial_normal_property = "f:trivial_normal";  // Vector_3, σ e_i
+inline constexpr const char* surfel_property = "f:surfel";                  // Surfel
+inline constexpr const char* normal_property = "f:normal";                  // Vector_3, estimated n̂
+inline constexpr const char* measure_property = "f:mu";                     // double, μ(s)
+}  // namespace internal
 
 /// A face of a Surface_mesh (on a digital surface: a surfel).
 using Face_index = Surface_mesh::Face_index;
@@ -105,28 +111,6 @@ class Surfel_index {
   std::array<int, 3> dims_{0, 0, 0};
   std::vector<std::uint64_t> keys_;
 };
-
-/// The digital surface: the quad mesh, the voxel-face index and the grid step.
-/// Property maps are fetched by name (below), so copies of this struct stay consistent.
-struct Digital_surface {
-  Surface_mesh mesh;                            ///< the quad mesh (face i is surfel i)
-  Surfel_index index;                           ///< voxel faces to mesh faces
-  double h = 1.0;                               ///< grid step
-  std::array<double, 3> origin{0.0, 0.0, 0.0};  ///< world position of lattice point (0, 0, 0)
-};
-
-/// The surfel centroids ṡ (property_names::centroid) of a digital surface.
-inline Surface_mesh::Property_map<Face_index, Point_3> centroid_map(const Surface_mesh& mesh) {
-  return mesh.property_map<Face_index, Point_3>(property_names::centroid).first;
-}
-/// The trivial normals σ e_i (property_names::trivial_normal) of a digital surface.
-inline Surface_mesh::Property_map<Face_index, Vector_3> trivial_normal_map(const Surface_mesh& mesh) {
-  return mesh.property_map<Face_index, Vector_3>(property_names::trivial_normal).first;
-}
-/// The surfel of each face (property_names::surfel) of a digital surface.
-inline Surface_mesh::Property_map<Face_index, Surfel> surfel_map(const Surface_mesh& mesh) {
-  return mesh.property_map<Face_index, Surfel>(property_names::surfel).first;
-}
 
 namespace internal {
 
@@ -174,12 +158,13 @@ Surfel next_surfel_across_linel(const Volume& volume, const Surfel& s, int b, in
 
 }  // namespace internal
 
-/// Builds ∂_h M of `volume` into `mesh` (cleared first). Face i is the i-th surfel in the
-/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z).
-/// Adds the face properties of property_names. Returns the voxel-face index.
+/// Builds the quad mesh of ∂_h M of `volume` into `mesh` (cleared first), for any voxel
+/// storage; Digital_surface (below) owns one built this way. Face i is the i-th surfel in the
+/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Adds the
+/// face properties centroid, trivial normal and surfel. Returns the voxel-face index.
 /// Throws Input_error when the volume has no inside voxel.
 template <class Storage>
-Surfel_index make_digital_surface(const Binary_volume<Storage>& volume, Surface_mesh& mesh,
+Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Surface_mesh& mesh,
                                   const Digital_surface_options& options = {}) {
   const Lattice_point lo = volume.lower();
   const std::array<int, 3> dims = volume.dims();
@@ -307,9 +292,9 @@ Surfel_index make_digital_surface(const Binary_volume<Storage>& volume, Surface_
   }
 
   // 5. Face properties.
-  auto centroids = mesh.add_property_map<Face_index, Point_3>(property_names::centroid).first;
-  auto normals = mesh.add_property_map<Face_index, Vector_3>(property_names::trivial_normal).first;
-  auto cells = mesh.add_property_map<Face_index, Surfel>(property_names::surfel).first;
+  auto centroids = mesh.add_property_map<Face_index, Point_3>(internal::centroid_property).first;
+  auto normals = mesh.add_property_map<Face_index, Vector_3>(internal::trivial_normal_property).first;
+  auto cells = mesh.add_property_map<Face_index, Surfel>(internal::surfel_property).first;
   for (std::size_t i = 0; i < n; ++i) {
     const Surfel& s = surfels[i];
     const Face_index f{Surface_mesh::size_type(i)};
@@ -324,15 +309,168 @@ Surfel_index make_digital_surface(const Binary_volume<Storage>& volume, Surface_
   return index;
 }
 
-/// Convenience: the digital surface of a volume, with its index and step.
-template <class Storage>
-Digital_surface make_digital_surface(const Binary_volume<Storage>& volume, const Digital_surface_options& options = {}) {
-  Digital_surface surface;
-  surface.index = make_digital_surface(volume, surface.mesh, options);
-  surface.h = volume.h();
-  surface.origin = volume.origin();
-  return surface;
-}
+/// Where the lattice lies in space: lattice point z is the voxel centred at
+/// `origin + spacing ∘ z` (component-wise). One spacing per axis, so that anisotropic voxels
+/// can be described; the estimators and operators need isotropic voxels for now (step()).
+struct Grid_geometry {
+  std::array<double, 3> origin{0.0, 0.0, 0.0};   ///< world position of lattice point (0, 0, 0)
+  std::array<double, 3> spacing{1.0, 1.0, 1.0};  ///< voxel size along x, y, z
+
+  /// True when the three spacings are equal.
+  bool is_isotropic() const { return spacing[0] == spacing[1] && spacing[1] == spacing[2]; }
+  /// The grid step h of isotropic voxels. Throws Input_error for anisotropic ones.
+  double step() const {
+    if (!is_isotropic())
+      throw Input_error("anisotropic voxels (spacing " + std::to_string(spacing[0]) + ", " + std::to_string(spacing[1]) +
+                        ", " + std::to_string(spacing[2]) + ") are not supported by this computation yet");
+    return spacing[0];
+  }
+  /// World position of the half-lattice point q = 2 z + e (e ∈ {0, 1}^3 picks face centres).
+  Point_3 half_lattice_point(const std::array<int, 3>& q) const {
+    return Point_3(origin[0] + 0.5 * spacing[0] * q[0], origin[1] + 0.5 * spacing[1] * q[1],
+                   origin[2] + 0.5 * spacing[2] * q[2]);
+  }
+};
+
+/// What produced the normals a Digital_surface holds (see estimate_normals()).
+struct Normals_info {
+  std::string estimator;        ///< "ii", "trivial", "true", "jet", "vcm" or a caller's name
+  double radius = 0.0;          ///< the estimator's radius (a length; 0 when it has none)
+  std::size_t fallbacks = 0;    ///< surfels given their trivial normal because the estimate was degenerate
+  double area = 0.0;            ///< Σ μ(s), the estimated area
+};
+
+/// The digital surface ∂_h M of a voxel set, and what is estimated on it.
+///
+/// It owns the voxels (a Binary_volume), the quad mesh (face i is surfel i), the voxel-face
+/// index and the grid geometry, so that no algorithm needs a grid step or a volume passed
+/// beside it. The typed maps (centroids ṡ, trivial normals, surfels) are fixed at construction.
+/// Estimated normals n̂ and measures μ(s) = h^2 |n̂ · n_s| are set once by estimate_normals()
+/// (normal_estimation.h) or set_normals(), and read by the operators and estimators that need
+/// them (L_h, CNC, Ĥ); normals_info() says which estimator and radius gave them.
+///
+/// Every per-surfel quantity lives as a face property of mesh(), found by the class itself,
+/// so copies stay consistent. Callers may add their own face properties to mesh() (for
+/// instance to write them with write_mesh); they must not remove faces or vertices.
+class Digital_surface {
+ public:
+  /// Face index -> ṡ (world coordinates).
+  using Centroid_map = Surface_mesh::Property_map<Face_index, Point_3>;
+  /// Face index -> a Vector_3 (trivial normals σ e_i, estimated normals n̂).
+  using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
+  /// Face index -> the surfel.
+  using Surfel_map = Surface_mesh::Property_map<Face_index, Surfel>;
+  /// Face index -> μ(s).
+  using Measure_map = Surface_mesh::Property_map<Face_index, double>;
+
+  /// An empty surface (no surfel); assign a built one to use it.
+  Digital_surface() = default;
+  /// Builds ∂_h M of `volume` (make_digital_surface_mesh). Throws Input_error when the
+  /// volume has no inside voxel, Resource_error when the surface would not fit in memory.
+  explicit Digital_surface(Binary_volume<> volume, const Digital_surface_options& options = {})
+      : volume_(std::move(volume)) {
+    index_ = make_digital_surface_mesh(volume_, mesh_, options);
+    grid_.origin = volume_.origin();
+    grid_.spacing = {volume_.h(), volume_.h(), volume_.h()};
+  }
+
+  /// The voxel set.
+  const Binary_volume<>& volume() const { return volume_; }
+  /// The quad mesh (face i is surfel i).
+  const Surface_mesh& mesh() const { return mesh_; }
+  /// The quad mesh, to add face or vertex properties of one's own.
+  Surface_mesh& mesh() { return mesh_; }
+  /// Voxel faces -> mesh faces.
+  const Surfel_index& index() const { return index_; }
+  /// Origin and spacing of the lattice.
+  const Grid_geometry& grid() const { return grid_; }
+  /// The grid step h (isotropic voxels; Input_error otherwise).
+  double h() const { return grid_.step(); }
+  /// Number of surfels n (= faces of mesh()).
+  std::size_t number_of_surfels() const { return std::size_t(mesh_.number_of_faces()); }
+  /// The face of surfel i.
+  static Face_index face(std::size_t i) { return Face_index(Surface_mesh::size_type(i)); }
+
+  /// ṡ of every face.
+  Centroid_map centroid_map() const { return find<Point_3>(internal::centroid_property); }
+  /// σ e_i of every face.
+  Normal_map trivial_normal_map() const { return find<Vector_3>(internal::trivial_normal_property); }
+  /// The surfel of every face.
+  Surfel_map surfel_map() const { return find<Surfel>(internal::surfel_property); }
+  /// 2 (ṡ - origin) / h per axis: the integer half-lattice coordinates of every centroid.
+  std::vector<std::array<int, 3>> half_lattice() const {
+    const Surfel_map cells = surfel_map();
+    std::vector<std::array<int, 3>> q(number_of_surfels());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const Surfel& s = cells[face(i)];
+      q[i] = {2 * s.voxel[0], 2 * s.voxel[1], 2 * s.voxel[2]};
+      q[i][s.axis] += s.sign;
+    }
+    return q;
+  }
+
+  /// True once normals were set (estimate_normals() or set_normals()).
+  bool has_normals() const { return mesh_.property_map<Face_index, double>(internal::measure_property).second; }
+  /// The estimated normals n̂. Throws Input_error when none were set.
+  Normal_map normal_map() const {
+    require_normals();
+    return find<Vector_3>(internal::normal_property);
+  }
+  /// μ(s) = h^2 |n̂(s) · n_s|. Throws Input_error when no normals were set.
+  Measure_map measure_map() const {
+    require_normals();
+    return find<double>(internal::measure_property);
+  }
+  /// μ(s) as a vector (surfel order).
+  std::vector<double> measures() const {
+    const Measure_map mu = measure_map();
+    std::vector<double> values(number_of_surfels());
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = mu[face(i)];
+    return values;
+  }
+  /// Which estimator gave the normals, its radius, its fallbacks and the area Σ μ.
+  const Normals_info& normals_info() const {
+    require_normals();
+    return normals_info_;
+  }
+
+  /// Sets the normals n̂ from any readable Face_index -> Vector_3 map (unit, outward) and
+  /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` is filled in.
+  template <class NormalMap>
+  void set_normals(const NormalMap& normals, Normals_info info) {
+    const double h = this->h();
+    Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
+    Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
+    const Normal_map trivial = trivial_normal_map();
+    info.area = 0.0;
+    for (std::size_t i = 0; i < number_of_surfels(); ++i) {
+      const Face_index f = face(i);
+      const Vector_3 n = get(normals, f);
+      stored[f] = n;
+      mu[f] = h * h * std::abs(n * trivial[f]);
+      info.area += mu[f];
+    }
+    normals_info_ = std::move(info);
+  }
+
+ private:
+  template <class T>
+  Surface_mesh::Property_map<Face_index, T> find(const char* name) const {
+    const auto found = mesh_.property_map<Face_index, T>(name);
+    if (!found.second) throw Input_error(std::string("the digital surface is empty or has no ") + name + " property");
+    return found.first;
+  }
+  void require_normals() const {
+    if (!has_normals())
+      throw Input_error("the digital surface has no estimated normals yet: call estimate_normals() first");
+  }
+
+  Binary_volume<> volume_;
+  Surface_mesh mesh_;
+  Surfel_index index_;
+  Grid_geometry grid_;
+  Normals_info normals_info_;
+};
 
 /// V - E + F of a mesh.
 template <class PolygonMesh>

@@ -99,14 +99,15 @@ inline std::vector<std::vector<std::size_t>> pointel_umbrellas(const Surface_mes
 /// Builds Γ with vertex i at `vertex_position(i)` (a surfel's centroid for Γ, ξ of it for Γ^P).
 /// Throws Error if the triangulated umbrellas do not form a polygon mesh.
 template <class VertexPosition>
-void make_dual_triangulation(const Surface_mesh& quad_mesh, VertexPosition vertex_position, Surface_mesh& gamma) {
+void make_dual_triangulation(const Digital_surface& surface, VertexPosition vertex_position, Surface_mesh& gamma) {
+  const Surface_mesh& quad_mesh = surface.mesh();
   const std::size_t n = quad_mesh.number_of_faces();
   std::vector<Point_3> points(n);
   for (std::size_t i = 0; i < n; ++i) points[i] = vertex_position(i);
   std::vector<std::array<std::size_t, 3>> triangles;
   triangles.reserve(2 * n);
   // The triangulation is chosen on the unprojected centroids so that Γ and Γ^P share it.
-  const auto centroids = centroid_map(quad_mesh);
+  const auto centroids = surface.centroid_map();
   std::vector<Point_3> centres(n);
   for (std::size_t i = 0; i < n; ++i) centres[i] = centroids[Face_index(Surface_mesh::size_type(i))];
   const auto umbrellas = pointel_umbrellas(quad_mesh);
@@ -126,21 +127,21 @@ void make_dual_triangulation(const Surface_mesh& quad_mesh, VertexPosition verte
 }
 
 /// Γ: vertex i at the centroid of surfel i.
-inline Surface_mesh make_dual_triangulation(const Surface_mesh& quad_mesh) {
-  const auto centroids = centroid_map(quad_mesh);
+inline Surface_mesh make_dual_triangulation(const Digital_surface& surface) {
+  const auto centroids = surface.centroid_map();
   Surface_mesh gamma;
   make_dual_triangulation(
-      quad_mesh, [&](std::size_t i) { return centroids[Face_index(Surface_mesh::size_type(i))]; }, gamma);
+      surface, [&](std::size_t i) { return centroids[Face_index(Surface_mesh::size_type(i))]; }, gamma);
   return gamma;
 }
 
 /// Γ^P: vertex i at projection(centroid of surfel i), e.g. ξ of an implicit shape.
 template <class Projection>
-Surface_mesh make_projected_dual_triangulation(const Surface_mesh& quad_mesh, Projection projection) {
-  const auto centroids = centroid_map(quad_mesh);
+Surface_mesh make_projected_dual_triangulation(const Digital_surface& surface, Projection projection) {
+  const auto centroids = surface.centroid_map();
   Surface_mesh gamma;
   make_dual_triangulation(
-      quad_mesh, [&](std::size_t i) { return projection(centroids[Face_index(Surface_mesh::size_type(i))]); },
+      surface, [&](std::size_t i) { return projection(centroids[Face_index(Surface_mesh::size_type(i))]); },
       gamma);
   return gamma;
 }

@@ -28,9 +28,9 @@ namespace internal {
 
 /// Calls `visit(i, ṡ_i)` for every surfel i, in parallel.
 template <class Visit>
-void for_each_centroid(const Surface_mesh& surface, Visit&& visit) {
-  const auto centroids = centroid_map(surface);
-  const std::size_t n = surface.number_of_faces();
+void for_each_centroid(const Digital_surface& surface, Visit&& visit) {
+  const auto centroids = surface.centroid_map();
+  const std::size_t n = surface.number_of_surfels();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
@@ -41,32 +41,33 @@ void for_each_centroid(const Surface_mesh& surface, Visit&& visit) {
 
 }  // namespace internal
 
-/// The surfel centroids ṡ_i = h (z + σ e_i / 2) as the rows of an n x 3 matrix.
-inline Eigen::MatrixXd centroid_coordinates(const Surface_mesh& surface) {
-  Eigen::MatrixXd x(Eigen::Index(surface.number_of_faces()), 3);
+/// The surfel centroids ṡ_i = h (z + σ e_i / 2) as the rows of an n x 3 matrix: the
+/// embedding x that the operators are applied to for Ĥ (mean_curvature.h).
+inline Eigen::MatrixXd centroid_coordinates(const Digital_surface& surface) {
+  Eigen::MatrixXd x(Eigen::Index(surface.number_of_surfels()), 3);
   internal::for_each_centroid(surface, [&](Eigen::Index i, const Eigen::Vector3d& c) { x.row(i) = c.transpose(); });
   return x;
 }
 
 /// u(ṡ_i): the ambient function at the centroids (the only choice when the surface is unknown).
-inline Eigen::VectorXd ambient_on_surfels(const Surface_mesh& surface, const Ambient_function& u) {
-  Eigen::VectorXd f(Eigen::Index(surface.number_of_faces()));
+inline Eigen::VectorXd ambient_on_surfels(const Digital_surface& surface, const Ambient_function& u) {
+  Eigen::VectorXd f(Eigen::Index(surface.number_of_surfels()));
   internal::for_each_centroid(surface, [&](Eigen::Index i, const Eigen::Vector3d& c) { f[i] = u.value(c); });
   return f;
 }
 
 /// METHOD §4 tube extension ũ(s_i) = u(ξ(ṡ_i)), ξ = shape.project.
-inline Eigen::VectorXd tube_extension(const Surface_mesh& surface, const Implicit_shape& shape,
+inline Eigen::VectorXd tube_extension(const Digital_surface& surface, const Implicit_shape& shape,
                                       const Ambient_function& u) {
-  Eigen::VectorXd f(Eigen::Index(surface.number_of_faces()));
+  Eigen::VectorXd f(Eigen::Index(surface.number_of_surfels()));
   internal::for_each_centroid(surface, [&](Eigen::Index i, const Eigen::Vector3d& c) { f[i] = u.value(shape.project(c)); });
   return f;
 }
 
 /// METHOD §4 ground truth (Δ_S u)(ξ(ṡ_i)) (laplace_beltrami of ground_truth.h).
-inline Eigen::VectorXd true_laplace_beltrami(const Surface_mesh& surface, const Implicit_shape& shape,
+inline Eigen::VectorXd true_laplace_beltrami(const Digital_surface& surface, const Implicit_shape& shape,
                                              const Ambient_function& u) {
-  Eigen::VectorXd f(Eigen::Index(surface.number_of_faces()));
+  Eigen::VectorXd f(Eigen::Index(surface.number_of_surfels()));
   internal::for_each_centroid(surface, [&](Eigen::Index i, const Eigen::Vector3d& c) {
     f[i] = laplace_beltrami(shape, u, shape.project(c));
   });
