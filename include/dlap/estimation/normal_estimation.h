@@ -423,26 +423,31 @@ inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator 
   Digital_surface::Normal_map normals =
       surface.mesh().add_property_map<Face_index, Vector_3>("dlap:estimated_normal").first;
   Normals_info info;
-  switch (estimator) {
-    case Normal_estimator::ii: {
-      const II_summary summary = estimate_ii_normals(surface, normals, np);
-      info = {"ii", summary.radius, summary.fallbacks, 0.0};
-      break;
+  try {
+    switch (estimator) {
+      case Normal_estimator::ii: {
+        const II_summary summary = estimate_ii_normals(surface, normals, np);
+        info = {"ii", summary.radius, summary.fallbacks, 0.0};
+        break;
+      }
+      case Normal_estimator::trivial:
+        estimate_trivial_normals(surface, normals);
+        info = {"trivial", 0.0, 0, 0.0};
+        break;
+      case Normal_estimator::jet:
+        estimate_jet_normals(surface, normals, np);
+        info = {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
+        break;
+      case Normal_estimator::vcm:
+        estimate_vcm_normals(surface, normals, np);
+        info = {"vcm", ii_radius(surface.h(), np), 0, 0.0};
+        break;
     }
-    case Normal_estimator::trivial:
-      estimate_trivial_normals(surface, normals);
-      info = {"trivial", 0.0, 0, 0.0};
-      break;
-    case Normal_estimator::jet:
-      estimate_jet_normals(surface, normals, np);
-      info = {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
-      break;
-    case Normal_estimator::vcm:
-      estimate_vcm_normals(surface, normals, np);
-      info = {"vcm", ii_radius(surface.h(), np), 0, 0.0};
-      break;
+    surface.set_normals(normals, info);
+  } catch (...) {
+    surface.mesh().remove_property_map(normals);  // the surface stays as it was
+    throw;
   }
-  surface.set_normals(normals, info);
   surface.mesh().remove_property_map(normals);
   return surface.normals_info();
 }
@@ -453,8 +458,13 @@ template <class Shape>
 Normals_info set_true_normals(Digital_surface& surface, const Shape& shape, const Named_parameters& np = {}) {
   Digital_surface::Normal_map normals =
       surface.mesh().add_property_map<Face_index, Vector_3>("dlap:true_normal").first;
-  estimate_true_normals(surface, shape, normals, np);
-  surface.set_normals(normals, {"true", 0.0, 0, 0.0});
+  try {
+    estimate_true_normals(surface, shape, normals, np);
+    surface.set_normals(normals, {"true", 0.0, 0, 0.0});
+  } catch (...) {
+    surface.mesh().remove_property_map(normals);
+    throw;
+  }
   surface.mesh().remove_property_map(normals);
   return surface.normals_info();
 }
