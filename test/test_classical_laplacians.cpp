@@ -27,7 +27,7 @@ using namespace dlap;
 
 // Γ of the digital unit ball at h = 0.2 with every vertex moved at random: a generic triangle mesh.
 Surface_mesh random_triangle_mesh() {
-  Surface_mesh mesh = make_dual_triangulation(make_digital_surface(gauss_digitize(Sphere_shape(), 0.2)).mesh);
+  Surface_mesh mesh = make_dual_triangulation(Digital_surface(gauss_digitize(Sphere_shape(), 0.2)));
   std::mt19937 random(7);
   std::uniform_real_distribution<double> jitter(-0.03, 0.03);
   for (auto v : mesh.vertices()) {
@@ -104,8 +104,8 @@ TEST(CotangentLaplacian, IsTheFivePointStencilOnARegularGrid) {
 }
 
 TEST(CotangentLaplacian, RejectsQuadMeshes) {
-  const Digital_surface s = make_digital_surface(gauss_digitize(Sphere_shape(), 0.5));
-  EXPECT_THROW(cotangent_laplacian(s.mesh), Input_error);
+  const Digital_surface s = Digital_surface(gauss_digitize(Sphere_shape(), 0.5));
+  EXPECT_THROW(cotangent_laplacian(s.mesh()), Input_error);
   EXPECT_THROW(cotangent_laplacian(Surface_mesh()), Input_error);
 }
 
@@ -185,7 +185,7 @@ Digital_surface thick_slab(int N, int K, double h) {
   for (int z = 1; z <= K; ++z)
     for (int y = 1; y <= N; ++y)
       for (int x = 1; x <= N; ++x) volume.set({x, y, z}, true);
-  return make_digital_surface(volume);
+  return Digital_surface(volume);
 }
 
 // The flat top of a digital slab, Γ's vertex i = surfel i, functions u(x, y, z) with Δ u known:
@@ -205,12 +205,12 @@ TEST(ClassicalLaplacians, FlatPatchOfADigitalSurface) {
   const int N = 60, K = 12;
   const double h = 0.1, t = 0.01, epsilon = 1e-12;
   const Digital_surface slab = thick_slab(N, K, h);
-  const Surface_mesh gamma = make_dual_triangulation(slab.mesh);
+  const Surface_mesh gamma = make_dual_triangulation(slab);
   const Eigen::MatrixXd x = vertex_coordinates(gamma);
   Eigen::MatrixXd u(x.rows(), 3);
   for (Eigen::Index i = 0; i < x.rows(); ++i)
     u.row(i) << x(i, 0) - 2 * x(i, 1) + 3 * x(i, 2), x(i, 0) * x(i, 0), x(i, 0) * x(i, 0) + x(i, 1) * x(i, 1);
-  const Eigen::MatrixXd combi = combinatorial_laplacian(slab.mesh) * u;
+  const Eigen::MatrixXd combi = combinatorial_laplacian(slab.mesh()) * u;
   Eigen::SparseMatrix<double> Q;
   Eigen::VectorXd D;
   cotangent_laplacian(gamma, Q, D);
@@ -326,25 +326,25 @@ TEST(MeshHeatLaplacian, ConvergesOnIcospheres) {
 }
 
 TEST(MeshHeatLaplacian, RejectsQuadMeshes) {
-  const Digital_surface s = make_digital_surface(gauss_digitize(Sphere_shape(), 0.5));
-  EXPECT_THROW(mesh_heat_laplacian(s.mesh, 0.1), Input_error);
+  const Digital_surface s = Digital_surface(gauss_digitize(Sphere_shape(), 0.5));
+  EXPECT_THROW(mesh_heat_laplacian(s.mesh(), 0.1), Input_error);
   EXPECT_THROW(mesh_heat_laplacian(internal::make_icosphere(1), 0.0), Input_error);
 }
 
 TEST(CombinatorialLaplacian, SurfelGraph) {
-  const Digital_surface cube = make_digital_surface(gauss_digitize(Sphere_shape(Eigen::Vector3d::Zero(), 0.1), 1.0));
-  ASSERT_EQ(cube.mesh.number_of_faces(), 6u);  // a single voxel
-  const Eigen::MatrixXd L(combinatorial_laplacian(cube.mesh));
+  const Digital_surface cube = Digital_surface(gauss_digitize(Sphere_shape(Eigen::Vector3d::Zero(), 0.1), 1.0));
+  ASSERT_EQ(cube.mesh().number_of_faces(), 6u);  // a single voxel
+  const Eigen::MatrixXd L(combinatorial_laplacian(cube.mesh()));
   for (Eigen::Index i = 0; i < 6; ++i) {
     EXPECT_EQ(L(i, i), -4.0);  // each face of a cube touches four others
     EXPECT_EQ(L.row(i).sum(), 0.0);
   }
   EXPECT_EQ((L - L.transpose()).cwiseAbs().maxCoeff(), 0.0);
-  const Digital_surface ball = make_digital_surface(gauss_digitize(Sphere_shape(), 0.1));
-  const Eigen::SparseMatrix<double> B = combinatorial_laplacian(ball.mesh);
-  EXPECT_EQ(B.rows(), Eigen::Index(ball.mesh.number_of_faces()));
+  const Digital_surface ball = Digital_surface(gauss_digitize(Sphere_shape(), 0.1));
+  const Eigen::SparseMatrix<double> B = combinatorial_laplacian(ball.mesh());
+  EXPECT_EQ(B.rows(), Eigen::Index(ball.mesh().number_of_faces()));
   EXPECT_EQ((B * Eigen::VectorXd::Ones(B.rows())).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(B.nonZeros(), Eigen::Index(5 * ball.mesh.number_of_faces()));  // 4 linels per surfel
+  EXPECT_EQ(B.nonZeros(), Eigen::Index(5 * ball.mesh().number_of_faces()));  // 4 linels per surfel
 }
 
 // L_MESH on Γ^P of the unit sphere (vertices exactly on the sphere): L z -> -2 z.
@@ -352,8 +352,8 @@ TEST(MeshHeatLaplacian, ConvergesOnTheProjectedDualOfTheSphere) {
   const Sphere_shape sphere;
   double previous = 1e9;
   for (double h : {0.1, 0.05, 0.025}) {
-    const Digital_surface s = make_digital_surface(gauss_digitize(sphere, h));
-    const Surface_mesh gamma_p = make_projected_dual_triangulation(s.mesh, [&](const Point_3& p) {
+    const Digital_surface s = Digital_surface(gauss_digitize(sphere, h));
+    const Surface_mesh gamma_p = make_projected_dual_triangulation(s, [&](const Point_3& p) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return Point_3(q.x(), q.y(), q.z());
     });

@@ -12,12 +12,13 @@
 #include "dlap/volume/digitization.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "fixtures.h"
 
 namespace {
 
 using namespace dlap;
-using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
-using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
+using test::Scalar_map;
+using Normal_map = test::Vector_map;
 
 // F'(p) = F(Q^T (p - c)): the shape rotated by Q, then moved by c.
 class Moved_shape : public Implicit_shape {
@@ -56,17 +57,14 @@ struct Errors {
 // Errors of Ĥ (CNC or ICNC) against H(ξ(ṡ)), with II normals of radius 3 h^(1/3) (DGtal's
 // comparison setting: the smoother normals suit the corrected measures).
 Errors corrected_errors(const Implicit_shape& shape, double h, Corrected_normal_field field, const Named_parameters& np = {}) {
-  const auto volume = gauss_digitize(shape, h);
-  Digital_surface s = make_digital_surface(volume);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(s.mesh, volume, normals, parameters::radius_k(3.0));
-  Scalar_map H = s.mesh.add_property_map<Face_index, double>(property_names::cnc_mean_curvature).first;
-  const Corrected_curvature_summary summary = estimate_corrected_mean_curvatures(s.mesh, h, normals, H, field, np);
+  Digital_surface s = test::shape_surface(shape, h, Normal_estimator::ii, parameters::radius_k(3.0));
+  const Scalar_map H = test::add_scalar_map(s, "f:corrected_mean_curvature");
+  const Corrected_curvature_summary summary = estimate_corrected_mean_curvatures(s, H, field, np);
   EXPECT_EQ(summary.degenerate, 0u);
-  const auto centroids = centroid_map(s.mesh);
+  const auto centroids = s.centroid_map();
   Errors e;
-  e.surfels = s.mesh.number_of_faces();
-  for (auto f : s.mesh.faces()) {
+  e.surfels = s.number_of_surfels();
+  for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
     const double truth = shape.mean_curvature(shape.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
     const double error = std::abs(H[f] - truth);
@@ -116,15 +114,14 @@ TEST(CorrectedMeasures, VoxelCubeHasTheCubesTotalMeanCurvature) {
   const double h = 0.5;
   Binary_volume<> volume({-1, -1, -1}, {3, 3, 3}, h);
   volume.set({0, 0, 0}, true);
-  Digital_surface s = make_digital_surface(volume);
-  ASSERT_EQ(s.mesh.number_of_faces(), 6u);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_trivial_normals(s.mesh, normals);
-  Scalar_map mu0 = s.mesh.add_property_map<Face_index, double>("f:mu0").first;
-  Scalar_map mu1 = s.mesh.add_property_map<Face_index, double>("f:mu1").first;
-  compute_constant_corrected_measures(s.mesh, normals, mu0, mu1);
+  Digital_surface s(volume);
+  ASSERT_EQ(s.number_of_surfels(), 6u);
+  const Normal_map normals = test::add_vector_map(s, "f:trivial");
+  estimate_trivial_normals(s, normals);
+  const Scalar_map mu0 = test::add_scalar_map(s, "f:mu0"), mu1 = test::add_scalar_map(s, "f:mu1");
+  compute_constant_corrected_measures(s.mesh(), normals, mu0, mu1);
   double area = 0, total = 0;
-  for (auto f : s.mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     EXPECT_NEAR(mu0[f], h * h, 1e-15);
     EXPECT_NEAR(mu1[f], M_PI * h, 1e-14);  // 4 edges, half of (π/2) h each
     area += mu0[f];
@@ -134,9 +131,9 @@ TEST(CorrectedMeasures, VoxelCubeHasTheCubesTotalMeanCurvature) {
   EXPECT_NEAR(total, 6 * M_PI * h, 1e-13);
   // Normals pointing inward (against the faces' orientation): μ0 < 0, μ1 unchanged (the arcs
   // between opposite normals turn about the same axes), so Ĥ = μ1 / 2μ0 changes sign.
-  for (auto f : s.mesh.faces()) normals[f] = -normals[f];
-  compute_constant_corrected_measures(s.mesh, normals, mu0, mu1);
-  for (auto f : s.mesh.faces()) {
+  for (auto f : s.mesh().faces()) normals[f] = -normals[f];
+  compute_constant_corrected_measures(s.mesh(), normals, mu0, mu1);
+  for (auto f : s.mesh().faces()) {
     EXPECT_NEAR(mu0[f], -h * h, 1e-15);
     EXPECT_NEAR(mu1[f], M_PI * h, 1e-14);
   }
@@ -207,47 +204,43 @@ TEST(CorrectedCurvature, TranslationAndRotationLeaveErrorsStable) {
 }
 
 TEST(CorrectedCurvature, ParallelEqualsSequentialAndSummaryIsFilled) {
-  const Sphere_shape sphere;
-  const auto volume = gauss_digitize(sphere, 0.1);
-  Digital_surface s = make_digital_surface(volume);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(s.mesh, volume, normals);
-  Scalar_map a = s.mesh.add_property_map<Face_index, double>("f:a").first, b = s.mesh.add_property_map<Face_index, double>("f:b").first;
-  const Corrected_curvature_summary sa =
-      estimate_corrected_mean_curvatures(s.mesh, 0.1, normals, a, Corrected_normal_field::interpolated);
-  estimate_corrected_mean_curvatures(s.mesh, 0.1, normals, b, Corrected_normal_field::interpolated, parameters::parallel(false));
-  for (auto f : s.mesh.faces()) ASSERT_EQ(a[f], b[f]);
+  Digital_surface s = test::sphere_surface(0.1);
+  const Scalar_map a = test::add_scalar_map(s, "f:a"), b = test::add_scalar_map(s, "f:b");
+  const std::vector<std::string> properties = s.mesh().properties<Face_index>();
+  const Corrected_curvature_summary sa = estimate_corrected_mean_curvatures(s, a, Corrected_normal_field::interpolated);
+  estimate_corrected_mean_curvatures(s, b, Corrected_normal_field::interpolated, parameters::parallel(false));
+  for (auto f : s.mesh().faces()) ASSERT_EQ(a[f], b[f]);
   EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(0.1));
   EXPECT_GE(sa.min_faces, 50u);  // π (R/h)^2 ≈ 68 surfels of area h^2 in a flat ball
   EXPECT_GE(sa.max_faces, sa.min_faces);
-  EXPECT_TRUE((s.mesh.property_map<Face_index, double>(property_names::icnc_mu0).second));
+  // The measures μ0, μ1 stay inside the estimator: the surface gains no property.
+  EXPECT_EQ(s.mesh().properties<Face_index>(), properties);
   EXPECT_DOUBLE_EQ(corrected_curvature_radius(0.1, parameters::radius(0.7)), 0.7);
   EXPECT_DOUBLE_EQ(corrected_curvature_radius(0.008, parameters::radius_k(2.0)), 0.4);
 }
 
 TEST(CorrectedCurvature, BadInputIsRejected) {
-  const Sphere_shape sphere;
-  const auto volume = gauss_digitize(sphere, 0.2);
-  Digital_surface s = make_digital_surface(volume);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(s.mesh, volume, normals);
-  Scalar_map H = s.mesh.add_property_map<Face_index, double>("f:H").first;
+  Digital_surface s = test::sphere_surface(0.2);
+  const Scalar_map H = test::add_scalar_map(s, "f:H");
   const double nan = std::nan("");
   for (const Named_parameters& np : {parameters::radius(0.0), parameters::radius(-1.0), parameters::radius(nan),
                                      parameters::radius_k(0.0), parameters::radius_k(nan)})
-    EXPECT_THROW(estimate_corrected_mean_curvatures(s.mesh, 0.2, normals, H, Corrected_normal_field::constant, np), Input_error);
-  EXPECT_THROW(estimate_corrected_mean_curvatures(s.mesh, 0.0, normals, H), Input_error);
-  EXPECT_THROW(estimate_corrected_mean_curvatures(s.mesh, nan, normals, H), Input_error);
-  Surface_mesh empty;
-  EXPECT_THROW(estimate_corrected_mean_curvatures(empty, 0.2, normals, H), Input_error);
+    EXPECT_THROW(estimate_corrected_mean_curvatures(s, H, Corrected_normal_field::constant, np), Input_error);
+  // h now comes from the surface; the radius rule still rejects a bad one.
+  EXPECT_THROW(corrected_curvature_radius(0.0), Input_error);
+  EXPECT_THROW(corrected_curvature_radius(nan), Input_error);
+  // An empty surface, and one without normals.
+  EXPECT_THROW(estimate_corrected_mean_curvatures(Digital_surface(), H), Input_error);
+  const Digital_surface bare(gauss_digitize(test::unit_sphere(), 0.2));
+  EXPECT_THROW(estimate_corrected_mean_curvatures(bare, H), Input_error);
   // A zero normal, and a non-finite measure.
-  Normal_map zero = s.mesh.add_property_map<Face_index, Vector_3>("f:zero", Vector_3(0, 0, 0)).first;
-  EXPECT_THROW(estimate_corrected_mean_curvatures(s.mesh, 0.2, zero, H), Input_error);
-  EXPECT_THROW(estimate_corrected_mean_curvatures(s.mesh, 0.2, zero, H, Corrected_normal_field::interpolated), Input_error);
-  Scalar_map mu0 = s.mesh.add_property_map<Face_index, double>("f:m0", 1.0).first;
-  Scalar_map mu1 = s.mesh.add_property_map<Face_index, double>("f:m1", 0.0).first;
+  Digital_surface zero_normals = s;
+  zero_normals.set_normals(test::add_vector_map(zero_normals, "f:zero"), {"zero", 0.0, 0, 0.0});
+  EXPECT_THROW(estimate_corrected_mean_curvatures(zero_normals, H), Input_error);
+  EXPECT_THROW(estimate_corrected_mean_curvatures(zero_normals, H, Corrected_normal_field::interpolated), Input_error);
+  const Scalar_map mu0 = test::add_scalar_map(s, "f:m0", 1.0), mu1 = test::add_scalar_map(s, "f:m1", 0.0);
   mu1[Face_index(3)] = nan;
-  EXPECT_THROW(estimate_mean_curvatures_from_measures(s.mesh, 0.2, mu0, mu1, H), Input_error);
+  EXPECT_THROW(estimate_mean_curvatures_from_measures(s, mu0, mu1, H), Input_error);
 }
 
 }  // namespace

@@ -34,9 +34,9 @@ TEST(Digitization, UnitBallSurfelCountMatchesExactCount) {
   const Sphere_shape ball;
   for (int N : {5, 7, 10, 20, 33, 50}) {
     const auto volume = gauss_digitize(ball, 1.0 / N);
-    const Digital_surface s = make_digital_surface(volume);
-    EXPECT_EQ(s.mesh.number_of_faces(), exact_ball_surfels(N)) << "h = 1/" << N;
-    EXPECT_EQ(euler_characteristic(s.mesh), 2) << "h = 1/" << N;
+    const Digital_surface s(volume);
+    EXPECT_EQ(s.mesh().number_of_faces(), exact_ball_surfels(N)) << "h = 1/" << N;
+    EXPECT_EQ(euler_characteristic(s.mesh()), 2) << "h = 1/" << N;
   }
   // h written as the decimal 0.1: (6, 8, 0) lies on the sphere and must be inside (METHOD §1).
   const auto v = gauss_digitize(ball, 0.1);
@@ -44,7 +44,7 @@ TEST(Digitization, UnitBallSurfelCountMatchesExactCount) {
   EXPECT_TRUE(v.contains({0, -8, 6}));
   EXPECT_TRUE(v.contains({10, 0, 0}));
   EXPECT_FALSE(v.contains({10, 1, 0}));
-  EXPECT_EQ(make_digital_surface(v).mesh.number_of_faces(), exact_ball_surfels(10));
+  EXPECT_EQ(Digital_surface(v).number_of_surfels(), exact_ball_surfels(10));
 }
 
 TEST(Digitization, InsideVoxelCountMatchesLatticePointCount) {
@@ -65,10 +65,10 @@ TEST(Digitization, EulerCharacteristicOfShapes) {
   cases.push_back({std::make_unique<Torus_shape>(Eigen::Vector3d(0.3, 0, 0), 2.0, 0.5), 0.1, 0});
   cases.push_back({std::make_unique<Goursat_shape>(), 0.2, 2});
   for (const Case& c : cases) {
-    const Digital_surface s = make_digital_surface(gauss_digitize(*c.shape, c.h));
-    EXPECT_EQ(euler_characteristic(s.mesh), c.chi) << c.shape->name();
-    EXPECT_TRUE(CGAL::is_closed(s.mesh));
-    EXPECT_TRUE(s.mesh.is_valid(false));
+    const Digital_surface s(gauss_digitize(*c.shape, c.h));
+    EXPECT_EQ(euler_characteristic(s.mesh()), c.chi) << c.shape->name();
+    EXPECT_TRUE(CGAL::is_closed(s.mesh()));
+    EXPECT_TRUE(s.mesh().is_valid(false));
   }
 }
 
@@ -100,7 +100,10 @@ TEST(Digitization, BitAndByteStorageAndThreadingAgree) {
     inside += bytes.at(i);
   }
   EXPECT_GT(inside, 1000u);
-  EXPECT_EQ(make_digital_surface(bits).mesh.number_of_faces(), make_digital_surface(bytes).mesh.number_of_faces());
+  // Any storage builds the same mesh (Digital_surface owns byte storage; the builder takes both).
+  Surface_mesh from_bits;
+  make_digital_surface_mesh(bits, from_bits);
+  EXPECT_EQ(from_bits.number_of_faces(), Digital_surface(bytes).number_of_surfels());
 }
 
 TEST(Digitization, BadStepsAreRejected) {
@@ -134,12 +137,12 @@ TEST(Digitization, ClosedMeshIsVoxelized) {
   const Mesh_shape trefoil(read_closed_mesh(std::string(DLAP_DATA_DIR) + "/tref.off"));
   const double h = trefoil.bounding_box().extent().maxCoeff() / 40.0;
   const auto volume = gauss_digitize(trefoil, h);
-  const Digital_surface s = make_digital_surface(volume);
-  EXPECT_EQ(euler_characteristic(s.mesh), 0);  // a knotted torus
+  const Digital_surface s(volume);
+  EXPECT_EQ(euler_characteristic(s.mesh()), 0);  // a knotted torus
   // Every voxel centre classified inside is inside the mesh (Side_of_triangle_mesh), and
   // the centroid of each surfel is within one voxel of the mesh surface.
-  const auto centroids = centroid_map(s.mesh);
-  for (auto f : s.mesh.faces()) {
+  const auto centroids = s.centroid_map();
+  for (auto f : s.mesh().faces()) {
     const Point_3& c = centroids[f];
     const Eigen::Vector3d p(c.x(), c.y(), c.z());
     EXPECT_LT((trefoil.project(p) - p).norm(), h);

@@ -30,11 +30,11 @@ std::vector<double> great_circle_distances(const Surface_mesh& mesh, Vertex_inde
 struct Sphere_meshes {
   Digital_surface surface;
   Surface_mesh digital, gamma, gamma_p;
-  explicit Sphere_meshes(double h) : surface(make_digital_surface(gauss_digitize(Sphere_shape(), h))) {
+  explicit Sphere_meshes(double h) : surface(Digital_surface(gauss_digitize(Sphere_shape(), h))) {
     const Sphere_shape sphere;
-    digital = triangulated_copy(surface.mesh);
-    gamma = make_dual_triangulation(surface.mesh);
-    gamma_p = make_projected_dual_triangulation(surface.mesh, [&](const Point_3& p) {
+    digital = triangulated_copy(surface.mesh());
+    gamma = make_dual_triangulation(surface);
+    gamma_p = make_projected_dual_triangulation(surface, [&](const Point_3& p) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return Point_3(q[0], q[1], q[2]);
     });
@@ -44,9 +44,9 @@ struct Sphere_meshes {
 TEST(Geodesics, TriangulatedCopyKeepsTheVertices) {
   const Sphere_meshes s(0.2);
   EXPECT_TRUE(CGAL::is_triangle_mesh(s.digital));
-  EXPECT_EQ(s.digital.number_of_vertices(), s.surface.mesh.number_of_vertices());
-  EXPECT_EQ(s.digital.number_of_faces(), 2 * s.surface.mesh.number_of_faces());
-  for (Vertex_index v : s.surface.mesh.vertices()) EXPECT_EQ(s.digital.point(v), s.surface.mesh.point(v));
+  EXPECT_EQ(s.digital.number_of_vertices(), s.surface.mesh().number_of_vertices());
+  EXPECT_EQ(s.digital.number_of_faces(), 2 * s.surface.mesh().number_of_faces());
+  for (Vertex_index v : s.surface.mesh().vertices()) EXPECT_EQ(s.digital.point(v), s.surface.mesh().point(v));
   EXPECT_EQ(long(num_vertices(s.digital)) - long(num_edges(s.digital)) + long(num_faces(s.digital)), 2);
 }
 
@@ -134,8 +134,8 @@ TEST(Geodesics, SeveralSourcesGiveTheNearest) {
 
 TEST(Geodesics, Errors) {
   const Sphere_meshes s(0.2);
-  EXPECT_THROW(Heat_method_distances(s.surface.mesh), Input_error);  // quads
-  EXPECT_THROW(exact_geodesic_distances(s.surface.mesh, Vertex_index(0)), Input_error);
+  EXPECT_THROW(Heat_method_distances(s.surface.mesh()), Input_error);  // quads
+  EXPECT_THROW(exact_geodesic_distances(s.surface.mesh(), Vertex_index(0)), Input_error);
   const Surface_mesh empty;
   EXPECT_THROW(Heat_method_distances{empty}, Input_error);
   EXPECT_THROW(triangulated_copy(empty), Input_error);

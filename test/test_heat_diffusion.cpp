@@ -14,34 +14,25 @@
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "fixtures.h"
 
 namespace {
 
 using namespace dlap;
 
 struct Sphere_setup {
-  Binary_volume<> volume;
   Digital_surface surface;
-  std::vector<double> mu;
-  explicit Sphere_setup(double h) : volume(gauss_digitize(Sphere_shape(), h)), surface(make_digital_surface(volume)) {
-    auto normals = surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-    estimate_ii_normals(surface.mesh, volume, normals);
-    auto measures = surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    compute_surfel_measures(surface.mesh, h, normals, measures);
-    mu = Heat_laplacian::measures_of(surface.mesh, measures);
-  }
-  Heat_laplacian laplacian(double t) const {
-    return Heat_laplacian(Heat_laplacian::half_lattice_of(surface.mesh), mu, volume.h(), t);
-  }
+  explicit Sphere_setup(double h) : surface(test::sphere_surface(h)) {}
+  Heat_laplacian laplacian(double t) const { return Heat_laplacian(surface, parameters::t(t)); }
 };
 
 // A rough initial state: z plus a spike and noise.
-Eigen::VectorXd initial_state(const Surface_mesh& digital_surface) {
-  const auto centroids = centroid_map(digital_surface);
+Eigen::VectorXd initial_state(const Digital_surface& digital_surface) {
+  const auto centroids = digital_surface.centroid_map();
   std::mt19937 random(3);
   std::uniform_real_distribution<double> noise(-0.5, 0.5);
-  Eigen::VectorXd u(Eigen::Index(digital_surface.number_of_faces()));
-  for (auto f : digital_surface.faces()) u[Eigen::Index(std::size_t(f))] = centroids[f].z() + noise(random);
+  Eigen::VectorXd u(Eigen::Index(digital_surface.number_of_surfels()));
+  for (auto f : digital_surface.mesh().faces()) u[Eigen::Index(std::size_t(f))] = centroids[f].z() + noise(random);
   u[0] += 50.0;
   return u;
 }
@@ -65,7 +56,7 @@ TEST(HeatDiffusion, SparseHeatLaplacianConservesHeatAndDissipatesEnergy) {
   const Sphere_setup s(0.1);
   const Heat_laplacian L = s.laplacian(0.01);
   const Heat_diffusion diffusion(L.symmetric_matrix(), L.measures(), 0.01);
-  expect_conservative_and_dissipative(diffusion, initial_state(s.surface.mesh), 20);
+  expect_conservative_and_dissipative(diffusion, initial_state(s.surface), 20);
 }
 
 TEST(HeatDiffusion, MatrixFreeHeatLaplacianMatchesTheSparseSolver) {
@@ -73,7 +64,7 @@ TEST(HeatDiffusion, MatrixFreeHeatLaplacianMatchesTheSparseSolver) {
   const Heat_laplacian L = s.laplacian(0.01);
   const Heat_diffusion sparse(L.symmetric_matrix(1e-15), L.measures(), 0.02);
   const Heat_diffusion free(L, 0.02);
-  const Eigen::VectorXd u0 = initial_state(s.surface.mesh);
+  const Eigen::VectorXd u0 = initial_state(s.surface);
   const Eigen::VectorXd a = sparse.steps(u0, 3), b = free.steps(u0, 3);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * u0.cwiseAbs().maxCoeff());
   EXPECT_GT(free.last_iterations(), 0);
@@ -91,8 +82,8 @@ TEST(HeatDiffusion, CotangentOnProjectedGammaDecaysTheFirstHarmonics) {
   // On Γ^P of the unit sphere, z is nearly an eigenfunction (λ = -2): each step divides it by
   // 1 + 2τ; the energy decreases and the heat (1ᵀ D z = 0) stays.
   const Sphere_shape sphere;
-  const Digital_surface surface = make_digital_surface(gauss_digitize(sphere, 0.05));
-  const Surface_mesh gamma_p = make_projected_dual_triangulation(surface.mesh, [&](const Point_3& p) {
+  const Digital_surface surface(gauss_digitize(sphere, 0.05));
+  const Surface_mesh gamma_p = make_projected_dual_triangulation(surface, [&](const Point_3& p) {
     const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
     return Point_3(q[0], q[1], q[2]);
   });
@@ -113,7 +104,7 @@ TEST(HeatDiffusion, CotangentOnProjectedGammaDecaysTheFirstHarmonics) {
 TEST(HeatDiffusion, PredictsTheFactorSize) {
   // The elimination-tree count equals the nonzeros Eigen allocates for the factor.
   const Sphere_setup s(0.2);
-  const Surface_mesh gamma = make_dual_triangulation(s.surface.mesh);
+  const Surface_mesh gamma = make_dual_triangulation(s.surface);
   Eigen::SparseMatrix<double> Q;
   Eigen::VectorXd D;
   cotangent_laplacian(gamma, Q, D);

@@ -11,36 +11,18 @@
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/io/volume_io.h"
+#include "fixtures.h"
 
 namespace {
 
 using namespace dlap;
-using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
+using test::sphere_surface;
+using test::surface_with_normals;
 
-// A digital surface with μ from II normals (or true normals of `truth` when given).
-struct Surface_setup {
-  Binary_volume<> volume;
-  Digital_surface surface;
-  Scalar_map mu() const { return surface.mesh.property_map<Face_index, double>(property_names::measure).first; }
-};
-
-Surface_setup make_setup(Binary_volume<> volume, const Implicit_shape* truth = nullptr, const Named_parameters& np = {}) {
-  Surface_setup s{std::move(volume), {}};
-  s.surface = make_digital_surface(s.volume);
-  auto normals = s.surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  if (truth)
-    estimate_true_normals(s.surface.mesh, *truth, normals);
-  else
-    estimate_ii_normals(s.surface.mesh, s.volume, normals, np);
-  auto mu = s.surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  compute_surfel_measures(s.surface.mesh, s.volume.h(), normals, mu);
-  return s;
-}
-
-Eigen::MatrixXd test_functions(const Surface_mesh& mesh) {
-  const auto centroids = centroid_map(mesh);
-  Eigen::MatrixXd f(Eigen::Index(mesh.number_of_faces()), 3);
-  for (auto face : mesh.faces()) {
+Eigen::MatrixXd test_functions(const Digital_surface& surface) {
+  const auto centroids = surface.centroid_map();
+  Eigen::MatrixXd f(Eigen::Index(surface.number_of_surfels()), 3);
+  for (auto face : surface.mesh().faces()) {
     const Point_3& p = centroids[face];
     const Eigen::Index i = Eigen::Index(std::size_t(face));
     f(i, 0) = p.z();
@@ -54,30 +36,28 @@ double max_relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
   return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
-void expect_fast_equals_dense(const Surface_setup& s, const Named_parameters& np) {
-  const Heat_laplacian L(s.surface.mesh, s.volume.h(), s.mu(), np);
-  const Eigen::MatrixXd f = test_functions(s.surface.mesh);
+void expect_fast_equals_dense(const Digital_surface& s, const Named_parameters& np) {
+  const Heat_laplacian L(s, np);
+  const Eigen::MatrixXd f = test_functions(s);
   const double d = max_relative_difference(L.apply(f), L.apply_dense(f));
   EXPECT_LE(d, 1e-10) << "t = " << L.t();
   // One column at a time gives the same as all at once, and so do face property maps.
   EXPECT_LE(max_relative_difference(L.apply(f.col(1)), L.apply(f).col(1)), 1e-13);
-  Surface_mesh mesh = s.surface.mesh;
-  auto in = mesh.add_property_map<Face_index, double>("f:in").first;
-  auto out = mesh.add_property_map<Face_index, double>("f:out").first;
-  for (auto face : mesh.faces()) in[face] = f(Eigen::Index(std::size_t(face)), 1);
-  L.apply(mesh, in, out);
+  Digital_surface copy = s;
+  const auto in = test::add_scalar_map(copy, "f:in"), out = test::add_scalar_map(copy, "f:out");
+  for (auto face : copy.mesh().faces()) in[face] = f(Eigen::Index(std::size_t(face)), 1);
+  L.apply(copy, in, out);
   const Eigen::MatrixXd column = L.apply(f.col(1));
-  for (auto face : mesh.faces()) ASSERT_EQ(out[face], column(Eigen::Index(std::size_t(face)), 0));
+  for (auto face : copy.mesh().faces()) ASSERT_EQ(out[face], column(Eigen::Index(std::size_t(face)), 0));
 }
 
 TEST(HeatLaplacian, FastEqualsDenseOnSphereTorusAndImage) {
-  const Sphere_shape sphere;
   const Torus_shape torus(Eigen::Vector3d(0.1, 0, 0), 1.0, 0.4);
-  const Surface_setup ball = make_setup(gauss_digitize(sphere, 0.1));
-  const Surface_setup ring = make_setup(gauss_digitize(torus, 0.07), nullptr, parameters::radius_k(1.0));
+  const Digital_surface ball = sphere_surface(0.1);
+  const Digital_surface ring = test::shape_surface(torus, 0.07, Normal_estimator::ii, parameters::radius_k(1.0));
   Binary_volume<> bunny = read_voxel_image(std::string(DLAP_DATA_DIR) + "/bunny-32.vol");
   bunny.set_geometry(1.0 / 32.0);  // a bunny of unit size
-  const Surface_setup image = make_setup(std::move(bunny), nullptr, parameters::radius(0.15));
+  const Digital_surface image = surface_with_normals(std::move(bunny), Normal_estimator::ii, parameters::radius(0.15));
   for (double alpha : {1.0, 1.0 / 3.0}) {
     for (double c : {0.1, 1.0}) {
       const auto np = parameters::alpha(alpha).t_coefficient(c);
@@ -89,8 +69,8 @@ TEST(HeatLaplacian, FastEqualsDenseOnSphereTorusAndImage) {
 }
 
 TEST(HeatLaplacian, ConstantsAreInTheKernelAndTheSymmetricFormIsSymmetric) {
-  const Surface_setup ball = make_setup(gauss_digitize(Sphere_shape(), 0.1));
-  const Heat_laplacian L(ball.surface.mesh, 0.1, ball.mu(), parameters::alpha(1.0).t_coefficient(1.0));
+  const Digital_surface ball = sphere_surface(0.1);
+  const Heat_laplacian L(ball, parameters::alpha(1.0).t_coefficient(1.0));
   const Eigen::MatrixXd ones = Eigen::MatrixXd::Constant(Eigen::Index(L.size()), 1, 2.5);
   EXPECT_LT(L.apply(ones).cwiseAbs().maxCoeff(), 1e-11);
   EXPECT_EQ(L.apply_dense(ones).cwiseAbs().maxCoeff(), 0.0);
@@ -101,7 +81,7 @@ TEST(HeatLaplacian, ConstantsAreInTheKernelAndTheSymmetricFormIsSymmetric) {
   EXPECT_LT((A * one).cwiseAbs().maxCoeff(), 1e-12 * A.diagonal().cwiseAbs().maxCoeff());
   // A = M L_h.
   const Eigen::SparseMatrix<double> Lm = L.sparse_matrix(1e-14);
-  const Eigen::MatrixXd f = test_functions(ball.surface.mesh);
+  const Eigen::MatrixXd f = test_functions(ball);
   const Eigen::VectorXd Mf = L.measures().cwiseProduct(Lm * f.col(0));
   EXPECT_LT((A * f.col(0) - Mf).cwiseAbs().maxCoeff(), 1e-12 * Mf.cwiseAbs().maxCoeff());
   // Negative semi-definite: f^T A f <= 0.
@@ -109,9 +89,9 @@ TEST(HeatLaplacian, ConstantsAreInTheKernelAndTheSymmetricFormIsSymmetric) {
 }
 
 TEST(HeatLaplacian, TruncationStaysWithinTheStatedBound) {
-  const Surface_setup ball = make_setup(gauss_digitize(Sphere_shape(), 0.07));
-  const Heat_laplacian L(ball.surface.mesh, 0.07, ball.mu(), parameters::alpha(1.0).t_coefficient(0.5));
-  const Eigen::MatrixXd f = test_functions(ball.surface.mesh);
+  const Digital_surface ball = sphere_surface(0.07);
+  const Heat_laplacian L(ball, parameters::alpha(1.0).t_coefficient(0.5));
+  const Eigen::MatrixXd f = test_functions(ball);
   const Eigen::MatrixXd dense = L.apply_dense(f);
   for (double epsilon : {1e-3, 1e-6, 1e-10}) {
     const Eigen::SparseMatrix<double> S = L.sparse_matrix(epsilon);
@@ -130,16 +110,16 @@ TEST(HeatLaplacian, TruncationStaysWithinTheStatedBound) {
 }
 
 TEST(HeatLaplacian, ConvergesOnTheUnitSphereWithTrueNormals) {
-  const Sphere_shape sphere;
+  const Sphere_shape& sphere = test::unit_sphere();
   std::vector<double> steps{0.1, 0.05, 0.025};
   std::array<std::vector<double>, 3> errors;
   for (double h : steps) {
-    const Surface_setup s = make_setup(gauss_digitize(sphere, h), &sphere);
-    const Heat_laplacian L(s.surface.mesh, h, s.mu(), parameters::alpha(1.0 / 3.0).t_coefficient(0.1));
+    const Digital_surface s = test::sphere_surface_with_true_normals(h);
+    const Heat_laplacian L(s, parameters::alpha(1.0 / 3.0).t_coefficient(0.1));
     // Tube extension: f = u(ξ(ṡ)); truth Δ_S u at ξ(ṡ) (METHOD §4).
-    const auto centroids = centroid_map(s.surface.mesh);
+    const auto centroids = s.centroid_map();
     Eigen::MatrixXd f(Eigen::Index(L.size()), 3), truth(Eigen::Index(L.size()), 3);
-    for (auto face : s.surface.mesh.faces()) {
+    for (auto face : s.mesh().faces()) {
       const Point_3& c = centroids[face];
       const Eigen::Vector3d p = sphere.project(Eigen::Vector3d(c.x(), c.y(), c.z()));
       const Eigen::Index i = Eigen::Index(std::size_t(face));
@@ -160,15 +140,20 @@ TEST(HeatLaplacian, ConvergesOnTheUnitSphereWithTrueNormals) {
 }
 
 TEST(HeatLaplacian, BadInputIsRejected) {
-  const Surface_setup ball = make_setup(gauss_digitize(Sphere_shape(), 0.2));
-  const auto mu = ball.mu();
-  EXPECT_THROW(Heat_laplacian(ball.surface.mesh, 0.2, mu, parameters::t(-1.0)), Input_error);
-  EXPECT_THROW(Heat_laplacian(ball.surface.mesh, 0.2, mu, parameters::t(std::nan(""))), Input_error);
-  EXPECT_THROW(Heat_laplacian(ball.surface.mesh, 0.2, mu, parameters::alpha(0.0)), Input_error);
-  EXPECT_THROW(Heat_laplacian(ball.surface.mesh, 0.2, mu, parameters::t_coefficient(-0.1)), Input_error);
-  EXPECT_THROW(Heat_laplacian(ball.surface.mesh, 0.0, mu), Input_error);
+  const Digital_surface ball = sphere_surface(0.2);
+  const auto mu = ball.measure_map();
+  EXPECT_THROW(Heat_laplacian(ball, parameters::t(-1.0)), Input_error);
+  EXPECT_THROW(Heat_laplacian(ball, mu, parameters::t(std::nan(""))), Input_error);
+  EXPECT_THROW(Heat_laplacian(ball, parameters::alpha(0.0)), Input_error);
+  EXPECT_THROW(Heat_laplacian(ball, mu, parameters::t_coefficient(-0.1)), Input_error);
+  // h = 0 can no longer come with a digital surface; the low-level constructor still checks it.
+  EXPECT_THROW(Heat_laplacian(ball.half_lattice(), ball.measures(), 0.0, 0.1), Input_error);
   EXPECT_THROW(Heat_laplacian({}, {}, 0.1, 0.1), Input_error);
-  const Heat_laplacian L(ball.surface.mesh, 0.2, mu);
+  // A surface without normals has no measures, and an empty one nothing at all.
+  const Digital_surface bare(gauss_digitize(Sphere_shape(), 0.2));
+  EXPECT_THROW(Heat_laplacian{bare}, Input_error);
+  EXPECT_THROW(Heat_laplacian{Digital_surface()}, Input_error);
+  const Heat_laplacian L(ball);
   EXPECT_THROW(L.apply(Eigen::MatrixXd::Zero(3, 1)), Input_error);          // wrong size
   Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(Eigen::Index(L.size()), 1);
   nan(0, 0) = std::nan("");
@@ -185,12 +170,12 @@ namespace {
 
 // Off-lattice operator: on the surfel centroids with μ as weights it is L_h itself.
 TEST(PointHeatLaplacian, AgreesWithTheLatticeOperatorAndTruncatesWithinTheBound) {
-  const Surface_setup ball = make_setup(dlap::gauss_digitize(dlap::Sphere_shape(), 0.1));
-  const dlap::Heat_laplacian L(ball.surface.mesh, 0.1, ball.mu(), dlap::parameters::t(0.02));
+  const dlap::Digital_surface ball = dlap::test::sphere_surface(0.1);
+  const dlap::Heat_laplacian L(ball, dlap::parameters::t(0.02));
   std::vector<Eigen::Vector3d> points;
   for (const auto& q : L.half_lattice()) points.push_back(0.05 * Eigen::Vector3d(q[0], q[1], q[2]));
   const std::vector<double> weights(L.measures().data(), L.measures().data() + L.size());
-  const Eigen::MatrixXd f = test_functions(ball.surface.mesh);
+  const Eigen::MatrixXd f = test_functions(ball);
   const Eigen::MatrixXd reference = L.apply(f);
   const dlap::Point_heat_laplacian all(points, weights, L.t());
   EXPECT_LE(max_relative_difference(all.apply(f), reference), 1e-10);

@@ -13,6 +13,7 @@
 #include "dlap/support/errors.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "fixtures.h"
 
 namespace {
 
@@ -48,35 +49,19 @@ class Moved_shape : public Implicit_shape {
   Eigen::Vector3d c_;
 };
 
-struct Estimated {
-  Binary_volume<> volume;
-  Digital_surface surface;
-  Normal_map normals() const { return surface.mesh.property_map<Face_index, Vector_3>(property_names::normal).first; }
-};
-
-Estimated digitize_with_ii_normals(const Implicit_shape& shape, double h) {
-  Estimated e;
-  e.volume = gauss_digitize(shape, h);
-  e.surface = make_digital_surface(e.volume);
-  Normal_map normals = e.surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(e.surface.mesh, e.volume, normals);
-  return e;
-}
-
 struct Errors {
   double mean = 0, max = 0;
   std::size_t concave = 0, concave_right_sign = 0;  // surfels with true H < -0.05, and those with Ĥ < 0
 };
 
 Errors jet_errors(const Implicit_shape& shape, double h, const Named_parameters& np = {}) {
-  Estimated e = digitize_with_ii_normals(shape, h);
-  Surface_mesh& mesh = e.surface.mesh;
-  Scalar_map H = mesh.add_property_map<Face_index, double>(property_names::jet_mean_curvature).first;
-  const Jet_curvature_summary summary = estimate_jet_mean_curvatures(mesh, h, e.normals(), H, np);
+  Digital_surface s = test::shape_surface(shape, h);  // II normals orient the fits
+  const Scalar_map H = test::add_scalar_map(s, "f:jet_mean_curvature");
+  const Jet_curvature_summary summary = estimate_jet_mean_curvatures(s, H, np);
   EXPECT_EQ(summary.failures, 0u);
-  const auto centroids = centroid_map(mesh);
+  const auto centroids = s.centroid_map();
   Errors r;
-  for (auto f : mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
     const double truth = shape.mean_curvature(shape.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
     r.mean += std::abs(H[f] - truth);
@@ -86,7 +71,7 @@ Errors jet_errors(const Implicit_shape& shape, double h, const Named_parameters&
       if (H[f] < 0) ++r.concave_right_sign;
     }
   }
-  r.mean /= double(mesh.number_of_faces());
+  r.mean /= double(s.number_of_surfels());
   return r;
 }
 
@@ -122,22 +107,22 @@ TEST(JetCurvature, SphereOfRadiusTwoTendsToOneHalf) {
 TEST(JetCurvature, TorusPrincipalCurvaturesAndDirections) {
   const Torus_shape torus(Eigen::Vector3d::Zero(), 3.0, 1.0);
   const double h = 0.1;
-  Estimated e = digitize_with_ii_normals(torus, h);
-  Surface_mesh& mesh = e.surface.mesh;
-  Scalar_map k1 = mesh.add_property_map<Face_index, double>("f:k1").first, k2 = mesh.add_property_map<Face_index, double>("f:k2").first;
-  Normal_map d1 = mesh.add_property_map<Face_index, Vector_3>("f:d1").first, d2 = mesh.add_property_map<Face_index, Vector_3>("f:d2").first;
-  estimate_jet_principal_curvatures(mesh, h, e.normals(), k1, k2, d1, d2);
-  Scalar_map H = mesh.add_property_map<Face_index, double>("f:H").first;
-  estimate_jet_mean_curvatures(mesh, h, e.normals(), H);
-  const auto centroids = centroid_map(mesh);
+  Digital_surface s = test::shape_surface(torus, h);
+  const Scalar_map k1 = test::add_scalar_map(s, "f:k1"), k2 = test::add_scalar_map(s, "f:k2");
+  const Normal_map d1 = test::add_vector_map(s, "f:d1"), d2 = test::add_vector_map(s, "f:d2");
+  estimate_jet_principal_curvatures(s, k1, k2, d1, d2);
+  const Scalar_map H = test::add_scalar_map(s, "f:H");
+  estimate_jet_mean_curvatures(s, H);
+  const auto centroids = s.centroid_map();
+  const Normal_map normals = s.normal_map();
   std::size_t count = 0;
   double k1_error = 0, k2_error = 0, d1_dot = 0, d2_dot = 0;
-  for (auto f : mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     ASSERT_LE(k1[f], k2[f]);
     ASSERT_DOUBLE_EQ(H[f], 0.5 * (k1[f] + k2[f]));
     ASSERT_NEAR(std::sqrt(d1[f].squared_length()), 1.0, 1e-9);
     ASSERT_NEAR(d1[f] * d2[f], 0.0, 1e-9);
-    ASSERT_NEAR(d1[f] * e.normals()[f], 0.0, 0.2);  // tangent to the fitted surface, close to n̂'s plane
+    ASSERT_NEAR(d1[f] * normals[f], 0.0, 0.2);  // tangent to the fitted surface, close to n̂'s plane
     const Point_3& p = centroids[f];
     const double rho = std::hypot(p.x(), p.y());
     if (std::abs(p.z()) > 0.2 || rho < 3.5) continue;
@@ -195,56 +180,53 @@ TEST(JetCurvature, TranslationAndRotationLeaveErrorsStable) {
 }
 
 TEST(JetCurvature, ParallelEqualsSequentialAndSummary) {
-  const Sphere_shape sphere;
-  Estimated e = digitize_with_ii_normals(sphere, 0.1);
-  Surface_mesh& mesh = e.surface.mesh;
-  Scalar_map a = mesh.add_property_map<Face_index, double>("f:a").first, b = mesh.add_property_map<Face_index, double>("f:b").first;
-  const Jet_curvature_summary sa = estimate_jet_mean_curvatures(mesh, 0.1, e.normals(), a);
-  const Jet_curvature_summary sb = estimate_jet_mean_curvatures(mesh, 0.1, e.normals(), b, parameters::parallel(false));
-  for (auto f : mesh.faces()) ASSERT_EQ(a[f], b[f]);
+  Digital_surface s = test::sphere_surface(0.1);
+  const Scalar_map a = test::add_scalar_map(s, "f:a"), b = test::add_scalar_map(s, "f:b");
+  const Jet_curvature_summary sa = estimate_jet_mean_curvatures(s, a);
+  const Jet_curvature_summary sb = estimate_jet_mean_curvatures(s, b, parameters::parallel(false));
+  for (auto f : s.mesh().faces()) ASSERT_EQ(a[f], b[f]);
   EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(0.1));
   EXPECT_EQ(sa.min_neighbors, sb.min_neighbors);
   EXPECT_GE(sa.min_neighbors, 12u);
   EXPECT_EQ(sa.failures, 0u);
   // A cap on the neighbours.
-  const Jet_curvature_summary capped = estimate_jet_mean_curvatures(mesh, 0.1, e.normals(), b, parameters::neighbors(30));
+  const Jet_curvature_summary capped = estimate_jet_mean_curvatures(s, b, parameters::neighbors(30));
   EXPECT_EQ(capped.max_neighbors, 30u);
   // A tiny radius: too few centroids within it, the nearest are used.
-  const Jet_curvature_summary tiny = estimate_jet_mean_curvatures(mesh, 0.1, e.normals(), b, parameters::radius(0.12));
+  const Jet_curvature_summary tiny = estimate_jet_mean_curvatures(s, b, parameters::radius(0.12));
   EXPECT_GT(tiny.widened, 0u);
   EXPECT_EQ(tiny.failures, 0u);
   // Degree 4 (15 coefficients) works too.
   Jet_fitting_options quartic;
   quartic.degree = 4;
-  EXPECT_EQ(estimate_jet_mean_curvatures(mesh, 0.1, e.normals(), b, {}, quartic).failures, 0u);
+  EXPECT_EQ(estimate_jet_mean_curvatures(s, b, {}, quartic).failures, 0u);
   EXPECT_DOUBLE_EQ(jet_radius(0.1, parameters::radius(0.3)), 0.3);
   EXPECT_DOUBLE_EQ(jet_radius(0.008, parameters::radius_k(2.0)), 0.4);
 }
 
 TEST(JetCurvature, BadInputIsRejected) {
-  const Sphere_shape sphere;
-  Estimated e = digitize_with_ii_normals(sphere, 0.2);
-  Surface_mesh& mesh = e.surface.mesh;
-  Scalar_map H = mesh.add_property_map<Face_index, double>("f:H").first;
+  Digital_surface s = test::sphere_surface(0.2);
+  const Scalar_map H = test::add_scalar_map(s, "f:H");
   const double nan = std::nan("");
   for (const Named_parameters& np : {parameters::radius(0.0), parameters::radius(-1.0), parameters::radius(nan),
                                      parameters::radius_k(0.0), parameters::radius_k(nan), parameters::neighbors(3)})
-    EXPECT_THROW(estimate_jet_mean_curvatures(mesh, 0.2, e.normals(), H, np), Input_error);
-  EXPECT_THROW(estimate_jet_mean_curvatures(mesh, 0.0, e.normals(), H), Input_error);
-  EXPECT_THROW(estimate_jet_mean_curvatures(mesh, nan, e.normals(), H), Input_error);
+    EXPECT_THROW(estimate_jet_mean_curvatures(s, H, np), Input_error);
+  // h now comes from the surface; the radius rule still rejects a bad one.
+  EXPECT_THROW(jet_radius(0.0), Input_error);
+  EXPECT_THROW(jet_radius(nan), Input_error);
   for (auto [d, m] : {std::pair{1, 1}, std::pair{2, 3}, std::pair{5, 2}}) {
     Jet_fitting_options o;
     o.degree = d;
     o.monge_degree = m;
-    EXPECT_THROW(estimate_jet_mean_curvatures(mesh, 0.2, e.normals(), H, {}, o), Input_error);
+    EXPECT_THROW(estimate_jet_mean_curvatures(s, H, {}, o), Input_error);
   }
-  Surface_mesh empty;
-  auto empty_normals = empty.add_property_map<Face_index, Vector_3>("f:n").first;
-  auto empty_H = empty.add_property_map<Face_index, double>("f:H").first;
-  EXPECT_THROW(estimate_jet_mean_curvatures(empty, 0.2, empty_normals, empty_H), Input_error);  // not a digital surface
-  empty.add_property_map<Face_index, Point_3>(property_names::centroid);
-  EXPECT_THROW(estimate_jet_mean_curvatures(empty, 0.2, empty_normals, empty_H), Input_error);  // no surfel
-  EXPECT_THROW(estimate_jet_mean_curvatures(mesh, 0.2, Normal_map(), H), Input_error);           // no normals
+  Digital_surface empty;
+  const Scalar_map empty_H = test::add_scalar_map(empty, "f:H");
+  EXPECT_THROW(estimate_jet_mean_curvatures(empty, empty_H), Input_error);  // no surfel
+  Digital_surface bare(gauss_digitize(test::unit_sphere(), 0.2));
+  EXPECT_THROW(estimate_jet_mean_curvatures(bare, test::add_scalar_map(bare, "f:H")), Input_error);  // no normals
+  EXPECT_THROW(estimate_jet_mean_curvatures(s, Scalar_map()), Input_error);                            // no output map
+  EXPECT_THROW(estimate_jet_principal_curvatures(s, Scalar_map(), H, Normal_map(), Normal_map()), Input_error);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "dlap/estimation/ii_curvature.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "fixtures.h"
 
 namespace {
 
@@ -21,25 +22,20 @@ using namespace dlap;
 
 // Mean and max |Ĥ_{L_h} - H(ξ(ṡ))| with II normals and μ; t = c h^(1/3).
 std::pair<double, double> errors(const Implicit_shape& shape, double h, double c) {
-  const auto volume = gauss_digitize(shape, h);
-  Digital_surface s = make_digital_surface(volume);
-  auto normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(s.mesh, volume, normals);
-  auto mu = s.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  compute_surfel_measures(s.mesh, h, normals, mu);
-  const Heat_laplacian L(s.mesh, h, mu, parameters::t_coefficient(c));
-  auto H = s.mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-  estimate_heat_laplacian_mean_curvature(s.mesh, L, normals, H);
-  const auto centroids = centroid_map(s.mesh);
+  Digital_surface s = test::shape_surface(shape, h);
+  const Heat_laplacian L(s, parameters::t_coefficient(c));
+  const auto H = test::add_scalar_map(s, "f:mean_curvature");
+  estimate_heat_laplacian_mean_curvature(s, L, H);
+  const auto centroids = s.centroid_map();
   double sum = 0, worst = 0;
-  for (auto f : s.mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
     const double truth = shape.mean_curvature(shape.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
     const double e = std::abs(H[f] - truth);
     sum += e;
     worst = std::max(worst, e);
   }
-  return {sum / double(s.mesh.number_of_faces()), worst};
+  return {sum / double(s.number_of_surfels()), worst};
 }
 
 TEST(HeatLaplacianMeanCurvature, SphereOfRadiusTwoTendsToOneHalf) {
@@ -59,18 +55,15 @@ TEST(HeatLaplacianMeanCurvature, SphereOfRadiusTwoTendsToOneHalf) {
 }
 
 TEST(HeatLaplacianMeanCurvature, WrongOperatorIsRejected) {
-  const Sphere_shape sphere;
-  const auto v1 = gauss_digitize(sphere, 0.2), v2 = gauss_digitize(sphere, 0.25);
-  Digital_surface a = make_digital_surface(v1), b = make_digital_surface(v2);
-  auto mu = b.mesh.add_property_map<Face_index, double>(property_names::measure, 0.04).first;
-  const Heat_laplacian L(b.mesh, 0.25, mu);
-  auto normals = a.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  auto H = a.mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(a.mesh, L, normals, H), Input_error);
+  Digital_surface a = test::sphere_surface(0.2, Normal_estimator::trivial);
+  Digital_surface b(gauss_digitize(test::unit_sphere(), 0.25));
+  const Heat_laplacian L(b, test::add_scalar_map(b, "f:constant_mu", 0.04));
+  const auto H = test::add_scalar_map(a, "f:mean_curvature");
+  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(a, L, H), Input_error);
 }
 
-using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
-using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
+using test::Scalar_map;
+using Normal_map = test::Vector_map;
 
 // F'(p) = F(Q^T (p - c)): the shape rotated by Q, then moved by c.
 class Moved_shape : public Implicit_shape {
@@ -113,19 +106,18 @@ struct Both {
 };
 
 Both heat_and_ii_errors(const Implicit_shape& shape, double h, double c, double ii_k = 2.0) {
-  const auto volume = gauss_digitize(shape, h);
-  Digital_surface s = make_digital_surface(volume);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  Scalar_map H_ii = s.mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
-  estimate_ii_normals(s.mesh, volume, normals, H_ii, parameters::radius_k(ii_k));
-  Scalar_map mu = s.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  compute_surfel_measures(s.mesh, h, normals, mu);
-  Scalar_map H = s.mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-  const double t = estimate_heat_laplacian_mean_curvature(s.mesh, h, mu, normals, H, parameters::t_coefficient(c));
+  Digital_surface s(gauss_digitize(shape, h));
+  // The II normals with Ĥ_II from the same balls, then kept as the surface's normals.
+  const Normal_map normals = test::add_vector_map(s, "f:ii_normal");
+  const Scalar_map H_ii = test::add_scalar_map(s, "f:ii_mean_curvature");
+  const II_summary ii = estimate_ii_normals(s, normals, H_ii, parameters::radius_k(ii_k));
+  s.set_normals(normals, {"ii", ii.radius, ii.fallbacks, 0.0});
+  const Scalar_map H = test::add_scalar_map(s, "f:mean_curvature");
+  const double t = estimate_heat_laplacian_mean_curvature(s, H, parameters::t_coefficient(c));
   EXPECT_DOUBLE_EQ(t, c * std::cbrt(h));
-  const auto centroids = centroid_map(s.mesh);
+  const auto centroids = s.centroid_map();
   Both b;
-  b.surfels = s.mesh.number_of_faces();
+  b.surfels = s.number_of_surfels();
   auto add = [](Errors& e, double estimate, double truth) {
     e.mean += std::abs(estimate - truth);
     e.max = std::max(e.max, std::abs(estimate - truth));
@@ -134,7 +126,7 @@ Both heat_and_ii_errors(const Implicit_shape& shape, double h, double c, double 
       if (estimate < 0) ++e.concave_right_sign;
     }
   };
-  for (auto f : s.mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
     const double truth = shape.mean_curvature(shape.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
     add(b.heat, H[f], truth);
@@ -224,26 +216,30 @@ TEST(MeanCurvature, TranslationAndRotationLeaveErrorsStable) {
 }
 
 TEST(MeanCurvature, EmbeddingLaplacianOfTheWrongSizeIsRejected) {
-  const Sphere_shape sphere;
-  const auto volume = gauss_digitize(sphere, 0.25);
-  Digital_surface s = make_digital_surface(volume);
-  Normal_map normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal, Vector_3(0, 0, 1)).first;
-  Scalar_map H = s.mesh.add_property_map<Face_index, double>("f:H").first;
-  const Eigen::MatrixXd x = centroid_matrix(s.mesh);
-  ASSERT_EQ(std::size_t(x.rows()), s.mesh.number_of_faces());
+  Digital_surface s(gauss_digitize(test::unit_sphere(), 0.25));
+  const Normal_map normals = s.mesh().add_property_map<Face_index, Vector_3>("f:up", Vector_3(0, 0, 1)).first;
+  const Scalar_map H = test::add_scalar_map(s, "f:H");
+  const Eigen::MatrixXd x = centroid_coordinates(s);
+  ASSERT_EQ(std::size_t(x.rows()), s.number_of_surfels());
   // L x = -2 x on the unit sphere's centroids gives Ĥ = n̂ · x (here the z coordinate).
-  mean_curvature_from_laplacian_of_embedding(s.mesh, Eigen::MatrixXd(-2.0 * x), normals, H);
-  for (auto f : s.mesh.faces()) ASSERT_DOUBLE_EQ(H[f], x(Eigen::Index(f), 2));
-  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s.mesh, Eigen::MatrixXd(x.topRows(3)), normals, H), Input_error);
-  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s.mesh, Eigen::MatrixXd(x.leftCols(2)), normals, H), Input_error);
+  mean_curvature_from_laplacian_of_embedding(s, Eigen::MatrixXd(-2.0 * x), normals, H);
+  for (auto f : s.mesh().faces()) ASSERT_DOUBLE_EQ(H[f], x(Eigen::Index(f), 2));
+  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s, Eigen::MatrixXd(x.topRows(3)), normals, H), Input_error);
+  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s, Eigen::MatrixXd(x.leftCols(2)), normals, H), Input_error);
   Eigen::MatrixXd bad = x;
   bad(0, 0) = std::nan("");
-  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s.mesh, bad, normals, H), Input_error);
-  EXPECT_THROW(centroid_matrix(Surface_mesh()), Input_error);
-  Scalar_map mu = s.mesh.add_property_map<Face_index, double>(property_names::measure, 0.0625).first;
-  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s.mesh, 0.25, mu, normals, H, parameters::t_coefficient(0.0)), Input_error);
-  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s.mesh, 0.25, mu, normals, H, parameters::t(std::nan(""))), Input_error);
-  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s.mesh, -1.0, mu, normals, H), Input_error);
+  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s, bad, normals, H), Input_error);
+  EXPECT_THROW(centroid_coordinates(Digital_surface()), Input_error);
+  // Without normals of its own, the surface can give neither n̂ nor μ.
+  EXPECT_THROW(mean_curvature_from_laplacian_of_embedding(s, Eigen::MatrixXd(-2.0 * x), H), Input_error);
+  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s, H), Input_error);
+  // With them, the variant that reads the surface's normals gives the same Ĥ.
+  s.set_normals(normals, {"up", 0.0, 0, 0.0});
+  const Scalar_map H_own = test::add_scalar_map(s, "f:H_own");
+  mean_curvature_from_laplacian_of_embedding(s, Eigen::MatrixXd(-2.0 * x), H_own);
+  for (auto f : s.mesh().faces()) ASSERT_EQ(H_own[f], H[f]);
+  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s, H, parameters::t_coefficient(0.0)), Input_error);
+  EXPECT_THROW(estimate_heat_laplacian_mean_curvature(s, H, parameters::t(std::nan(""))), Input_error);
 }
 
 // II principal curvatures (ii_curvature.h): sphere of radius 2 (both -> 1/2), torus's outer
@@ -253,19 +249,18 @@ TEST(IntegralInvariantCurvatures, SphereAndTorusPrincipalCurvatures) {
     const Sphere_shape sphere(Eigen::Vector3d::Zero(), 2.0);
     double previous = 1e9;
     for (double h : {0.2, 0.1, 0.05}) {
-      const auto volume = gauss_digitize(sphere, h);
-      Digital_surface s = make_digital_surface(volume);
-      Scalar_map k1 = s.mesh.add_property_map<Face_index, double>("f:k1").first, k2 = s.mesh.add_property_map<Face_index, double>("f:k2").first;
-      Normal_map d1 = s.mesh.add_property_map<Face_index, Vector_3>("f:d1").first, d2 = s.mesh.add_property_map<Face_index, Vector_3>("f:d2").first;
-      const II_summary summary = estimate_ii_principal_curvatures(s.mesh, volume, k1, k2, d1, d2);
+      Digital_surface s(gauss_digitize(sphere, h));
+      const Scalar_map k1 = test::add_scalar_map(s, "f:k1"), k2 = test::add_scalar_map(s, "f:k2");
+      const Normal_map d1 = test::add_vector_map(s, "f:d1"), d2 = test::add_vector_map(s, "f:d2");
+      const II_summary summary = estimate_ii_principal_curvatures(s, k1, k2, d1, d2);
       EXPECT_EQ(summary.fallbacks, 0u);
       EXPECT_DOUBLE_EQ(summary.radius, 2.0 * std::cbrt(h));
       double error = 0;
-      for (auto f : s.mesh.faces()) {
+      for (auto f : s.mesh().faces()) {
         ASSERT_LE(k1[f], k2[f]);
         error += std::abs(k1[f] - 0.5) + std::abs(k2[f] - 0.5);
       }
-      error /= 2.0 * double(s.mesh.number_of_faces());
+      error /= 2.0 * double(s.number_of_surfels());
       std::cout << "II principal curvatures, sphere r = 2, h = " << h << ": mean error " << error << "\n";
       EXPECT_LT(error, previous);
       previous = error;
@@ -274,15 +269,14 @@ TEST(IntegralInvariantCurvatures, SphereAndTorusPrincipalCurvatures) {
   }
   const Torus_shape torus(Eigen::Vector3d::Zero(), 2.0, 0.75);
   const double h = 0.05;
-  const auto volume = gauss_digitize(torus, h);
-  Digital_surface s = make_digital_surface(volume);
-  Scalar_map k1 = s.mesh.add_property_map<Face_index, double>("f:k1").first, k2 = s.mesh.add_property_map<Face_index, double>("f:k2").first;
-  Normal_map d1 = s.mesh.add_property_map<Face_index, Vector_3>("f:d1").first, d2 = s.mesh.add_property_map<Face_index, Vector_3>("f:d2").first;
-  estimate_ii_principal_curvatures(s.mesh, volume, k1, k2, d1, d2, parameters::radius(0.5));
-  const auto centroids = centroid_map(s.mesh);
+  Digital_surface s(gauss_digitize(torus, h));
+  const Scalar_map k1 = test::add_scalar_map(s, "f:k1"), k2 = test::add_scalar_map(s, "f:k2");
+  const Normal_map d1 = test::add_vector_map(s, "f:d1"), d2 = test::add_vector_map(s, "f:d2");
+  estimate_ii_principal_curvatures(s, k1, k2, d1, d2, parameters::radius(0.5));
+  const auto centroids = s.centroid_map();
   std::size_t count = 0;
   double k1_error = 0, k2_error = 0, d1_dot = 0, d2_dot = 0;
-  for (auto f : s.mesh.faces()) {
+  for (auto f : s.mesh().faces()) {
     ASSERT_LE(k1[f], k2[f]);
     const Point_3& p = centroids[f];
     const double rho = std::hypot(p.x(), p.y());
@@ -301,8 +295,8 @@ TEST(IntegralInvariantCurvatures, SphereAndTorusPrincipalCurvatures) {
   EXPECT_GT(d1_dot / double(count), 0.95);
   EXPECT_GT(d2_dot / double(count), 0.95);
   // Bad radius: the same checks as the II normals.
-  EXPECT_THROW(estimate_ii_principal_curvatures(s.mesh, volume, k1, k2, d1, d2, parameters::radius(0.01)), Input_error);
-  EXPECT_THROW(estimate_ii_principal_curvatures(s.mesh, volume, k1, k2, d1, d2, parameters::radius_k(std::nan(""))), Input_error);
+  EXPECT_THROW(estimate_ii_principal_curvatures(s, k1, k2, d1, d2, parameters::radius(0.01)), Input_error);
+  EXPECT_THROW(estimate_ii_principal_curvatures(s, k1, k2, d1, d2, parameters::radius_k(std::nan(""))), Input_error);
 }
 
 }  // namespace

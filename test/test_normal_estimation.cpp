@@ -14,39 +14,35 @@
 #include "dlap/volume/digitization.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/io/volume_io.h"
+#include "fixtures.h"
 
 namespace {
 
 using namespace dlap;
-using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
-using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
+using Normal_map = test::Vector_map;
+using test::Scalar_map;
 
 // A digitized shape with its II normals and Ĥ_II (maps fetched by name: the struct may move).
 struct Estimated {
-  Binary_volume<> volume;
   Digital_surface surface;
   II_summary summary;
-  Normal_map normals() const { return surface.mesh.property_map<Face_index, Vector_3>(property_names::normal).first; }
-  Scalar_map curvature() const {
-    return surface.mesh.property_map<Face_index, double>(property_names::ii_mean_curvature).first;
-  }
+  Normal_map normals() const { return surface.mesh().property_map<Face_index, Vector_3>("f:ii_normal").first; }
+  Scalar_map curvature() const { return surface.mesh().property_map<Face_index, double>("f:ii_mean_curvature").first; }
 };
 
 Estimated ii_on(const Implicit_shape& shape, double h, const Named_parameters& np = {}) {
-  Estimated e;
-  e.volume = gauss_digitize(shape, h);
-  e.surface = make_digital_surface(e.volume);
-  auto normals = e.surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  auto curvature = e.surface.mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
-  e.summary = estimate_ii_normals(e.surface.mesh, e.volume, normals, curvature, np);
+  Estimated e{Digital_surface(gauss_digitize(shape, h)), {}};
+  const auto normals = test::add_vector_map(e.surface, "f:ii_normal");
+  const auto curvature = test::add_scalar_map(e.surface, "f:ii_mean_curvature");
+  e.summary = estimate_ii_normals(e.surface, normals, curvature, np);
   return e;
 }
 
 // Angle between an estimated normal and the true one at ξ(ṡ).
-std::pair<double, double> angle_errors(const Surface_mesh& mesh, const Normal_map& normals, const Implicit_shape& shape) {
-  const auto centroids = centroid_map(mesh);
+std::pair<double, double> angle_errors(const Digital_surface& surface, const Normal_map& normals, const Implicit_shape& shape) {
+  const auto centroids = surface.centroid_map();
   double max_error = 0, sum = 0;
-  for (auto f : mesh.faces()) {
+  for (auto f : surface.mesh().faces()) {
     const Point_3& c = centroids[f];
     const Eigen::Vector3d truth = shape.normal(shape.project(Eigen::Vector3d(c.x(), c.y(), c.z())));
     const Vector_3& n = normals[f];
@@ -55,21 +51,19 @@ std::pair<double, double> angle_errors(const Surface_mesh& mesh, const Normal_ma
     max_error = std::max(max_error, angle);
     sum += angle;
   }
-  return {sum / double(mesh.number_of_faces()), max_error};
+  return {sum / double(surface.number_of_surfels()), max_error};
 }
 
-void expect_fast_equals_brute_force(const Surface_mesh& const_mesh, const Binary_volume<>& volume, const Named_parameters& np) {
-  Surface_mesh mesh = const_mesh;
-  auto fast_n = mesh.add_property_map<Face_index, Vector_3>("f:fast").first;
-  auto brute_n = mesh.add_property_map<Face_index, Vector_3>("f:brute").first;
-  auto fast_h = mesh.add_property_map<Face_index, double>("f:fast_h").first;
-  auto brute_h = mesh.add_property_map<Face_index, double>("f:brute_h").first;
-  const II_summary a = estimate_ii_normals(mesh, volume, fast_n, fast_h, np);
-  const II_summary b = estimate_ii_normals_brute_force(mesh, volume, brute_n, brute_h, np);
+void expect_fast_equals_brute_force(const Digital_surface& const_surface, const Named_parameters& np) {
+  Digital_surface surface = const_surface;
+  const auto fast_n = test::add_vector_map(surface, "f:fast"), brute_n = test::add_vector_map(surface, "f:brute");
+  const auto fast_h = test::add_scalar_map(surface, "f:fast_h"), brute_h = test::add_scalar_map(surface, "f:brute_h");
+  const II_summary a = estimate_ii_normals(surface, fast_n, fast_h, np);
+  const II_summary b = estimate_ii_normals_brute_force(surface, brute_n, brute_h, np);
   EXPECT_EQ(a.fallbacks, b.fallbacks);
   EXPECT_DOUBLE_EQ(a.min_ball_volume_fraction, b.min_ball_volume_fraction);  // same voxel counts
   EXPECT_DOUBLE_EQ(a.max_ball_volume_fraction, b.max_ball_volume_fraction);
-  for (auto f : mesh.faces()) {
+  for (auto f : surface.mesh().faces()) {
     ASSERT_LE(std::sqrt((fast_n[f] - brute_n[f]).squared_length()), 1e-9);
     ASSERT_NEAR(fast_h[f], brute_h[f], 1e-9);
   }
@@ -79,17 +73,15 @@ TEST(IntegralInvariants, FastEqualsBruteForce) {
   {
     const Sphere_shape sphere;
     const double h = 0.1;
-    const auto v = gauss_digitize(sphere, h);
-    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, {});
+    expect_fast_equals_brute_force(Digital_surface(gauss_digitize(sphere, h)), {});
   }
   {
     const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
-    const auto v = gauss_digitize(torus, 0.05);
-    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(0.3));
+    expect_fast_equals_brute_force(Digital_surface(gauss_digitize(torus, 0.05)), parameters::radius(0.3));
   }
   {
-    const auto v = read_voxel_image(std::string(DLAP_DATA_DIR) + "/bunny-32.vol");
-    expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(4.0));
+    expect_fast_equals_brute_force(Digital_surface(read_voxel_image(std::string(DLAP_DATA_DIR) + "/bunny-32.vol")),
+                                   parameters::radius(4.0));
   }
 }
 
@@ -102,10 +94,10 @@ TEST(IntegralInvariants, NormalsConvergeOnSphereAndTorus) {
     std::vector<double> max_ii, max_trivial;
     for (double h : steps) {
       Estimated e = ii_on(*shape, h, parameters::radius_k(shape == &torus ? 1.0 : 2.0));
-      max_ii.push_back(angle_errors(e.surface.mesh, e.normals(), *shape).second);
-      Normal_map trivial = e.surface.mesh.add_property_map<Face_index, Vector_3>("f:trivial").first;
-      estimate_trivial_normals(e.surface.mesh, trivial);
-      max_trivial.push_back(angle_errors(e.surface.mesh, trivial, *shape).second);
+      max_ii.push_back(angle_errors(e.surface, e.normals(), *shape).second);
+      const Normal_map trivial = test::add_vector_map(e.surface, "f:trivial");
+      estimate_trivial_normals(e.surface, trivial);
+      max_trivial.push_back(angle_errors(e.surface, trivial, *shape).second);
       EXPECT_EQ(e.summary.fallbacks, 0u);
     }
     const double slope = fitted_rate(steps, max_ii);
@@ -120,12 +112,12 @@ TEST(IntegralInvariants, NormalsConvergeOnSphereAndTorus) {
 TEST(IntegralInvariants, AreaOfTheSphere) {
   const Sphere_shape sphere;
   Estimated e = ii_on(sphere, 0.02);
-  Scalar_map mu = e.surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  const double area = compute_surfel_measures(e.surface.mesh, 0.02, e.normals(), mu);
+  const Scalar_map mu = test::add_scalar_map(e.surface, "f:ii_mu");
+  const double area = compute_surfel_measures(e.surface, e.normals(), mu);
   EXPECT_LT(std::abs(area / (4 * M_PI) - 1.0), 0.01);
-  Normal_map trivial = e.surface.mesh.add_property_map<Face_index, Vector_3>("f:trivial").first;
-  estimate_trivial_normals(e.surface.mesh, trivial);
-  const double trivial_area = compute_surfel_measures(e.surface.mesh, 0.02, trivial, mu);
+  const Normal_map trivial = test::add_vector_map(e.surface, "f:trivial");
+  estimate_trivial_normals(e.surface, trivial);
+  const double trivial_area = compute_surfel_measures(e.surface, trivial, mu);
   EXPECT_LT(std::abs(trivial_area / (6 * M_PI) - 1.0), 0.01);
 }
 
@@ -135,8 +127,8 @@ TEST(IntegralInvariants, MeanCurvatureOfSphereOfRadiusTwo) {
   for (double h : {0.2, 0.1, 0.05}) {
     Estimated e = ii_on(sphere, h);
     double sum = 0;
-    for (auto f : e.surface.mesh.faces()) sum += std::abs(e.curvature()[f] - 0.5);
-    const double mean_error = sum / double(e.surface.mesh.number_of_faces());
+    for (auto f : e.surface.mesh().faces()) sum += std::abs(e.curvature()[f] - 0.5);
+    const double mean_error = sum / double(e.surface.number_of_surfels());
     EXPECT_LT(mean_error, previous) << "h = " << h;
     std::cout << "sphere r = 2, h = " << h << ": mean |H_II - 0.5| = " << mean_error << "\n";
     previous = mean_error;
@@ -161,12 +153,12 @@ TEST(IntegralInvariants, MatchesDGtalOnUnitBall) {
   const Sphere_shape sphere;
   for (II_kernel kernel : {II_kernel::dgtal, II_kernel::centroid}) {
     Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel));
-    Scalar_map mu = e.surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    compute_surfel_measures(e.surface.mesh, 0.2, e.normals(), mu);
+    const Scalar_map mu = test::add_scalar_map(e.surface, "f:ii_mu");
+    compute_surfel_measures(e.surface, e.normals(), mu);
     const Normal_map normals = e.normals();
-    const auto centroids = centroid_map(e.surface.mesh);
+    const auto centroids = e.surface.centroid_map();
     double worst = 0, worst_mu = 0;
-    for (auto f : e.surface.mesh.faces()) {
+    for (auto f : e.surface.mesh().faces()) {
       const auto it = dgtal.find({std::lround(centroids[f].x() / 0.1), std::lround(centroids[f].y() / 0.1),
                                   std::lround(centroids[f].z() / 0.1)});
       ASSERT_NE(it, dgtal.end());
@@ -186,66 +178,86 @@ TEST(IntegralInvariants, MatchesDGtalOnUnitBall) {
 
 TEST(IntegralInvariants, DGtalKernelFastEqualsBruteForce) {
   const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
-  const auto v = gauss_digitize(torus, 0.05);
-  expect_fast_equals_brute_force(make_digital_surface(v).mesh, v, parameters::radius(0.3).ii_kernel(II_kernel::dgtal));
+  expect_fast_equals_brute_force(Digital_surface(gauss_digitize(torus, 0.05)), parameters::radius(0.3).ii_kernel(II_kernel::dgtal));
 }
 
 TEST(IntegralInvariants, BadRadiiAreRejectedAndNoNaN) {
   const Sphere_shape sphere;
-  const auto v = gauss_digitize(sphere, 0.1);
-  Digital_surface s = make_digital_surface(v);
-  auto n = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(0.05)), Input_error);   // R < h
-  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(5.0)), Input_error);    // R > shape
-  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius_k(std::nan(""))), Input_error);
-  EXPECT_THROW(estimate_ii_normals(s.mesh, v, n, parameters::radius(-1.0)), Input_error);
+  Digital_surface s(gauss_digitize(sphere, 0.1));
+  const Normal_map n = test::add_vector_map(s, "f:ii_normal");
+  EXPECT_THROW(estimate_ii_normals(s, n, parameters::radius(0.05)), Input_error);   // R < h
+  EXPECT_THROW(estimate_ii_normals(s, n, parameters::radius(5.0)), Input_error);    // R > shape
+  EXPECT_THROW(estimate_ii_normals(s, n, parameters::radius_k(std::nan(""))), Input_error);
+  EXPECT_THROW(estimate_ii_normals(s, n, parameters::radius(-1.0)), Input_error);
+  // The same through estimate_normals, which then leaves the surface without normals.
+  EXPECT_THROW(estimate_normals(s, Normal_estimator::ii, parameters::radius(0.05)), Input_error);
+  EXPECT_FALSE(s.has_normals());
   // The smallest allowed radius (R = h): tiny balls, yet finite unit normals everywhere.
-  auto H = s.mesh.add_property_map<Face_index, double>(property_names::ii_mean_curvature).first;
-  estimate_ii_normals(s.mesh, v, n, H, parameters::radius(0.1));
-  for (auto f : s.mesh.faces()) {
+  const Scalar_map H = test::add_scalar_map(s, "f:ii_mean_curvature");
+  estimate_ii_normals(s, n, H, parameters::radius(0.1));
+  for (auto f : s.mesh().faces()) {
     EXPECT_NEAR(n[f].squared_length(), 1.0, 1e-12);
     EXPECT_TRUE(std::isfinite(H[f]));
-    EXPECT_GE(n[f] * trivial_normal_map(s.mesh)[f], 0.0);
+    EXPECT_GE(n[f] * s.trivial_normal_map()[f], 0.0);
   }
+  // An empty surface has no surfels to estimate on.
+  Digital_surface empty;
+  EXPECT_THROW(estimate_normals(empty), Input_error);
 }
 
 TEST(IntegralInvariants, ParallelAndSequentialAgreeAndCallbackCancels) {
   const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
-  const auto v = gauss_digitize(torus, 0.05);
-  Digital_surface s = make_digital_surface(v);
-  auto a = s.mesh.add_property_map<Face_index, Vector_3>("f:a").first;
-  auto b = s.mesh.add_property_map<Face_index, Vector_3>("f:b").first;
-  estimate_ii_normals(s.mesh, v, a);
-  estimate_ii_normals(s.mesh, v, b, parameters::parallel(false));
-  for (auto f : s.mesh.faces()) EXPECT_EQ(a[f], b[f]);
-  EXPECT_THROW(estimate_ii_normals(s.mesh, v, a, parameters::callback([](double) { return false; })), Error);
+  Digital_surface s(gauss_digitize(torus, 0.05));
+  const Normal_map a = test::add_vector_map(s, "f:a"), b = test::add_vector_map(s, "f:b");
+  estimate_ii_normals(s, a);
+  estimate_ii_normals(s, b, parameters::parallel(false));
+  for (auto f : s.mesh().faces()) EXPECT_EQ(a[f], b[f]);
+  EXPECT_THROW(estimate_ii_normals(s, a, parameters::callback([](double) { return false; })), Error);
 }
 
 TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
   const Sphere_shape sphere;
   const double h = 0.05;
-  const auto v = gauss_digitize(sphere, h);
-  Digital_surface s = make_digital_surface(v);
-  auto jet = s.mesh.add_property_map<Face_index, Vector_3>("f:jet").first;
-  auto vcm = s.mesh.add_property_map<Face_index, Vector_3>("f:vcm").first;
-  estimate_jet_normals(s.mesh, jet);
-  estimate_vcm_normals(s.mesh, h, vcm);
-  const auto [jet_mean, jet_max] = angle_errors(s.mesh, jet, sphere);
-  const auto [vcm_mean, vcm_max] = angle_errors(s.mesh, vcm, sphere);
+  Digital_surface s(gauss_digitize(sphere, h));
+  const Normal_map jet = test::add_vector_map(s, "f:jet"), vcm = test::add_vector_map(s, "f:vcm");
+  estimate_jet_normals(s, jet);
+  estimate_vcm_normals(s, vcm);
+  const auto [jet_mean, jet_max] = angle_errors(s, jet, sphere);
+  const auto [vcm_mean, vcm_max] = angle_errors(s, vcm, sphere);
   std::cout << "jet: mean " << jet_mean << " max " << jet_max << "; vcm: mean " << vcm_mean << " max " << vcm_max << "\n";
   EXPECT_LT(jet_mean, 0.05);
   EXPECT_LT(vcm_mean, 0.05);
   EXPECT_LT(jet_max, M_PI / 2);  // outward everywhere
   EXPECT_LT(vcm_max, M_PI / 2);
+  // estimate_normals keeps these normals in the surface, with the estimator's name: exactly for
+  // jet; VCM's Delaunay triangulation (CGAL's compute_vcm, with its own random insertion order)
+  // makes two calls differ by rounding (5e-16 measured), whichever function makes them.
+  for (const auto& [estimator, expected] : {std::pair{Normal_estimator::jet, jet}, std::pair{Normal_estimator::vcm, vcm}}) {
+    const bool is_jet = estimator == Normal_estimator::jet;
+    Digital_surface copy = s;
+    const Normals_info info = estimate_normals(copy, estimator);
+    EXPECT_EQ(info.estimator, is_jet ? "jet" : "vcm");
+    EXPECT_DOUBLE_EQ(info.radius, is_jet ? 0.0 : 2.0 * std::cbrt(h));
+    const Normal_map stored = copy.normal_map();
+    for (auto f : copy.mesh().faces()) {
+      if (is_jet)
+        ASSERT_EQ(stored[f], expected[f]);
+      else
+        ASSERT_LE(std::sqrt((stored[f] - expected[f]).squared_length()), 1e-12);
+    }
+  }
 }
 
 TEST(TrueNormals, AreTheShapeNormalsAtTheProjection) {
   const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
-  const auto v = gauss_digitize(torus, 0.1);
-  Digital_surface s = make_digital_surface(v);
-  auto n = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_true_normals(s.mesh, torus, n);
-  EXPECT_NEAR(angle_errors(s.mesh, n, torus).second, 0.0, 1e-7);
+  Digital_surface s(gauss_digitize(torus, 0.1));
+  const Normal_map n = test::add_vector_map(s, "f:true_normal");
+  estimate_true_normals(s, torus, n);
+  EXPECT_NEAR(angle_errors(s, n, torus).second, 0.0, 1e-7);
+  // set_true_normals keeps the same normals in the surface.
+  EXPECT_EQ(set_true_normals(s, torus).estimator, "true");
+  const Normal_map stored = s.normal_map();
+  for (auto f : s.mesh().faces()) ASSERT_EQ(stored[f], n[f]);
 }
 
 }  // namespace

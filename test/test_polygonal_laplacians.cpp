@@ -103,7 +103,7 @@ Surface_mesh cube_sphere(int N) {
 // Γ of the digital unit ball at h = 0.2 with every vertex moved at random (as in
 // test_classical_laplacians.cpp): a generic triangle mesh.
 Surface_mesh random_triangle_mesh() {
-  Surface_mesh mesh = make_dual_triangulation(make_digital_surface(gauss_digitize(Sphere_shape(), 0.2)).mesh);
+  Surface_mesh mesh = make_dual_triangulation(Digital_surface(gauss_digitize(Sphere_shape(), 0.2)));
   std::mt19937 random(7);
   std::uniform_real_distribution<double> jitter(-0.03, 0.03);
   for (auto v : mesh.vertices()) {
@@ -245,21 +245,21 @@ TEST(PolygonalLaplacians, ExactOnTheFlatTopOfADigitalBox) {
   for (int z = 0; z < 4; ++z)
     for (int y = 0; y < 8; ++y)
       for (int x = 0; x < 10; ++x) box.set({x, y, z}, true);
-  Digital_surface s = make_digital_surface(box);
-  const auto trivial = trivial_normal_map(s.mesh);
+  Digital_surface s = Digital_surface(box);
+  const auto trivial = s.trivial_normal_map();
   // Pointels whose every surfel is a top surfel (+z).
   std::vector<Vertex_index> top;
-  for (Vertex_index v : s.mesh.vertices()) {
+  for (Vertex_index v : s.mesh().vertices()) {
     bool flat = true;
-    for (Face_index f : CGAL::faces_around_target(s.mesh.halfedge(v), s.mesh)) flat = flat && trivial[f].z() > 0.5;
+    for (Face_index f : CGAL::faces_around_target(s.mesh().halfedge(v), s.mesh())) flat = flat && trivial[f].z() > 0.5;
     if (flat) top.push_back(v);
   }
   ASSERT_EQ(top.size(), std::size_t(9 * 7));
-  const auto linear = on_vertices(s.mesh, [](const Eigen::Vector3d& p) { return p.x() - 2 * p.y() + 3 * p.z(); });
-  const auto x2 = on_vertices(s.mesh, [](const Eigen::Vector3d& p) { return p.x() * p.x(); });
-  const auto y2 = on_vertices(s.mesh, [](const Eigen::Vector3d& p) { return p.y() * p.y(); });
+  const auto linear = on_vertices(s.mesh(), [](const Eigen::Vector3d& p) { return p.x() - 2 * p.y() + 3 * p.z(); });
+  const auto x2 = on_vertices(s.mesh(), [](const Eigen::Vector3d& p) { return p.x() * p.x(); });
+  const auto y2 = on_vertices(s.mesh(), [](const Eigen::Vector3d& p) { return p.y() * p.y(); });
   for (const Polygonal_laplacian& P :
-       {alexa_wardetzky_laplacian(s.mesh), de_goes_laplacian(s.mesh), de_goes_laplacian(s.mesh, s.mesh.points(), trivial)}) {
+       {alexa_wardetzky_laplacian(s.mesh()), de_goes_laplacian(s.mesh()), de_goes_laplacian(s.mesh(), s.mesh().points(), trivial)}) {
     const Sparse L = P.laplacian();
     const Eigen::VectorXd a = L * linear, b = L * x2, c = L * y2;
     for (Vertex_index v : top) {
@@ -269,7 +269,7 @@ TEST(PolygonalLaplacians, ExactOnTheFlatTopOfADigitalBox) {
       EXPECT_NEAR(c[i], 2.0, 1e-10);
     }
     // Every surfel has area h^2, shared by its four pointels.
-    EXPECT_NEAR(P.D.sum(), double(s.mesh.number_of_faces()) * h * h, 1e-12);
+    EXPECT_NEAR(P.D.sum(), double(s.mesh().number_of_faces()) * h * h, 1e-12);
   }
 }
 
@@ -335,21 +335,19 @@ TEST(PolygonalLaplacians, StiffnessIsSymmetricWithZeroRowSumsAndPositiveMass) {
   const Sphere_shape sphere;
   const double h = 0.1;
   const auto volume = gauss_digitize(sphere, h);
-  Digital_surface s = make_digital_surface(volume);
-  auto normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-  estimate_ii_normals(s.mesh, volume, normals);
-  auto mu = s.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-  const double area = compute_surfel_measures(s.mesh, h, normals, mu);
-  const Surface_mesh projected = project_pointels(s.mesh, sphere);
-  const double surfels_area = double(s.mesh.number_of_faces()) * h * h;
+  Digital_surface s = Digital_surface(volume);
+  const double area = estimate_normals(s).area;
+  const auto normals = s.normal_map();
+  const Surface_mesh projected = project_pointels(s.mesh(), sphere);
+  const double surfels_area = double(s.mesh().number_of_faces()) * h * h;
 
-  const Polygonal_laplacian aw = alexa_wardetzky_laplacian(s.mesh);
+  const Polygonal_laplacian aw = alexa_wardetzky_laplacian(s.mesh());
   expect_structure(aw, "L_QUAD on the digital surface");
   EXPECT_NEAR(aw.D.sum(), surfels_area, 1e-12 * surfels_area);
   expect_structure(alexa_wardetzky_laplacian(projected), "L_QUAD on the projected pointels");
-  expect_structure(de_goes_laplacian(s.mesh), "de Goes on the digital surface");
+  expect_structure(de_goes_laplacian(s.mesh()), "de Goes on the digital surface");
   expect_structure(de_goes_laplacian(projected), "de Goes on the projected pointels");
-  const Polygonal_laplacian ii = de_goes_laplacian(s.mesh, s.mesh.points(), normals);
+  const Polygonal_laplacian ii = de_goes_laplacian(s.mesh(), s.mesh().points(), normals);
   expect_structure(ii, "de Goes with II normals");
   // The corrected areas are the surfel measures μ(s) of METHOD §3.
   EXPECT_NEAR(ii.D.sum(), area, 1e-12 * area);
@@ -359,15 +357,15 @@ TEST(PolygonalLaplacians, StiffnessIsSymmetricWithZeroRowSumsAndPositiveMass) {
 
 TEST(PolygonalLaplacians, CorrectedWithTheFaceNormalsIsPlainDeGoes) {
   const Sphere_shape sphere;
-  Digital_surface s = make_digital_surface(gauss_digitize(sphere, 0.1));
+  Digital_surface s = Digital_surface(gauss_digitize(sphere, 0.1));
   {  // ∂_h M: planar surfels, whose normals are the trivial normals
-    const Polygonal_laplacian plain = de_goes_laplacian(s.mesh), corrected =
-                                                                     de_goes_laplacian(s.mesh, s.mesh.points(), trivial_normal_map(s.mesh));
+    const Polygonal_laplacian plain = de_goes_laplacian(s.mesh()), corrected =
+                                                                     de_goes_laplacian(s.mesh(), s.mesh().points(), s.trivial_normal_map());
     EXPECT_LT(max_abs_difference(plain.Q, corrected.Q), 1e-13 * max_abs(plain.Q));
     EXPECT_LT((plain.D - corrected.D).cwiseAbs().maxCoeff(), 1e-15);
   }
   {  // projected pointels: non-planar quads, corrected normal = normalised vector area
-    Surface_mesh projected = project_pointels(s.mesh, sphere);
+    Surface_mesh projected = project_pointels(s.mesh(), sphere);
     const auto normals = add_vector_area_normals(projected);
     const Polygonal_laplacian plain = de_goes_laplacian(projected);
     const Polygonal_laplacian corrected = de_goes_laplacian(projected, projected.points(), normals);
@@ -398,16 +396,16 @@ TEST(PolygonalLaplacians, DigitalSphereErrorsWithIINormals) {
   std::vector<double> hs, mean_ii, mean_quad_projected;
   for (double h : {0.1, 0.05, 0.025}) {
     const auto volume = gauss_digitize(sphere, h);
-    Digital_surface s = make_digital_surface(volume);
-    auto normals = s.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-    estimate_ii_normals(s.mesh, volume, normals);
-    const Surface_mesh projected = project_pointels(s.mesh, sphere);
-    const Errors quad = pointel_errors(alexa_wardetzky_laplacian(s.mesh), s.mesh, sphere);
-    const Errors quad_p = pointel_errors(alexa_wardetzky_laplacian(projected), s.mesh, sphere);
-    const Errors dg = pointel_errors(de_goes_laplacian(s.mesh), s.mesh, sphere);
-    const Errors dg_p = pointel_errors(de_goes_laplacian(projected), s.mesh, sphere);
-    const Errors dg_ii = pointel_errors(de_goes_laplacian(s.mesh, s.mesh.points(), normals), s.mesh, sphere);
-    std::cout << "digital sphere h = " << h << " (" << s.mesh.number_of_vertices() << " pointels), u = z, l_inf / mean:"
+    Digital_surface s = Digital_surface(volume);
+    estimate_normals(s);
+    const auto normals = s.normal_map();
+    const Surface_mesh projected = project_pointels(s.mesh(), sphere);
+    const Errors quad = pointel_errors(alexa_wardetzky_laplacian(s.mesh()), s.mesh(), sphere);
+    const Errors quad_p = pointel_errors(alexa_wardetzky_laplacian(projected), s.mesh(), sphere);
+    const Errors dg = pointel_errors(de_goes_laplacian(s.mesh()), s.mesh(), sphere);
+    const Errors dg_p = pointel_errors(de_goes_laplacian(projected), s.mesh(), sphere);
+    const Errors dg_ii = pointel_errors(de_goes_laplacian(s.mesh(), s.mesh().points(), normals), s.mesh(), sphere);
+    std::cout << "digital sphere h = " << h << " (" << s.mesh().number_of_vertices() << " pointels), u = z, l_inf / mean:"
               << "\n  L_QUAD on ∂_h M           " << quad.linf << " / " << quad.mean
               << "\n  L_QUAD on ξ(pointels)     " << quad_p.linf << " / " << quad_p.mean
               << "\n  de Goes on ∂_h M          " << dg.linf << " / " << dg.mean

@@ -95,13 +95,13 @@ Digital_surface thick_slab(int N, int K, double h) {
   for (int z = 1; z <= K; ++z)
     for (int y = 1; y <= N; ++y)
       for (int x = 1; x <= N; ++x) volume.set({x, y, z}, true);
-  return make_digital_surface(volume);
+  return Digital_surface(volume);
 }
 
 TEST(RlocLaplacian, IsExactForQuadraticsOnAFlatPatch) {
   const int N = 60, K = 12;
   const double h = 0.1, r = 0.6;
-  const Surface_mesh gamma = make_dual_triangulation(thick_slab(N, K, h).mesh);
+  const Surface_mesh gamma = make_dual_triangulation(thick_slab(N, K, h));
   const Eigen::MatrixXd x = vertex_coordinates(gamma);
   Eigen::MatrixXd u(x.rows(), 3);
   for (Eigen::Index i = 0; i < x.rows(); ++i)
@@ -147,8 +147,8 @@ TEST(RlocLaplacian, IsCloseToTheTruthOnAnIcosphere) {
 
 Surface_mesh projected_dual_of_the_unit_sphere(double h) {
   const Sphere_shape sphere;
-  const Digital_surface s = make_digital_surface(gauss_digitize(sphere, h));
-  return make_projected_dual_triangulation(s.mesh, [&](const Point_3& p) {
+  const Digital_surface s = Digital_surface(gauss_digitize(sphere, h));
+  return make_projected_dual_triangulation(s, [&](const Point_3& p) {
     const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
     return Point_3(q.x(), q.y(), q.z());
   });
@@ -194,8 +194,8 @@ TEST(RlocLaplacian, RejectsWrongInputs) {
   EXPECT_THROW(rloc_radius(0.0), Input_error);
   EXPECT_THROW(rloc_radius(-0.1), Input_error);
   EXPECT_NEAR(rloc_radius(0.001), 0.1, 1e-15);
-  const Digital_surface quads = make_digital_surface(gauss_digitize(Sphere_shape(), 0.5));
-  EXPECT_THROW(Rloc_laplacian(quads.mesh, 1.0), Input_error);
+  const Digital_surface quads = Digital_surface(gauss_digitize(Sphere_shape(), 0.5));
+  EXPECT_THROW(Rloc_laplacian(quads.mesh(), 1.0), Input_error);
   EXPECT_THROW(Rloc_laplacian(Surface_mesh(), 1.0), Input_error);
   const Rloc_laplacian L(mesh, 0.5);
   EXPECT_EQ(L.size(), mesh.number_of_vertices());

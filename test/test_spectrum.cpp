@@ -13,6 +13,7 @@
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "fixtures.h"
 
 namespace {
 
@@ -20,22 +21,12 @@ using namespace dlap;
 
 // The unit sphere at step h with μ from II normals.
 struct Sphere_setup {
-  Binary_volume<> volume;
   Digital_surface surface;
-  std::vector<double> mu;
-  explicit Sphere_setup(double h) : volume(gauss_digitize(Sphere_shape(), h)), surface(make_digital_surface(volume)) {
-    auto normals = surface.mesh.add_property_map<Face_index, Vector_3>(property_names::normal).first;
-    estimate_ii_normals(surface.mesh, volume, normals);
-    auto measures = surface.mesh.add_property_map<Face_index, double>(property_names::measure).first;
-    compute_surfel_measures(surface.mesh, h, normals, measures);
-    mu = Heat_laplacian::measures_of(surface.mesh, measures);
-  }
-  Heat_laplacian laplacian(double t) const {
-    return Heat_laplacian(Heat_laplacian::half_lattice_of(surface.mesh), mu, volume.h(), t);
-  }
+  explicit Sphere_setup(double h) : surface(test::sphere_surface(h)) {}
+  Heat_laplacian laplacian(double t) const { return Heat_laplacian(surface, parameters::t(t)); }
   Surface_mesh projected_gamma() const {
     const Sphere_shape sphere;
-    return make_projected_dual_triangulation(surface.mesh, [&](const Point_3& p) {
+    return make_projected_dual_triangulation(surface, [&](const Point_3& p) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return Point_3(q[0], q[1], q[2]);
     });
@@ -103,8 +94,7 @@ TEST(Spectrum, UnitSphereHeatLaplacianAtTEqualsH) {
   // h = 0.05, t = h (α = 1, c = 1), II normals: 7542 surfels.
   const double h = 0.05;
   const Sphere_setup s(h);
-  const Heat_laplacian L(s.surface.mesh, h, s.surface.mesh.property_map<Face_index, double>(property_names::measure).first,
-                         parameters::alpha(1.0).t_coefficient(1.0));
+  const Heat_laplacian L(s.surface, parameters::alpha(1.0).t_coefficient(1.0));
   ASSERT_DOUBLE_EQ(L.t(), h);
   Spectrum_options o;
   o.count = 16;
@@ -128,9 +118,9 @@ TEST(Spectrum, UnitSphereHeatLaplacianAtTEqualsH) {
   EXPECT_GT(e.values[8] - e.values[9], 10 * std::max(spread2, spread3));
   expect_m_orthonormal(e, L.measures(), 1e-10);
   // The l = 1 eigenspace is that of the coordinates: z is almost in it.
-  const auto centroids = centroid_map(s.surface.mesh);
+  const auto centroids = s.surface.centroid_map();
   Eigen::VectorXd z(Eigen::Index(L.size()));
-  for (auto f : s.surface.mesh.faces()) z[Eigen::Index(std::size_t(f))] = centroids[f].z();
+  for (auto f : s.surface.mesh().faces()) z[Eigen::Index(std::size_t(f))] = centroids[f].z();
   const Eigen::VectorXd coefficients = e.vectors.leftCols(4).transpose() * L.measures().asDiagonal() * z;
   EXPECT_GT(coefficients.tail(3).squaredNorm() / z.dot(L.measures().asDiagonal() * z), 0.999);
 }
@@ -146,7 +136,7 @@ TEST(Spectrum, UnitSphereCotangentOnProjectedGamma) {
   for (int i = 4; i <= 8; ++i) EXPECT_NEAR(e.values[i], -6.0, 0.01 * 6.0);
   for (int i = 9; i <= 15; ++i) EXPECT_NEAR(e.values[i], -12.0, 0.01 * 12.0);
   // On Γ (centroids, not projected) the staircase biases it: reported, loosely bounded.
-  const Eigenpairs g = cotangent_eigenpairs(make_dual_triangulation(s.surface.mesh), o);
+  const Eigenpairs g = cotangent_eigenpairs(make_dual_triangulation(s.surface), o);
   std::cout << "L_COT on Gamma, h = 0.05: " << g.values.transpose() << "\n";
   for (int i = 1; i <= 3; ++i) EXPECT_NEAR(g.values[i], -2.0, 0.15 * 2.0);
 }
@@ -173,10 +163,11 @@ TEST(Spectrum, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
   // Real images give surfels whose II normal is orthogonal to their own (μ = 0, bunny-64 at
   // R = 2 voxels). Zero three measures on the sphere: the pairs must still satisfy
   // L_h φ = λ φ at every surfel, the massless ones included, for both evaluations.
-  Sphere_setup s(0.2);
+  const Sphere_setup s(0.2);
   const std::vector<std::size_t> zeroed = {3, 100, 250};
-  for (std::size_t i : zeroed) s.mu[i] = 0;
-  const Heat_laplacian L = s.laplacian(0.1);
+  std::vector<double> measures = s.surface.measures();
+  for (std::size_t i : zeroed) measures[i] = 0;
+  const Heat_laplacian L(s.surface.half_lattice(), measures, s.surface.h(), 0.1);
   Spectrum_options o;
   o.count = 6;
   for (const auto evaluation : {Heat_laplacian_evaluation::exact, Heat_laplacian_evaluation::sparse}) {
@@ -194,7 +185,7 @@ TEST(Spectrum, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
     // φ0 is constant, at the massless surfels too.
     EXPECT_LT((e.vectors.col(0).array() - e.vectors(0, 0)).abs().maxCoeff(), 1e-6 * std::abs(e.vectors(0, 0)));
     // M-orthonormal on the surfels that carry mass.
-    const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(s.mu.data(), Eigen::Index(s.mu.size()));
+    const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(measures.data(), Eigen::Index(measures.size()));
     expect_m_orthonormal(e, mu, 1e-8);
   }
 }
@@ -241,7 +232,7 @@ TEST(Spectrum, Errors) {
   ok.count = 4;
   EXPECT_THROW(smallest_eigenpairs(L.symmetric_matrix(), mass, ok), Input_error);
   EXPECT_THROW(smallest_eigenpairs(Eigen::SparseMatrix<double>(3, 3), L.measures(), ok), Input_error);
-  EXPECT_THROW(cotangent_eigenpairs(s.surface.mesh, ok), Input_error);
+  EXPECT_THROW(cotangent_eigenpairs(s.surface.mesh(), ok), Input_error);
   // Not enough memory for the Krylov basis.
   set_memory_limit_bytes(1000);
   EXPECT_THROW(heat_laplacian_eigenpairs(L, ok), Resource_error);

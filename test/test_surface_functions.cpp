@@ -15,7 +15,7 @@ using Eigen::Vector3d;
 
 struct Sphere_fixture : ::testing::Test {
   static void SetUpTestSuite() {
-    surface = new dlap::Digital_surface(dlap::make_digital_surface(dlap::gauss_digitize(shape, 0.1)));
+    surface = new dlap::Digital_surface(dlap::gauss_digitize(shape, 0.1));
   }
   static void TearDownTestSuite() { delete surface; }
   static inline const dlap::Sphere_shape shape{};
@@ -23,12 +23,12 @@ struct Sphere_fixture : ::testing::Test {
 };
 
 TEST_F(Sphere_fixture, CentroidsAreTheFaceCentroidsInFaceOrder) {
-  const dlap::Surface_mesh& mesh = surface->mesh;
-  const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+  const dlap::Digital_surface& s = *surface;
+  const Eigen::MatrixXd x = dlap::centroid_coordinates(s);
   ASSERT_EQ(x.rows(), 1902);
   ASSERT_EQ(x.cols(), 3);
-  const auto centroid = dlap::centroid_map(mesh);
-  for (dlap::Face_index f : mesh.faces()) {
+  const auto centroid = s.centroid_map();
+  for (dlap::Face_index f : s.mesh().faces()) {
     const Eigen::Index i = Eigen::Index(std::size_t(f));
     EXPECT_EQ(x(i, 0), centroid[f].x());
     EXPECT_EQ(x(i, 1), centroid[f].y());
@@ -46,12 +46,12 @@ TEST_F(Sphere_fixture, CentroidsAreTheFaceCentroidsInFaceOrder) {
 }
 
 TEST_F(Sphere_fixture, AmbientValuesAtCentroids) {
-  const dlap::Surface_mesh& mesh = surface->mesh;
-  const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+  const dlap::Digital_surface& s = *surface;
+  const Eigen::MatrixXd x = dlap::centroid_coordinates(s);
   const auto z = dlap::make_ambient_function("z"), x2 = dlap::make_ambient_function("x2"),
              ex = dlap::make_ambient_function("ex");
-  const Eigen::VectorXd fz = dlap::ambient_on_surfels(mesh, *z), fx2 = dlap::ambient_on_surfels(mesh, *x2),
-                        fex = dlap::ambient_on_surfels(mesh, *ex);
+  const Eigen::VectorXd fz = dlap::ambient_on_surfels(s, *z), fx2 = dlap::ambient_on_surfels(s, *x2),
+                        fex = dlap::ambient_on_surfels(s, *ex);
   ASSERT_EQ(fz.size(), x.rows());
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     EXPECT_EQ(fz[i], x(i, 2));
@@ -61,14 +61,14 @@ TEST_F(Sphere_fixture, AmbientValuesAtCentroids) {
 }
 
 TEST_F(Sphere_fixture, TubeExtensionIsTheValueAtTheRadialProjection) {
-  const dlap::Surface_mesh& mesh = surface->mesh;
-  const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+  const dlap::Digital_surface& s = *surface;
+  const Eigen::MatrixXd x = dlap::centroid_coordinates(s);
   const auto z = dlap::make_ambient_function("z"), x2 = dlap::make_ambient_function("x2"),
              ex = dlap::make_ambient_function("ex");
-  const Eigen::VectorXd fz = dlap::tube_extension(mesh, shape, *z), fx2 = dlap::tube_extension(mesh, shape, *x2),
-                        fex = dlap::tube_extension(mesh, shape, *ex);
+  const Eigen::VectorXd fz = dlap::tube_extension(s, shape, *z), fx2 = dlap::tube_extension(s, shape, *x2),
+                        fex = dlap::tube_extension(s, shape, *ex);
   const auto formula = dlap::make_ambient_function("x*y+z");
-  const Eigen::VectorXd ff = dlap::tube_extension(mesh, shape, *formula);
+  const Eigen::VectorXd ff = dlap::tube_extension(s, shape, *formula);
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     const Vector3d p = Vector3d(x.row(i).transpose()).normalized();
     EXPECT_NEAR(fz[i], p.z(), 1e-14);
@@ -77,22 +77,22 @@ TEST_F(Sphere_fixture, TubeExtensionIsTheValueAtTheRadialProjection) {
     EXPECT_NEAR(ff[i], p.x() * p.y() + p.z(), 1e-12);
   }
   // The extension differs from the value at the centroid by O(h) (|ṡ| - 1 is up to ~h).
-  const Eigen::VectorXd at_centroids = dlap::ambient_on_surfels(mesh, *z);
+  const Eigen::VectorXd at_centroids = dlap::ambient_on_surfels(s, *z);
   EXPECT_GT((fz - at_centroids).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT((fz - at_centroids).cwiseAbs().maxCoeff(), 0.1);
 }
 
 TEST_F(Sphere_fixture, TrueLaplaceBeltramiMatchesTheClosedForms) {
-  const dlap::Surface_mesh& mesh = surface->mesh;
-  const Eigen::MatrixXd x = dlap::centroid_coordinates(mesh);
+  const dlap::Digital_surface& s = *surface;
+  const Eigen::MatrixXd x = dlap::centroid_coordinates(s);
   const auto z = dlap::make_ambient_function("z"), x2 = dlap::make_ambient_function("x2"),
              ex = dlap::make_ambient_function("ex");
-  const Eigen::VectorXd lz = dlap::true_laplace_beltrami(mesh, shape, *z),
-                        lx2 = dlap::true_laplace_beltrami(mesh, shape, *x2),
-                        lex = dlap::true_laplace_beltrami(mesh, shape, *ex);
+  const Eigen::VectorXd lz = dlap::true_laplace_beltrami(s, shape, *z),
+                        lx2 = dlap::true_laplace_beltrami(s, shape, *x2),
+                        lex = dlap::true_laplace_beltrami(s, shape, *ex);
   // A formula's derivatives are numerical (Richardson): same values to about 1e-8.
   const auto ex_formula = dlap::make_ambient_function("exp(x)");
-  const Eigen::VectorXd lf = dlap::true_laplace_beltrami(mesh, shape, *ex_formula);
+  const Eigen::VectorXd lf = dlap::true_laplace_beltrami(s, shape, *ex_formula);
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     const Vector3d p = Vector3d(x.row(i).transpose()).normalized();
     EXPECT_NEAR(lz[i], -2 * p.z(), 1e-12);
@@ -105,12 +105,22 @@ TEST_F(Sphere_fixture, TrueLaplaceBeltramiMatchesTheClosedForms) {
 TEST(SurfaceFunctions, SphereOfRadiusTwoOffCentre) {
   // Δ_S z = -2 (z - c_z) / r^2 on the sphere of centre c and radius r.
   const dlap::Sphere_shape ball(Vector3d(0.1, -0.2, 0.3), 2.0);
-  const dlap::Digital_surface s = dlap::make_digital_surface(dlap::gauss_digitize(ball, 0.2));
+  const dlap::Digital_surface s(dlap::gauss_digitize(ball, 0.2));
   const auto z = dlap::make_ambient_function("z");
-  const Eigen::VectorXd f = dlap::tube_extension(s.mesh, ball, *z);
-  const Eigen::VectorXd l = dlap::true_laplace_beltrami(s.mesh, ball, *z);
-  ASSERT_EQ(f.size(), Eigen::Index(s.mesh.number_of_faces()));
+  const Eigen::VectorXd f = dlap::tube_extension(s, ball, *z);
+  const Eigen::VectorXd l = dlap::true_laplace_beltrami(s, ball, *z);
+  ASSERT_EQ(f.size(), Eigen::Index(s.number_of_surfels()));
   for (Eigen::Index i = 0; i < f.size(); ++i) EXPECT_NEAR(l[i], -2 * (f[i] - 0.3) / 4.0, 1e-12);
+}
+
+TEST(SurfaceFunctions, AnEmptySurfaceIsAnError) {
+  const dlap::Digital_surface empty;
+  const dlap::Sphere_shape ball;
+  const auto z = dlap::make_ambient_function("z");
+  EXPECT_THROW(dlap::centroid_coordinates(empty), dlap::Input_error);
+  EXPECT_THROW(dlap::ambient_on_surfels(empty, *z), dlap::Input_error);
+  EXPECT_THROW(dlap::tube_extension(empty, ball, *z), dlap::Input_error);
+  EXPECT_THROW(dlap::true_laplace_beltrami(empty, ball, *z), dlap::Input_error);
 }
 
 }  // namespace

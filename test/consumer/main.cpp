@@ -7,9 +7,9 @@
 
 int main() {
   const dlap::Sphere_shape sphere;
-  const dlap::Digital_surface surface = dlap::make_digital_surface(dlap::gauss_digitize(sphere, 0.2));
-  const long chi = dlap::euler_characteristic(surface.mesh);
-  std::cout << "consumer: unit sphere at h = 0.2 has " << surface.mesh.number_of_faces()
+  const dlap::Digital_surface surface(dlap::gauss_digitize(sphere, 0.2));
+  const long chi = dlap::euler_characteristic(surface.mesh());
+  std::cout << "consumer: unit sphere at h = 0.2 has " << surface.number_of_surfels()
             << " surfels, Euler characteristic " << chi << std::endl;
-  return surface.mesh.number_of_faces() == 486 && chi == 2 ? 0 : 1;
+  return surface.number_of_surfels() == 486 && chi == 2 ? 0 : 1;
 }

@@ -410,7 +410,7 @@ class Digital_surface {
   }
 
   /// True once normals were set (estimate_normals() or set_normals()).
-  bool has_normals() const { return mesh_.property_map<Face_index, double>(internal::measure_property).second; }
+  bool has_normals() const { return has_normals_; }
   /// The estimated normals n̂. Throws Input_error when none were set.
   Normal_map normal_map() const {
     require_normals();
@@ -451,6 +451,7 @@ class Digital_surface {
       info.area += mu[f];
     }
     normals_info_ = std::move(info);
+    has_normals_ = true;
   }
 
  private:
@@ -470,6 +471,7 @@ class Digital_surface {
   Surfel_index index_;
   Grid_geometry grid_;
   Normals_info normals_info_;
+  bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
 
 /// V - E + F of a mesh.
