@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(dlap VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Laplace-Beltrami operator and differential geometry on digital surfaces, built on CGAL")
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A parent project chooses its own build type.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 17)
@@ -12,27 +13,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # CGAL warns when the build type is not set the way it likes; we set ours above.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 
-option(DLAP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(DLAP_BUILD_APPS "Build the dlap command-line tool" ON)
-option(DLAP_BUILD_EXAMPLES "Build the examples" ON)
-option(DLAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The programs and the documentation default to on when dlap is the top-level project and to
+# off when it is a subproject (add_subdirectory, FetchContent): a parent gets the library only.
+option(DLAP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(DLAP_BUILD_APPS "Build the dlap command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(DLAP_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(DLAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(DLAP_BUILD_DOCS "Add the Doxygen API reference target doc (and the test doc.doxygen)" ${PROJECT_IS_TOP_LEVEL})
 option(DLAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DLAP_BUILD_FUZZERS "Build the libFuzzer programs of fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
-# The operators are dense linear algebra (Eigen GEMM): AVX2/FMA make L_h about 1.8x faster.
-option(DLAP_USE_AVX2 "Compile for x86-64-v3 (AVX2, FMA) when the build machine has it" ON)
-
-if(DLAP_USE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
-  include(CheckCXXCompilerFlag)
-  file(READ /proc/cpuinfo DLAP_CPUINFO)
-  check_cxx_compiler_flag(-march=x86-64-v3 DLAP_HAS_X86_64_V3_FLAG)
-  if(DLAP_HAS_X86_64_V3_FLAG AND DLAP_CPUINFO MATCHES " avx2 " AND DLAP_CPUINFO MATCHES " fma "
-     AND DLAP_CPUINFO MATCHES " bmi2 " AND DLAP_CPUINFO MATCHES " movbe ")
-    message(STATUS "dlap: compiling for x86-64-v3 (AVX2, FMA)")
-    # No implicit contraction into FMA: scalar results stay bit-identical to the IEEE
-    # expression (Eigen's kernels still use FMA instructions explicitly).
-    add_compile_options(-march=x86-64-v3 -ffp-contract=off)
-  endif()
-endif()
+# DLAP_USE_AVX2 (OFF) and dlap_use_cpu_flags(): see the file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_cpu_flags.cmake)
 
 if(DLAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -57,6 +48,12 @@ target_compile_features(dlap PUBLIC cxx_std_17)
 target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen TBB::tbb
                            PRIVATE ZLIB::ZLIB muparser::muparser)
 target_compile_options(dlap PRIVATE -Wall -Wextra)
+dlap_use_cpu_flags(dlap)
+if(DLAP_USE_AVX2)
+  # Part of dlap's usage requirements: every user of the headers must agree with the
+  # library on Eigen's alignment (see cmake/dlap_cpu_flags.cmake).
+  target_compile_definitions(dlap PUBLIC EIGEN_MAX_ALIGN_BYTES=32)
+endif()
 if(DLAP_SANITIZE)
   # CGAL 5.5's Eigen_sparse_matrix leaves its bool m_is_symmetric uninitialised and
   # Heat_method_3::build() swaps it: UBSan's bool check aborts there (a CGAL bug, not ours).
@@ -90,6 +87,9 @@ if(DLAP_BUILD_APPS)
   set_target_properties(dlap_cli PROPERTIES OUTPUT_NAME dlap)
   target_link_libraries(dlap_cli PRIVATE dlap CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(dlap_cli PRIVATE -Wall -Wextra)
+  # The version of `dlap --version`, from project() above: the one place it is written.
+  target_compile_definitions(dlap_cli PRIVATE DLAP_VERSION_STRING="${PROJECT_VERSION}")
+  dlap_use_cpu_flags(dlap_cli)
   install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
@@ -98,7 +98,6 @@ if(DLAP_BUILD_TESTS)
 endif()
 
 # API reference (Doxygen, target `doc`; test doc.doxygen when tests are on). See doc/CMakeLists.txt.
-option(DLAP_BUILD_DOCS "Add the Doxygen API reference target doc (and the test doc.doxygen)" ON)
 if(DLAP_BUILD_DOCS)
   add_subdirectory(doc)
 endif()
