@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libcgal-dev libeigen3-dev libboost-dev libtbb-dev libgmp-dev libmpfr-dev zlib1g-dev
   libmuparser-dev libcli11-dev nlohmann-json3-dev
-  libfftw3-dev libspectra-dev
+  libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   doxygen povray
