@@ -19,6 +19,13 @@ set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula)
 set(DLAP_FUZZ_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/volume_io.cpp
   ${PROJECT_SOURCE_DIR}/src/io/mesh_input.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/mesh_text.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/off_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/ply_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/obj_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/polygon_triangulation.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/mesh_repair.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/mesh_shape.cpp
   ${PROJECT_SOURCE_DIR}/src/shapes/formula.cpp
   ${PROJECT_SOURCE_DIR}/src/shapes/implicit_shapes.cpp
   ${PROJECT_SOURCE_DIR}/src/support/resources.cpp
