@@ -344,11 +344,13 @@ TEST_F(Mesh_input, empty_and_bad_files_are_rejected) {
   std::string nan_text = cube_off();
   nan_text.replace(nan_text.find("1.000000 1.000000 1.000000"), 8, "nan");
   const std::string nan = write("nan.off", nan_text);
-  expect_input_error([&] { read_closed_mesh(nan); }, nan, "");
+  // Vertex 7 is on line 10 (after the keyword and the counts).
+  expect_input_error([&] { read_closed_mesh(nan); }, nan, "line 10: vertex 7 has the non-finite coordinate 'nan'");
   std::string inf_text = cube_off();
   inf_text.replace(inf_text.find("1.000000 1.000000 1.000000"), 8, "1e999");
   const std::string inf = write("inf.off", inf_text);
-  expect_input_error([&] { read_closed_mesh(inf); }, inf, "");
+  // 1e999 overflows a double: not finite, not "not a number".
+  expect_input_error([&] { read_closed_mesh(inf); }, inf, "line 10: vertex 7 has the non-finite coordinate '1e999'");
   // A binary PLY carries the NaN through the parser: rejected by the finiteness check.
   {
     std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
@@ -371,7 +373,8 @@ TEST_F(Mesh_input, empty_and_bad_files_are_rejected) {
   const std::string missing = (dir_ / "missing.off").string();
   expect_input_error([&] { read_closed_mesh(missing); }, missing, "no such file");
   const std::string bad_index = write("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  expect_input_error([&] { read_closed_mesh(bad_index); }, bad_index, "");
+  expect_input_error([&] { read_closed_mesh(bad_index); }, bad_index,
+                     "line 6: face 0 refers to vertex 7, but there are 3 vertices (0 to 2)");
 }
 
 TEST_F(Mesh_input, non_manifold_soup_cannot_be_oriented) {
