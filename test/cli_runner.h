@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@ namespace dlap_test {
 struct Result {
   int code;
   std::string out;
+  double wall_seconds;  // the whole process, start to exit, measured here
 };
 
 /// Runs `dlap ARGS` (DLAP_CLI is the tool's path), capturing stdout, and stderr into *err.
@@ -23,18 +25,24 @@ inline Result run(const std::string& args, std::string* err = nullptr) {
   namespace fs = std::filesystem;
   const fs::path err_file = fs::temp_directory_path() / ("dlap_cli_err_" + std::to_string(::getpid()));
   const std::string command = std::string(DLAP_CLI) + " " + args + " 2>" + err_file.string();
+  const auto start = std::chrono::steady_clock::now();
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   char buffer[4096];
   while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
   const int status = pclose(pipe);
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (err) {
     std::ifstream in(err_file);
     err->assign(std::istreambuf_iterator<char>(in), {});
   }
   fs::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, wall_seconds};
 }
+
+/// The "seconds" a command reports is its own timing: positive and within the wall time of
+/// its process (a wrong unit, a missing stop or an uninitialised timer fails).
+inline bool plausible_seconds(double seconds, const Result& r) { return seconds > 0 && seconds <= r.wall_seconds; }
 
 }  // namespace dlap_test
 

@@ -34,7 +34,15 @@ TEST(Cli, SurfaceJsonOnTheDefaultSphere) {
   EXPECT_EQ(j["components"], 1);
   EXPECT_EQ(j["vertices"], 1904);
   EXPECT_NEAR(j["trivial_area"].get<double>(), 19.02, 1e-9);
-  EXPECT_GE(j["seconds"].get<double>(), 0.0);
+  EXPECT_TRUE(dlap_test::plausible_seconds(j["seconds"].get<double>(), r))
+      << j["seconds"] << " s reported, the process took " << r.wall_seconds << " s";
+}
+
+TEST(Cli, VersionIsTheProjectVersion) {
+  // DLAP_VERSION_STRING comes from project(VERSION) in CMakeLists.txt, the one place it is written.
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("dlap " DLAP_VERSION_STRING), std::string::npos) << r.out;
 }
 
 TEST(Cli, SurfaceOfShapesFormulaImageAndMesh) {
@@ -49,10 +57,31 @@ TEST(Cli, SurfaceOfShapesFormulaImageAndMesh) {
   // The formula of the unit sphere gives the same surface as the built-in sphere.
   EXPECT_EQ(json("surface --formula 'x^2+y^2+z^2-1' --h 0.1")["surfels"], 1902);
   EXPECT_EQ(json("surface --formula 'x^2+y^2+z^2-1' --bbox -1,-1,-1,1,1,1 --h 0.1")["surfels"], 1902);
-  const auto bunny = json("surface --input " DLAP_DATA_DIR "/bunny-64.vol");
-  EXPECT_EQ(bunny["h"], 1.0);
-  EXPECT_EQ(bunny["surfels"].get<std::size_t>(), bunny["trivial_area"].get<double>());
+  EXPECT_EQ(json("surface --input " DLAP_DATA_DIR "/bunny-64.vol")["h"], 1.0);  // voxel units by default
   EXPECT_EQ(json("surface --input " DLAP_DATA_DIR "/tref.off --h 0.5")["euler_characteristic"], 0);
+}
+
+TEST(Cli, SurfaceOfAVoxelBoxIsKnownExactly) {
+  // A 3 x 4 x 5 box of voxels in a 7^3 DGtal .vol (version 2, raw bytes): its surface has
+  // 2 (3*4 + 4*5 + 3*5) = 94 surfels whatever the axis order of the file (the grid is a cube),
+  // and --h is the physical voxel size, so the trivial area is 94 h^2.
+  const fs::path dir = temp_dir();
+  const int n = 7;
+  std::string voxels(std::size_t(n * n * n), '\0');
+  for (int z = 1; z < 6; ++z)
+    for (int y = 2; y < 6; ++y)
+      for (int x = 2; x < 5; ++x) voxels[std::size_t(x + n * (y + n * z))] = 1;
+  const fs::path box = dir / "box.vol";
+  std::ofstream(box, std::ios::binary) << "X: 7\nY: 7\nZ: 7\nVersion: 2\n.\n" << voxels;
+  const Result r = run("surface --json --input " + box.string() + " --h 0.5");
+  ASSERT_EQ(r.code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["surfels"], 94);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_EQ(j["h"], 0.5);
+  EXPECT_DOUBLE_EQ(j["trivial_area"].get<double>(), 94 * 0.25);
+  fs::remove_all(dir);
 }
 
 TEST(Cli, WritesPlyAndOffAtomically) {
@@ -94,26 +123,27 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
     open_mesh << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
   }
   const Case cases[] = {
-      {"surface --h 0", 2, "--h"},
-      {"surface --h -0.5", 2, "--h"},
-      {"surface --h nan", 2, ""},
+      {"surface --h 0", 2, "--h must be a positive finite number"},
+      {"surface --h -0.5", 2, "--h must be a positive finite number"},
+      {"surface --h nan", 2, "--h must be a positive finite number"},
       {"surface --h 1e-6", 3, "memory"},
-      {"surface --formula 'x+' --bbox -1,-1,-1,1,1,1", 2, ""},
-      {"surface --formula 'x^2+y^2+z^2+1' --bbox -1,-1,-1,1,1,1", 2, ""},
+      {"surface --formula 'x+' --bbox -1,-1,-1,1,1,1", 2, "formula 'x+' does not parse"},
+      {"surface --formula 'x^2+y^2+z^2+1' --bbox -1,-1,-1,1,1,1", 2, "the shape is empty in the given bounding box"},
       {"surface --input " + (dir / "missing.vol").string(), 2, "missing.vol"},
       {"surface --input " + (dir / "truncated.vol").string(), 2, "truncated.vol"},
       {"surface --input " + (dir / "open.off").string() + " --h 0.1", 2, "not closed"},
-      {"surface --shape cube", 2, ""},
-      {"surface --sphere-radius -1", 2, ""},
-      {"surface --no-such-flag", 2, ""},
+      {"surface --shape cube", 2, "--shape: cube not in {sphere,ellipsoid,torus,goursat}"},
+      {"surface --sphere-radius -1", 2, "radius must be > 0"},
+      {"surface --no-such-flag", 2, "not expected: --no-such-flag"},
       {"surface --h 0.2 -o " + (dir / "no_dir" / "x.ply").string(), 2, "x.ply"},
       {"surface --h 0.2 -o " + (dir / "x.stl").string(), 2, "x.stl"},
-      {"", 2, ""},
+      {"", 2, "A subcommand is required"},
   };
   for (const Case& c : cases) {
     std::string err;
     const Result r = run(c.args, &err);
     EXPECT_EQ(r.code, c.code) << c.args << "\n" << err;
+    ASSERT_FALSE(c.message.empty()) << c.args;  // find("") would always succeed
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
     EXPECT_EQ(err.find("internal error"), std::string::npos) << c.args << "\n" << err;
   }

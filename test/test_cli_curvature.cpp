@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -34,9 +35,11 @@ TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {
     for (const char* key : {"surfels", "seconds", "min", "max", "linf", "mean_error", "estimator", "h"})
       EXPECT_TRUE(j.contains(key)) << e << ": " << key;
     EXPECT_EQ(j["estimator"], e);
-    EXPECT_LE(j["min"].get<double>(), 0.5 + j["linf"].get<double>()) << e;
-    EXPECT_GE(j["max"].get<double>(), 0.5 - j["linf"].get<double>()) << e;
-    EXPECT_LE(j["mean_error"].get<double>(), j["linf"].get<double>()) << e;
+    // l∞ = max |H - 0.5| is reached at the smallest or the largest estimate: the summary's
+    // min, max and linf describe the same values against the same truth.
+    const double min = j["min"].get<double>(), max = j["max"].get<double>();
+    EXPECT_NEAR(j["linf"].get<double>(), std::max(max - 0.5, 0.5 - min), 1e-12) << e;
+    EXPECT_GT(j["mean_error"].get<double>(), 0.0) << e;
   }
   EXPECT_LT(json(sphere + "cnc")["mean_error"].get<double>(), 0.01);
   EXPECT_LT(json(sphere + "icnc")["mean_error"].get<double>(), 0.01);

@@ -5,10 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -35,8 +38,68 @@ fs::path temp_dir(const std::string& name) {
   return dir;
 }
 
+/// The faces of an ASCII PLY written by dlap: the centroid of each face's vertices and the
+/// face's scalar properties by name (the vertex index list comes first in each face line).
+struct Ply_faces {
+  std::vector<std::array<double, 3>> centroids;
+  std::map<std::string, std::vector<double>> columns;
+};
+
+Ply_faces read_ascii_ply_faces(const fs::path& path) {
+  std::ifstream ply(path);
+  std::string line, element;
+  std::size_t vertices = 0, faces = 0;
+  std::vector<std::string> vertex_properties, face_properties;  // face: the scalars only
+  while (std::getline(ply, line) && line != "end_header") {
+    std::istringstream s(line);
+    std::string word, type, name;
+    s >> word;
+    if (word == "element") {
+      s >> element;
+      (element == "face" ? s >> faces : s >> vertices);
+    } else if (word == "property") {
+      s >> type;
+      if (type == "list") continue;
+      s >> name;
+      (element == "face" ? face_properties : vertex_properties).push_back(name);
+    }
+  }
+  std::vector<std::array<double, 3>> points(vertices);
+  for (auto& p : points) {
+    std::getline(ply, line);
+    std::istringstream s(line);
+    for (const std::string& name : vertex_properties) {
+      double value = 0;
+      s >> value;
+      if (name.size() == 1 && name[0] >= 'x' && name[0] <= 'z') p[std::size_t(name[0] - 'x')] = value;
+    }
+  }
+  Ply_faces result;
+  for (std::size_t i = 0; i < faces && std::getline(ply, line); ++i) {
+    std::istringstream s(line);
+    std::size_t count = 0;
+    s >> count;
+    std::array<double, 3> c{0, 0, 0};
+    for (std::size_t k = 0; k < count; ++k) {
+      std::size_t v = 0;
+      s >> v;
+      for (std::size_t a = 0; a < 3; ++a) c[a] += points.at(v)[a] / double(count);
+    }
+    result.centroids.push_back(c);
+    for (const std::string& name : face_properties) {
+      double value = 0;
+      s >> value;
+      result.columns[name].push_back(value);
+    }
+  }
+  return result;
+}
+
 TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
-  auto j = json("laplace --h 0.1");
+  std::string err;
+  const Result r = run("laplace --h 0.1 --json", &err);
+  ASSERT_EQ(r.code, 0) << err;
+  const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"surfels", "t", "seconds", "method", "linf", "mean_error", "alpha", "c", "normals", "function",
                           "extension", "area", "h"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -46,35 +109,66 @@ TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
   EXPECT_EQ(j["function"], "z");
   EXPECT_EQ(j["extension"], "tube");
   EXPECT_NEAR(j["t"].get<double>(), 0.1 * std::cbrt(0.1), 1e-15);
-  EXPECT_GE(j["seconds"].get<double>(), 0.0);
-  EXPECT_LE(j["mean_error"].get<double>(), j["linf"].get<double>());
+  EXPECT_TRUE(dlap_test::plausible_seconds(j["seconds"].get<double>(), r))
+      << j["seconds"] << " s reported, the process took " << r.wall_seconds << " s";
   // --t replaces c h^alpha; --c and --alpha are used as given.
   EXPECT_EQ(json("laplace --h 0.1 --t 0.05")["t"].get<double>(), 0.05);
   EXPECT_NEAR(json("laplace --h 0.1 --c 1 --alpha 0.5")["t"].get<double>(), std::sqrt(0.1), 1e-15);
 }
 
-TEST(CliLaplace, ConvergesOnTheUnitSphereWithTrueNormals) {
-  // h = 0.05, t = 0.1 h^(1/3) ≈ 0.037: L_h z ≈ -2z, to about 2 h |z| (the centroids lie up to
-  // h/2 off the sphere, see doc/e1.md): measured l∞ 0.106 of max |Δ_S z| = 2.
-  auto j = json("laplace --h 0.05 --normals true --function z");
-  EXPECT_EQ(j["surfels"], 7542);
-  EXPECT_EQ(j["truth_linf"].get<double>(), 2.0);
-  EXPECT_LT(j["linf"].get<double>(), 0.12);
-  EXPECT_LT(j["mean_error"].get<double>(), 0.03);
-  // Finer is better (α = 1/3 lies in the convergence range).
-  EXPECT_LT(json("laplace --h 0.025 --normals true --function z")["linf"].get<double>(), j["linf"].get<double>());
-  // II normals also converge; trivial normals overestimate the area (Σ μ -> 6π) and do not.
-  auto ii = json("laplace --h 0.05 --function z");
-  EXPECT_LT(ii["linf"].get<double>(), 0.2);
-  auto trivial = json("laplace --h 0.05 --normals trivial --function z");
-  EXPECT_GT(trivial["linf"].get<double>(), ii["linf"].get<double>());
-  // The other functions of E1 (with the O(t) kernel bias of their l = 2 parts: about 8t for x^2;
-  // measured 0.48 and 0.63 of max |Δ_S u| = 4 and 5.4) and a formula.
-  EXPECT_LT(json("laplace --h 0.05 --normals true --function x2")["linf"].get<double>(), 0.55);
-  EXPECT_LT(json("laplace --h 0.05 --normals true --function ex")["linf"].get<double>(), 0.7);
-  EXPECT_LT(std::abs(json("laplace --h 0.05 --normals true --function 'exp(x)'")["linf"].get<double>() -
-                     json("laplace --h 0.05 --normals true --function ex")["linf"].get<double>()),
-            1e-6);
+TEST(CliLaplace, PlyColumnsAreTheFunctionTheTruthAndTheErrorOfTheSummary) {
+  // Unit sphere, u = z, tube extension: f = z(ξ(c)) and the truth Δ_S z = -2 z(ξ(c)) at the
+  // radial projection ξ(c) = c / |c| of each surfel centroid c (analytic); the summary's
+  // linf, mean_error and truth_linf are those of the PLY's columns, and area is Σ μ.
+  const fs::path dir = temp_dir("columns");
+  const fs::path out = dir / "z.ply";
+  std::string err;
+  const Result r = run("laplace --h 0.1 --normals true --function z --ascii --json -o " + out.string(), &err);
+  ASSERT_EQ(r.code, 0) << err;
+  const auto j = nlohmann::json::parse(r.out);
+  const Ply_faces ply = read_ascii_ply_faces(out);
+  ASSERT_EQ(ply.centroids.size(), j["surfels"].get<std::size_t>());
+  for (const char* column : {"f", "lu", "truth", "error", "mu"}) ASSERT_EQ(ply.columns.count(column), 1u) << column;
+  const std::vector<double>&f = ply.columns.at("f"), &lu = ply.columns.at("lu"), &truth = ply.columns.at("truth"),
+                        &error = ply.columns.at("error"), &mu = ply.columns.at("mu");
+  double linf = 0, error_sum = 0, truth_linf = 0, area = 0;
+  for (std::size_t i = 0; i < ply.centroids.size(); ++i) {
+    const auto& c = ply.centroids[i];
+    const double z = c[2] / std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    EXPECT_NEAR(f[i], z, 1e-12) << i;
+    EXPECT_NEAR(truth[i], -2 * z, 1e-9) << i;
+    EXPECT_NEAR(error[i], std::abs(lu[i] - truth[i]), 1e-12) << i;
+    linf = std::max(linf, error[i]);
+    error_sum += error[i];
+    truth_linf = std::max(truth_linf, std::abs(truth[i]));
+    area += mu[i];
+  }
+  EXPECT_NEAR(j["linf"].get<double>(), linf, 1e-12);
+  EXPECT_NEAR(j["mean_error"].get<double>(), error_sum / double(f.size()), 1e-12);
+  EXPECT_NEAR(j["truth_linf"].get<double>(), truth_linf, 1e-12);
+  EXPECT_NEAR(j["area"].get<double>(), area, 1e-9);
+  fs::remove_all(dir);
+}
+
+TEST(CliLaplace, FunctionAndNormalsFlags) {
+  // --function: max |Δ_S u| on the unit sphere is reached at the poles, where a surfel
+  // centroid projects exactly: 2 for z, 4 for x^2 (Δ_S x^2 = 2 - 6 x^2), 2e for e^x
+  // (Δ_S e^x = e^x (1 - x^2 - 2x)); a formula is the built-in function it spells.
+  EXPECT_NEAR(json("laplace --h 0.1 --function z")["truth_linf"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(json("laplace --h 0.1 --function x2")["truth_linf"].get<double>(), 4.0, 1e-9);
+  const auto ex = json("laplace --h 0.1 --function ex");
+  EXPECT_NEAR(ex["truth_linf"].get<double>(), 2 * std::exp(1.0), 1e-9);
+  EXPECT_NEAR(json("laplace --h 0.1 --function 'exp(x)'")["linf"].get<double>(), ex["linf"].get<double>(), 1e-12);
+  // --normals: trivial normals give μ = h^2 exactly; true ones a Σ μ closer to the area 4π.
+  const auto trivial = json("laplace --h 0.1 --normals trivial");
+  EXPECT_EQ(trivial["normals"], "trivial");
+  EXPECT_NEAR(trivial["area"].get<double>(), trivial["surfels"].get<double>() * 0.01, 1e-9);
+  const auto exact = json("laplace --h 0.1 --normals true");
+  EXPECT_EQ(exact["normals"], "true");
+  EXPECT_LT(std::abs(exact["area"].get<double>() - 4 * M_PI), std::abs(trivial["area"].get<double>() - 4 * M_PI));
+  // The operator the flags select converges (theory: α = 1/3 lies in the convergence range of
+  // METHOD §2, with true normals): halving h reduces the error. The rates are test_convergence's.
+  EXPECT_LT(json("laplace --h 0.05 --normals true")["linf"].get<double>(), exact["linf"].get<double>());
 }
 
 TEST(CliLaplace, TheThreeMethodsAgree) {
@@ -83,40 +177,7 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
     const fs::path out = dir / (method + ".ply");
     const Result r = run("laplace --h 0.1 --function ex -q --ascii --method " + method + " -o " + out.string());
     EXPECT_EQ(r.code, 0) << method;
-    // ASCII PLY: read the header's face properties, then the face lines.
-    std::ifstream ply(out);
-    std::string line;
-    std::size_t vertices = 0, faces = 0;
-    std::vector<std::string> face_properties;
-    bool in_faces = false;
-    while (std::getline(ply, line) && line != "end_header") {
-      std::istringstream s(line);
-      std::string word, type, name;
-      s >> word;
-      if (word == "element") {
-        s >> name;
-        in_faces = name == "face";
-        (in_faces ? s >> faces : s >> vertices);
-      } else if (word == "property" && in_faces) {
-        s >> type;
-        if (type == "list") s >> type >> type;
-        s >> name;
-        face_properties.push_back(name);
-      }
-    }
-    for (std::size_t i = 0; i < vertices; ++i) std::getline(ply, line);
-    const std::size_t column = std::find(face_properties.begin(), face_properties.end(), "lu") - face_properties.begin();
-    EXPECT_LT(column, face_properties.size());
-    std::vector<double> values;
-    for (std::size_t i = 0; i < faces && std::getline(ply, line); ++i) {
-      std::istringstream s(line);
-      std::size_t count;
-      s >> count;
-      for (std::size_t k = 0; k < count; ++k) s >> line;  // the vertex indices
-      std::vector<double> v(face_properties.size() - 1);
-      for (double& x : v) s >> x;
-      values.push_back(v[column - 1]);  // the first face property is the vertex list
-    }
+    const std::vector<double> values = read_ascii_ply_faces(out).columns["lu"];
     EXPECT_EQ(values.size(), 1902u);
     return values;
   };
@@ -167,28 +228,29 @@ TEST(CliLaplace, BadParametersExitWithCode2) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"laplace --t -1", "t"},
-      {"laplace --t 0", "t"},
-      {"laplace --alpha 0", "alpha"},
-      {"laplace --alpha -0.5", "alpha"},
-      {"laplace --c 0", "c"},
-      {"laplace --t 0.1 --alpha 0.5", ""},
-      {"laplace --function nosuchfunction", ""},
-      {"laplace --function 'x+'", ""},
-      {"laplace --method magic", ""},
+      {"laplace --t -1", "the heat kernel time t must be a positive finite number"},
+      {"laplace --t 0", "the heat kernel time t must be a positive finite number"},
+      {"laplace --alpha 0", "alpha of t = c h^alpha must be positive"},
+      {"laplace --alpha -0.5", "alpha of t = c h^alpha must be positive"},
+      {"laplace --c 0", "the coefficient c of t = c h^alpha must be positive"},
+      {"laplace --t 0.1 --alpha 0.5", "--alpha excludes --t"},
+      {"laplace --function nosuchfunction", "not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula"},
+      {"laplace --function 'x+'", "formula 'x+' does not parse"},
+      {"laplace --method magic", "--method: magic not in {fast,dense,sparse}"},
       {"laplace --method sparse --tolerance 2", "tolerance"},
-      {"laplace --normals magic", ""},
+      {"laplace --normals magic", "--normals: magic not in {ii,true,trivial}"},
       {"laplace --input " DLAP_DATA_DIR "/bunny-32.vol --normals true", "--normals true"},
       {"laplace --input " DLAP_DATA_DIR "/bunny-32.vol --extension tube", "--extension tube"},
-      {"laplace --h 0.1 --radius-k 0.1", ""},
+      {"laplace --h 0.1 --radius-k 0.1", "is smaller than the grid step h"},
       {"laplace --h 0.1 -o /tmp/x.stl", "x.stl"},
-      {"study", ""},
+      {"study", "A subcommand is required"},
       {"study consistency --h-list 0,0.1", "--h-list"},
   };
   for (const Case& c : cases) {
     std::string err;
     const Result r = run(c.args, &err);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << err;
+    ASSERT_FALSE(c.message.empty()) << c.args;  // find("") would always succeed
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
     EXPECT_EQ(err.find("internal error"), std::string::npos) << c.args << "\n" << err;
   }

@@ -36,22 +36,17 @@ TEST(CliOperators, EveryOperatorReportsTheSameKeys) {
   }
 }
 
-TEST(CliOperators, MeasuredAccuracyOnTheUnitSphere) {
-  // h = 0.05, t = 0.1 (absolute) for lh and L_MESH: L_MESH on Γ^P, the gold standard of
-  // METHOD §6, is the most accurate (measured l∞ 0.0021 for z); L_h comes next (0.10, the
-  // centroids lie up to h/2 off the sphere); L_COT on Γ does not converge on a digital
-  // surface (l∞ 20, larger than max |Δ_S z| = 2), nor does L_COMBI / h^2 (19).
-  auto linf = [](const std::string& op) {
-    return json("laplace --h 0.05 --t 0.1 --operator " + op)["linf"].get<double>();
+TEST(CliOperators, ConvergenceAsTheTheoryPredicts) {
+  // t = 0.1 h^(1/3), u = z on the unit sphere (max |Δ_S z| = 2). Theory, not measured values
+  // (METHOD §6, doc/e2.md): L_h and L_MESH on Γ^P converge, so halving h reduces their error;
+  // L_COT on Γ and L_COMBI / h^2 are not consistent on a digital surface (the staircase), so
+  // their error does not vanish: it stays above max |Δ_S z| itself. The rates are the library's
+  // tests (test_classical_laplacians, test_convergence); here, that each flag reaches its operator.
+  auto linf = [](double h, const std::string& op) {
+    return json("laplace --h " + std::to_string(h) + " --operator " + op)["linf"].get<double>();
   };
-  const double mesh_p = linf("mesh-p"), lh = linf("lh"), cot = linf("cot"), combi = linf("combi");
-  EXPECT_LT(mesh_p, 0.005);
-  EXPECT_LT(lh, 0.12);
-  EXPECT_GT(cot, 10.0);
-  EXPECT_GT(combi, 10.0);
-  // L_MESH on Γ^P converges as h decreases with t = 0.1 h^(1/3) (measured 0.0148 -> 0.0052).
-  EXPECT_LT(json("laplace --h 0.05 --operator mesh-p")["linf"].get<double>(),
-            0.5 * json("laplace --h 0.1 --operator mesh-p")["linf"].get<double>());
+  for (const char* op : {"lh", "mesh-p"}) EXPECT_LT(linf(0.05, op), linf(0.1, op)) << op;
+  for (const char* op : {"cot", "combi"}) EXPECT_GT(linf(0.05, op), 2.0) << op;
 }
 
 TEST(CliOperators, BadOperatorRequestsAreRejected) {

@@ -46,7 +46,10 @@ void expect_sphere_spectrum(const std::vector<double>& values, double tolerance1
 
 TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   // L_h at t = h (α = 1, c = 1) on the unit sphere at h = 0.1: 1902 surfels.
-  auto lh = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1");
+  std::string err;
+  const Result lh_run = run("spectrum --h 0.1 --count 9 --alpha 1 --c 1 --json", &err);
+  ASSERT_EQ(lh_run.code, 0) << err;
+  const auto lh = nlohmann::json::parse(lh_run.out);
   for (const char* key : {"surfels", "seconds", "eigenvalues", "operator", "t", "mode", "restarts", "operations", "residual",
                           "sphere_eigenvalues", "area", "normals"})
     EXPECT_TRUE(lh.contains(key)) << key;
@@ -54,7 +57,8 @@ TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   EXPECT_EQ(lh["operator"], "lh");
   EXPECT_EQ(lh["mode"], "cholesky");
   EXPECT_DOUBLE_EQ(lh["t"].get<double>(), 0.1);
-  EXPECT_GE(lh["seconds"].get<double>(), 0.0);
+  EXPECT_TRUE(dlap_test::plausible_seconds(lh["seconds"].get<double>(), lh_run))
+      << lh["seconds"] << " s reported, the process took " << lh_run.wall_seconds << " s";
   EXPECT_EQ(lh["sphere_eigenvalues"], (std::vector<double>{0, -2, -2, -2, -6, -6, -6, -6, -6}));
   EXPECT_EQ(eigenvalues(lh).size(), 9u);
   expect_sphere_spectrum(eigenvalues(lh), 0.05, 0.25, "lh");
