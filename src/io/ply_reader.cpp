@@ -310,9 +310,9 @@ class Ply_body_reader {
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
       const Ply_property& p = e.properties[i];
       if (!p.list) {
-        const double v = read_scalar(p, e, r, is_vertex ? coordinate_of(i) : -1);
-        for (int a = 0; a < 3; ++a)
-          if (is_vertex && int(i) == layout_.xyz[a]) x[a] = v;
+        const int a = is_vertex ? coordinate_of(i) : -1;
+        const double v = read_scalar(p, e, r, a);
+        if (a >= 0) x[a] = v;
       } else if (is_face && int(i) == layout_.indices) {
         soup.polygons.push_back(read_list(p, e, r, true));
       } else {
