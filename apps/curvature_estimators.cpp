@@ -108,7 +108,7 @@ nlohmann::json estimate_mean_curvature(const std::string& estimator, Surface_mes
       if (auto m = surface.property_map<Face_index, double>(name); m.second) surface.remove_property_map(m.first);
   } else if (estimator == "rloc") {
     const double r = p.radius ? *p.radius : rloc_radius(h);
-    const Rloc_laplacian L(make_dual_triangulation(surface), r);
+    const Rloc_laplacian L(make_dual_triangulation(surface), dlap::parameters::radius(r));
     mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_matrix(surface)), normals.first, H);
     info = {{"r", r}};
   } else if (estimator == "ii") {

@@ -105,12 +105,12 @@ Surface_operator::Surface_operator(const std::string& name, const Surface_mesh& 
     info_ = {{"nonzeros", L->nonZeros()}, {"triangles", g.number_of_faces()}};
     apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
   } else if (name == "mesh" || name == "mesh-p") {
-    auto L = std::make_shared<Point_heat_laplacian>(mesh_heat_laplacian(gamma(), parameters.t, parameters.tolerance));
+    auto L = std::make_shared<Point_heat_laplacian>(mesh_heat_laplacian(gamma(), dlap::parameters::t(parameters.t).tolerance(parameters.tolerance)));
     info_ = {{"t", parameters.t}, {"tolerance", parameters.tolerance}};
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
   } else if (name == "rloc" || name == "rloc-p") {
-    auto L = std::make_shared<Rloc_laplacian>(gamma(), parameters.r,
-                                              parameters.area_weighted ? Rloc_weights::area : Rloc_weights::uniform);
+    auto L = std::make_shared<Rloc_laplacian>(gamma(), dlap::parameters::radius(parameters.r).rloc_weights(
+                                                           parameters.area_weighted ? Rloc_weights::area : Rloc_weights::uniform));
     info_ = {{"r", parameters.r}, {"weights", parameters.area_weighted ? "area" : "uniform"}};
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
   } else {  // quad, quad-p, degoes: on the pointels (vertex i of ∂_h M)
@@ -132,10 +132,10 @@ Surface_operator::Surface_operator(const std::string& name, const Surface_mesh& 
     if (name == "degoes") {
       const auto normals = surface.property_map<Face_index, Vector_3>(property_names::normal);
       if (!normals.second) throw Error("operator degoes: the estimated normals are missing");
-      pieces = de_goes_laplacian(surface, points, normals.first);
+      pieces = de_goes_laplacian(surface, dlap::parameters::vertex_point_map(points).face_normal_map(normals.first));
       info_ = {{"lambda", de_goes_default_lambda}, {"corrected_normals", "estimated"}};
     } else {
-      pieces = alexa_wardetzky_laplacian(surface, points);
+      pieces = alexa_wardetzky_laplacian(surface, dlap::parameters::vertex_point_map(points));
       info_ = {{"lambda", alexa_wardetzky_default_lambda}};
     }
     auto L = std::make_shared<Eigen::SparseMatrix<double>>(pieces.laplacian());

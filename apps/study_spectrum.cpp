@@ -221,12 +221,14 @@ struct Spectrum_study {
       };
       for (Heat_method_mode mode : {Heat_method_mode::direct, Heat_method_mode::intrinsic_delaunay}) {
         const double start = progress.seconds();
-        const std::vector<double> d = heat_method_distances(*mesh, source, mode);
+        std::vector<double> d(mesh->number_of_vertices());
+        heat_method_distances(*mesh, source, CGAL::make_property_map(d), parameters::heat_method_mode(mode));
         add(mode == Heat_method_mode::direct ? "heat-direct" : "heat-idt", d, progress.seconds() - start);
       }
       if (mesh->number_of_vertices() <= exact_vertices) {
         const double start = progress.seconds();
-        const std::vector<double> d = exact_geodesic_distances(*mesh, source);
+        std::vector<double> d(mesh->number_of_vertices());
+        exact_geodesic_distances(*mesh, source, CGAL::make_property_map(d));
         add("exact", d, progress.seconds() - start);
       }
       progress.step(line);

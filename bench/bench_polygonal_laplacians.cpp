@@ -47,7 +47,7 @@ enum Operator { quad = 0, de_goes_ii = 1 };
 
 dlap::Polygonal_laplacian build(const Sphere_case& s, Operator op) {
   return op == quad ? dlap::alexa_wardetzky_laplacian(s.surface.mesh)
-                    : dlap::de_goes_laplacian(s.surface.mesh, s.surface.mesh.points(), s.normals);
+                    : dlap::de_goes_laplacian(s.surface.mesh, dlap::parameters::face_normal_map(s.normals));
 }
 
 void counters(benchmark::State& state, const Sphere_case& s, const dlap::Polygonal_laplacian& P) {

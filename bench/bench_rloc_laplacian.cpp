@@ -92,7 +92,7 @@ void BM_MeshHeatLaplacian(benchmark::State& state) {
   const double t = 0.1 * std::cbrt(g.h), epsilon = 1e-6;
   Eigen::VectorXd Lz;
   for (auto _ : state) {
-    const dlap::Point_heat_laplacian L = dlap::mesh_heat_laplacian(g.mesh, t, epsilon);
+    const dlap::Point_heat_laplacian L = dlap::mesh_heat_laplacian(g.mesh, dlap::parameters::t(t).tolerance(epsilon));
     Lz = L.apply(g.z);
     benchmark::DoNotOptimize(Lz.data());
   }
@@ -106,7 +106,7 @@ void BM_RlocLaplacian(benchmark::State& state) {
   const double r = dlap::rloc_radius(g.h);
   Eigen::VectorXd Lz;
   for (auto _ : state) {
-    const dlap::Rloc_laplacian L(g.mesh, r, weights);
+    const dlap::Rloc_laplacian L(g.mesh, dlap::parameters::radius(r).rloc_weights(weights));
     Lz = L.apply(g.z);
     benchmark::DoNotOptimize(Lz.data());
   }
@@ -117,7 +117,7 @@ void BM_RlocLaplacian(benchmark::State& state) {
 // Apply alone (the operator built once), 3 functions at a time: the cost inside an iterative solver.
 void BM_RlocLaplacianApplyOnly(benchmark::State& state) {
   const Projected_dual& g = projected_dual(int(state.range(0)));
-  const dlap::Rloc_laplacian L(g.mesh, dlap::rloc_radius(g.h));
+  const dlap::Rloc_laplacian L(g.mesh, dlap::parameters::radius(dlap::rloc_radius(g.h)));
   Eigen::MatrixXd u(g.z.size(), 3);
   for (auto v : g.mesh.vertices()) {
     const auto& p = g.mesh.point(v);

@@ -116,8 +116,10 @@ void BM_HeatMethodSolve(benchmark::State& state) {
   // Alternate two sources: a repeated source would be answered from CGAL's cache.
   const dlap::Vertex_index other = dlap::nearest_vertex(mesh, dlap::Point_3(1, 0, 0));
   bool flip = false;
+  std::vector<double> d(mesh.number_of_vertices());
   for (auto _ : state) {
-    benchmark::DoNotOptimize(heat.distances(flip ? other : source));
+    heat.distances(flip ? other : source, CGAL::make_property_map(d));
+    benchmark::DoNotOptimize(d.data());
     flip = !flip;
   }
   state.SetLabel(state.range(1) == 0 ? "Gamma^P" : "digital surface");

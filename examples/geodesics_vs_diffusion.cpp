@@ -45,7 +45,8 @@ int main() {
   //! [geodesics]
   // One heat step, the normalised gradient, then a Poisson problem, all with Γ's cotangent
   // operators (the direct mode; Heat_method_distances keeps the factorizations for more sources).
-  const std::vector<double> heat_method = dlap::heat_method_distances(gamma, source);
+  std::vector<double> heat_method(gamma.number_of_vertices());  // entry i for vertex i
+  dlap::heat_method_distances(gamma, source, CGAL::make_property_map(heat_method));
   //! [geodesics]
 
   //! [diffusion]

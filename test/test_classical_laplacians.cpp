@@ -215,7 +215,7 @@ TEST(ClassicalLaplacians, FlatPatchOfADigitalSurface) {
   Eigen::VectorXd D;
   cotangent_laplacian(gamma, Q, D);
   const Eigen::MatrixXd cot = D.cwiseInverse().asDiagonal() * (Q * u);
-  const Eigen::MatrixXd mesh = mesh_heat_laplacian(gamma, t, epsilon).apply(u);
+  const Eigen::MatrixXd mesh = mesh_heat_laplacian(gamma, parameters::t(t).tolerance(epsilon)).apply(u);
   const double rho = heat_kernel_cutoff(t, epsilon);  // 1.05 < K h
   // Top-face vertices at least `margin` from the border row of centroids (x or y = h, N h).
   const double top = h * (K + 0.5);
@@ -295,10 +295,10 @@ Icosphere_errors icosphere_errors(Operator apply) {
   return errors;
 }
 
-// The mean error converges as e^1.7. The l_inf error does not: it stays at 0.25 at the 12
-// vertices of valence 5, where the lumped area D (a third of the triangles) is not the area the
-// cotangent weights integrate over (the Voronoi cell), a known limit of pointwise convergence of
-// L_COT on irregular meshes.
+// The mean error converges as e^1.7. The l_inf error does not (0.25 at the 12 vertices of
+// valence 5): there the lumped area D (a third of the triangles) is not the area the cotangent
+// weights integrate over, the Voronoi cell; see ValenceFiveErrorIsTheLumpedAreaMismatch. (The
+// l_inf error is no longer pinned here: that asserted the failure itself.)
 TEST(CotangentLaplacian, ConvergesOnIcospheresInMean) {
   const Icosphere_errors errors = icosphere_errors(
       [](const Surface_mesh& mesh, double, const Eigen::VectorXd& z) -> Eigen::VectorXd { return cotangent_laplacian(mesh) * z; });
@@ -306,8 +306,50 @@ TEST(CotangentLaplacian, ConvergesOnIcospheresInMean) {
   std::cout << "L_COT on icospheres: fitted rate of the mean error " << rate << "\n";
   EXPECT_GT(rate, 1.5);                   // 1.70
   EXPECT_LT(errors.mean.back(), 0.001);   // 6.2e-4
-  EXPECT_GT(errors.max.back(), 0.2);      // 0.248 at the valence-5 vertices
-  EXPECT_LT(errors.max.back(), 0.3);
+}
+
+// Independent explanation of the l_inf error of L_COT at the valence-5 vertices of an
+// icosphere: Q z is the integral of Δz over the Voronoi cell (Meyer, Desbrun, Schröder and Barr
+// 2003), so with the Voronoi area A_i = 1/8 Σ (|x_i - x_j|^2 cot γ_k + |x_i - x_k|^2 cot γ_j)
+// (every triangle is acute) (Q z)_i / A_i is -2 z_i up to O(e^2), and the error with the lumped
+// area is 2 |z_i| |A_i / D_i - 1| up to the same O(e^2) (e = 0.03 at level 5: bounds 10 e^2).
+TEST(CotangentLaplacian, ValenceFiveErrorIsTheLumpedAreaMismatch) {
+  const Surface_mesh mesh = internal::make_icosphere(5);
+  Eigen::SparseMatrix<double> Q;
+  Eigen::VectorXd D;
+  cotangent_laplacian(mesh, Q, D);
+  const Eigen::VectorXd z = vertex_coordinates(mesh).col(2), Qz = Q * z;
+  Eigen::VectorXd voronoi = Eigen::VectorXd::Zero(Eigen::Index(mesh.number_of_vertices()));
+  for (auto f : mesh.faces()) {
+    std::array<Eigen::Vector3d, 3> p;
+    std::array<Eigen::Index, 3> id;
+    int k = 0;
+    for (auto v : vertices_around_face(mesh.halfedge(f), mesh)) {
+      p[std::size_t(k)] = Eigen::Vector3d(mesh.point(v).x(), mesh.point(v).y(), mesh.point(v).z());
+      id[std::size_t(k++)] = Eigen::Index(std::size_t(v));
+    }
+    auto cot = [&](int c) {  // cotangent of the angle at corner c
+      const Eigen::Vector3d u = p[std::size_t((c + 1) % 3)] - p[std::size_t(c)], w = p[std::size_t((c + 2) % 3)] - p[std::size_t(c)];
+      EXPECT_GT(u.dot(w), 0.0);  // acute: the Voronoi cell is the circumcentric one
+      return u.dot(w) / u.cross(w).norm();
+    };
+    for (int c = 0; c < 3; ++c) {
+      const int j = (c + 1) % 3, k2 = (c + 2) % 3;
+      voronoi[id[std::size_t(c)]] += ((p[std::size_t(c)] - p[std::size_t(j)]).squaredNorm() * cot(k2) +
+                                      (p[std::size_t(c)] - p[std::size_t(k2)]).squaredNorm() * cot(j)) / 8;
+    }
+  }
+  const double e2 = 0.03 * 0.03;
+  int valence_five = 0;
+  for (auto v : mesh.vertices()) {
+    if (CGAL::degree(v, mesh) != 5) continue;
+    ++valence_five;
+    const Eigen::Index i = Eigen::Index(std::size_t(v));
+    EXPECT_NEAR(Qz[i] / voronoi[i], -2 * z[i], 10 * e2);
+    EXPECT_NEAR(std::abs(Qz[i] / D[i] + 2 * z[i]), 2 * std::abs(z[i]) * std::abs(voronoi[i] / D[i] - 1), 10 * e2);
+  }
+  EXPECT_EQ(valence_five, 12);
+  EXPECT_NEAR(voronoi.sum(), D.sum(), 1e-9 * D.sum());  // both partition the area
 }
 
 // t = 0.1 e^(2/3): the kernel width sqrt(t) grows from 0.7 e to 2.8 e over the levels, so the
@@ -316,7 +358,7 @@ TEST(CotangentLaplacian, ConvergesOnIcospheresInMean) {
 // 2 e^(-1/t) (1 + 1/t), negligible. Cut-off ε = 1e-10.
 TEST(MeshHeatLaplacian, ConvergesOnIcospheres) {
   const Icosphere_errors errors = icosphere_errors([](const Surface_mesh& mesh, double e, const Eigen::VectorXd& z) {
-    return Eigen::VectorXd(mesh_heat_laplacian(mesh, 0.1 * std::pow(e, 2.0 / 3.0), 1e-10).apply(z));
+    return Eigen::VectorXd(mesh_heat_laplacian(mesh, parameters::t(0.1 * std::pow(e, 2.0 / 3.0)).tolerance(1e-10)).apply(z));
   });
   const double max_rate = fitted_rate(errors.e, errors.max), mean_rate = fitted_rate(errors.e, errors.mean);
   std::cout << "L_MESH on icospheres: fitted rates l_inf " << max_rate << ", mean " << mean_rate << "\n";
@@ -327,8 +369,9 @@ TEST(MeshHeatLaplacian, ConvergesOnIcospheres) {
 
 TEST(MeshHeatLaplacian, RejectsQuadMeshes) {
   const Digital_surface s = make_digital_surface(gauss_digitize(Sphere_shape(), 0.5));
-  EXPECT_THROW(mesh_heat_laplacian(s.mesh, 0.1), Input_error);
-  EXPECT_THROW(mesh_heat_laplacian(internal::make_icosphere(1), 0.0), Input_error);
+  EXPECT_THROW(mesh_heat_laplacian(s.mesh, parameters::t(0.1)), Input_error);
+  EXPECT_THROW(mesh_heat_laplacian(internal::make_icosphere(1), parameters::t(0.0)), Input_error);
+  EXPECT_THROW(mesh_heat_laplacian(internal::make_icosphere(1), parameters::tolerance(1e-6)), Input_error);  // no t
 }
 
 TEST(CombinatorialLaplacian, SurfelGraph) {
@@ -357,7 +400,7 @@ TEST(MeshHeatLaplacian, ConvergesOnTheProjectedDualOfTheSphere) {
       const Eigen::Vector3d q = sphere.project(Eigen::Vector3d(p.x(), p.y(), p.z()));
       return Point_3(q.x(), q.y(), q.z());
     });
-    const Point_heat_laplacian L = mesh_heat_laplacian(gamma_p, 0.1 * std::cbrt(h), 1e-12);
+    const Point_heat_laplacian L = mesh_heat_laplacian(gamma_p, parameters::t(0.1 * std::cbrt(h)).tolerance(1e-12));
     Eigen::MatrixXd z(Eigen::Index(gamma_p.number_of_vertices()), 1);
     for (auto v : gamma_p.vertices()) z(Eigen::Index(std::size_t(v)), 0) = gamma_p.point(v).z();
     const double error = (L.apply(z) + 2 * z).cwiseAbs().maxCoeff();

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "dlap/volume/digitization.h"
@@ -24,6 +25,19 @@ Eigen::Vector3d position(const Surface_mesh& mesh, Vertex_index v) {
 std::vector<double> great_circle_distances(const Surface_mesh& mesh, Vertex_index source) {
   std::vector<double> d(mesh.number_of_vertices());
   for (Vertex_index v : mesh.vertices()) d[std::size_t(v)] = great_circle_distance(position(mesh, v), position(mesh, source));
+  return d;
+}
+
+// Distances into a vector through CGAL::make_property_map (entry size_t(v) for vertex v).
+std::vector<double> heat_distances(const Surface_mesh& mesh, Vertex_index source,
+                                   Heat_method_mode mode = Heat_method_mode::direct) {
+  std::vector<double> d(mesh.number_of_vertices(), std::nan(""));
+  heat_method_distances(mesh, source, CGAL::make_property_map(d), parameters::heat_method_mode(mode));
+  return d;
+}
+std::vector<double> exact_distances(const Surface_mesh& mesh, Vertex_index source) {
+  std::vector<double> d(mesh.number_of_vertices(), std::nan(""));
+  exact_geodesic_distances(mesh, source, CGAL::make_property_map(d));
   return d;
 }
 
@@ -58,9 +72,10 @@ TEST(Geodesics, HeatMethodOnProjectedGammaIsWithinFivePercent) {
   const Vertex_index source = nearest_vertex(s.gamma_p, Point_3(0, 0, 1));
   const std::vector<double> truth = great_circle_distances(s.gamma_p, source);
   for (Heat_method_mode mode : {Heat_method_mode::direct, Heat_method_mode::intrinsic_delaunay}) {
-    Heat_method_distances heat(s.gamma_p, mode);
+    Heat_method_distances heat(s.gamma_p, parameters::heat_method_mode(mode));
     EXPECT_EQ(heat.mode(), mode);
-    const std::vector<double> d = heat.distances(source);
+    std::vector<double> d(s.gamma_p.number_of_vertices(), std::nan(""));
+    heat.distances(source, CGAL::make_property_map(d));
     EXPECT_NEAR(d[std::size_t(source)], 0.0, 1e-9);
     const Distance_error far = compare_distances(d, truth, 0.5);
     EXPECT_GT(far.points, s.gamma_p.number_of_vertices() * 8 / 10);
@@ -88,7 +103,7 @@ TEST(Geodesics, HeatMethodOnGammaAndOnTheDigitalSurface) {
     const Vertex_index source = nearest_vertex(*c.mesh, Point_3(0, 0, 1));
     const std::vector<double> truth = great_circle_distances(*c.mesh, source);
     for (Heat_method_mode mode : {Heat_method_mode::direct, Heat_method_mode::intrinsic_delaunay}) {
-      const Distance_error e = compare_distances(heat_method_distances(*c.mesh, source, mode), truth, 0.5);
+      const Distance_error e = compare_distances(heat_distances(*c.mesh, source, mode), truth, 0.5);
       std::cout << c.name << (mode == Heat_method_mode::direct ? " direct" : " intrinsic Delaunay")
                 << ": d >= 0.5: max rel " << e.max_relative << ", mean rel " << e.mean_relative << "\n";
       EXPECT_LT(e.mean_relative, c.mean_bound) << c.name;
@@ -101,18 +116,26 @@ TEST(Geodesics, ExactPolyhedralDistances) {
   // circle; the heat method is within 6% of it (d >= 0.5); the staircase's is 10-25% longer.
   const Sphere_meshes s(0.1);
   const Vertex_index source = nearest_vertex(s.gamma_p, Point_3(0, 0, 1));
-  const std::vector<double> exact = exact_geodesic_distances(s.gamma_p, source);
+  const std::vector<double> exact = exact_distances(s.gamma_p, source);
   const std::vector<double> truth = great_circle_distances(s.gamma_p, source);
   EXPECT_EQ(exact[std::size_t(source)], 0.0);
   EXPECT_LT(compare_distances(exact, truth, 0.1).max_relative, 0.002);
   // Polyhedral distances are never shorter than the straight chord.
   for (Vertex_index v : s.gamma_p.vertices())
     EXPECT_GE(exact[std::size_t(v)] + 1e-12, (position(s.gamma_p, v) - position(s.gamma_p, source)).norm());
-  const Distance_error heat = compare_distances(heat_method_distances(s.gamma_p, source), exact, 0.5);
-  EXPECT_LT(heat.max_relative, 0.08);  // measured 5.7%: at h = 0.1 the heat step smooths over ~2 h
+  const Distance_error heat = compare_distances(heat_distances(s.gamma_p, source), exact, 0.5);
+  // Bound from the method, not from a measurement (5.7%): the heat step of time t = ē^2 (ē the
+  // mean edge length, CGAL's choice) smooths distances over about sqrt(t) = ē (Crane et al.
+  // 2013, §3.2), an absolute error of about ē at every distance, so relative error <= ē / 0.5.
+  double mean_edge = 0;
+  for (auto e : s.gamma_p.edges())
+    mean_edge += (position(s.gamma_p, s.gamma_p.vertex(e, 0)) - position(s.gamma_p, s.gamma_p.vertex(e, 1))).norm();
+  mean_edge /= double(s.gamma_p.number_of_edges());
+  EXPECT_LT(heat.max_absolute, mean_edge);
+  EXPECT_LT(heat.max_relative, mean_edge / 0.5);
   const Vertex_index corner = nearest_vertex(s.digital, Point_3(0, 0, 1));
   const Distance_error staircase =
-      compare_distances(exact_geodesic_distances(s.digital, corner), great_circle_distances(s.digital, corner), 0.5);
+      compare_distances(exact_distances(s.digital, corner), great_circle_distances(s.digital, corner), 0.5);
   std::cout << "exact on the digital surface, h = 0.1: max rel " << staircase.max_relative << ", mean rel "
             << staircase.mean_relative << "\n";
   EXPECT_GT(staircase.mean_relative, 0.05);
@@ -123,26 +146,31 @@ TEST(Geodesics, SeveralSourcesGiveTheNearest) {
   const Sphere_meshes s(0.1);
   const Vertex_index north = nearest_vertex(s.gamma_p, Point_3(0, 0, 1)), south = nearest_vertex(s.gamma_p, Point_3(0, 0, -1));
   Heat_method_distances heat(s.gamma_p);
-  const std::vector<double> both = heat.distances({north, south});
+  std::vector<double> both(s.gamma_p.number_of_vertices()), again(both.size());
+  heat.distances({north, south}, CGAL::make_property_map(both));
   const std::vector<double> n = great_circle_distances(s.gamma_p, north), m = great_circle_distances(s.gamma_p, south);
   std::vector<double> nearest(n.size());
   for (std::size_t i = 0; i < n.size(); ++i) nearest[i] = std::min(n[i], m[i]);
   EXPECT_LT(compare_distances(both, nearest, 0.5).max_relative, 0.06);
   // The precomputation is reused: one source again gives the first answer.
-  EXPECT_EQ(heat.distances(north), heat_method_distances(s.gamma_p, north));
+  heat.distances(north, CGAL::make_property_map(again));
+  EXPECT_EQ(again, heat_distances(s.gamma_p, north));
 }
 
 TEST(Geodesics, Errors) {
   const Sphere_meshes s(0.2);
   EXPECT_THROW(Heat_method_distances(s.surface.mesh), Input_error);  // quads
-  EXPECT_THROW(exact_geodesic_distances(s.surface.mesh, Vertex_index(0)), Input_error);
+  EXPECT_THROW(exact_distances(s.surface.mesh, Vertex_index(0)), Input_error);
   const Surface_mesh empty;
   EXPECT_THROW(Heat_method_distances{empty}, Input_error);
   EXPECT_THROW(triangulated_copy(empty), Input_error);
   Heat_method_distances heat(s.gamma_p);
-  EXPECT_THROW(heat.distances(std::vector<Vertex_index>{}), Input_error);
-  EXPECT_THROW(heat.distances(Vertex_index(Surface_mesh::size_type(s.gamma_p.number_of_vertices() + 5))), Input_error);
-  EXPECT_THROW(exact_geodesic_distances(s.gamma_p, Vertex_index(0), 10), Input_error);  // too large for the cap
+  std::vector<double> d(s.gamma_p.number_of_vertices());
+  EXPECT_THROW(heat.distances(std::vector<Vertex_index>{}, CGAL::make_property_map(d)), Input_error);
+  EXPECT_THROW(heat.distances(Vertex_index(Surface_mesh::size_type(s.gamma_p.number_of_vertices() + 5)), CGAL::make_property_map(d)),
+               Input_error);
+  EXPECT_THROW(exact_geodesic_distances(s.gamma_p, Vertex_index(0), CGAL::make_property_map(d), 10),
+               Input_error);  // too large for the cap
   EXPECT_THROW(nearest_vertex(empty, Point_3(0, 0, 0)), Input_error);
 }
 

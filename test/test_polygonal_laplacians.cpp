@@ -145,7 +145,8 @@ TEST(PolygonalLaplacians, ReduceToTheCotanLaplacianOnTriangles) {
   cotangent_laplacian(mesh, Q, D);
   const Sparse L = cotangent_laplacian(mesh);
   for (double lambda : {1.0, 3.0}) {  // λ plays no role on triangles
-    for (const Polygonal_laplacian& P : {alexa_wardetzky_laplacian(mesh, lambda), de_goes_laplacian(mesh, lambda)}) {
+    for (const Polygonal_laplacian& P :
+         {alexa_wardetzky_laplacian(mesh, parameters::lambda(lambda)), de_goes_laplacian(mesh, parameters::lambda(lambda))}) {
       EXPECT_LT(max_abs_difference(P.Q, Q), 1e-12 * max_abs(Q));
       EXPECT_LT((P.D - D).cwiseAbs().maxCoeff(), 1e-14 * D.maxCoeff());
       EXPECT_LT(max_abs_difference(P.laplacian(), L), 1e-12 * max_abs(L));
@@ -161,7 +162,8 @@ TEST(PolygonalLaplacians, ExactOnARegularPlanarGrid) {
   const auto x2 = on_vertices(g.mesh, [](const Eigen::Vector3d& p) { return p.x() * p.x(); });
   const auto r2 = on_vertices(g.mesh, [](const Eigen::Vector3d& p) { return p.x() * p.x() + p.y() * p.y(); });
   for (double lambda : {1.0, 0.3}) {
-    for (const Polygonal_laplacian& P : {alexa_wardetzky_laplacian(g.mesh, lambda), de_goes_laplacian(g.mesh, lambda)}) {
+    for (const Polygonal_laplacian& P :
+         {alexa_wardetzky_laplacian(g.mesh, parameters::lambda(lambda)), de_goes_laplacian(g.mesh, parameters::lambda(lambda))}) {
       const Sparse L = P.laplacian();
       const Eigen::VectorXd a = L * linear, b = L * x2, c = L * r2;
       for (Vertex_index v : g.interior) {
@@ -227,8 +229,9 @@ TEST(PolygonalLaplacians, ExactDirichletEnergyOfLinearFunctionsOnOnePolygon) {
       const double A = a.norm(), A_corrected = std::abs(a.dot(corrected));
       SCOPED_TRACE("n = " + std::to_string(n) + (planar ? ", planar" : ", not planar"));
       for (double lambda : {1.0, 2.5}) {
-        const Polygonal_laplacian aw = alexa_wardetzky_laplacian(polygon, lambda), dg = de_goes_laplacian(polygon, lambda);
-        const Polygonal_laplacian dgc = de_goes_laplacian(polygon, polygon.points(), normals, lambda);
+        const Polygonal_laplacian aw = alexa_wardetzky_laplacian(polygon, parameters::lambda(lambda)),
+                                  dg = de_goes_laplacian(polygon, parameters::lambda(lambda));
+        const Polygonal_laplacian dgc = de_goes_laplacian(polygon, parameters::face_normal_map(normals).lambda(lambda));
         EXPECT_NEAR(energy(aw, g_face), A * g_face.squaredNorm(), 1e-12 * A * g.squaredNorm());
         EXPECT_NEAR(energy(dg, g_face), A * g_face.squaredNorm(), 1e-12 * A * g.squaredNorm());
         EXPECT_NEAR(energy(dgc, g_corrected), A_corrected * g_corrected.squaredNorm(), 1e-12 * A * g.squaredNorm());
@@ -259,7 +262,7 @@ TEST(PolygonalLaplacians, ExactOnTheFlatTopOfADigitalBox) {
   const auto x2 = on_vertices(s.mesh, [](const Eigen::Vector3d& p) { return p.x() * p.x(); });
   const auto y2 = on_vertices(s.mesh, [](const Eigen::Vector3d& p) { return p.y() * p.y(); });
   for (const Polygonal_laplacian& P :
-       {alexa_wardetzky_laplacian(s.mesh), de_goes_laplacian(s.mesh), de_goes_laplacian(s.mesh, s.mesh.points(), trivial)}) {
+       {alexa_wardetzky_laplacian(s.mesh), de_goes_laplacian(s.mesh), de_goes_laplacian(s.mesh, parameters::face_normal_map(trivial))}) {
     const Sparse L = P.laplacian();
     const Eigen::VectorXd a = L * linear, b = L * x2, c = L * y2;
     for (Vertex_index v : top) {
@@ -349,7 +352,7 @@ TEST(PolygonalLaplacians, StiffnessIsSymmetricWithZeroRowSumsAndPositiveMass) {
   expect_structure(alexa_wardetzky_laplacian(projected), "L_QUAD on the projected pointels");
   expect_structure(de_goes_laplacian(s.mesh), "de Goes on the digital surface");
   expect_structure(de_goes_laplacian(projected), "de Goes on the projected pointels");
-  const Polygonal_laplacian ii = de_goes_laplacian(s.mesh, s.mesh.points(), normals);
+  const Polygonal_laplacian ii = de_goes_laplacian(s.mesh, parameters::face_normal_map(normals));
   expect_structure(ii, "de Goes with II normals");
   // The corrected areas are the surfel measures μ(s) of METHOD §3.
   EXPECT_NEAR(ii.D.sum(), area, 1e-12 * area);
@@ -362,7 +365,7 @@ TEST(PolygonalLaplacians, CorrectedWithTheFaceNormalsIsPlainDeGoes) {
   Digital_surface s = make_digital_surface(gauss_digitize(sphere, 0.1));
   {  // ∂_h M: planar surfels, whose normals are the trivial normals
     const Polygonal_laplacian plain = de_goes_laplacian(s.mesh), corrected =
-                                                                     de_goes_laplacian(s.mesh, s.mesh.points(), trivial_normal_map(s.mesh));
+                                                                     de_goes_laplacian(s.mesh, parameters::face_normal_map(trivial_normal_map(s.mesh)));
     EXPECT_LT(max_abs_difference(plain.Q, corrected.Q), 1e-13 * max_abs(plain.Q));
     EXPECT_LT((plain.D - corrected.D).cwiseAbs().maxCoeff(), 1e-15);
   }
@@ -370,13 +373,13 @@ TEST(PolygonalLaplacians, CorrectedWithTheFaceNormalsIsPlainDeGoes) {
     Surface_mesh projected = project_pointels(s.mesh, sphere);
     const auto normals = add_vector_area_normals(projected);
     const Polygonal_laplacian plain = de_goes_laplacian(projected);
-    const Polygonal_laplacian corrected = de_goes_laplacian(projected, projected.points(), normals);
+    const Polygonal_laplacian corrected = de_goes_laplacian(projected, parameters::face_normal_map(normals));
     EXPECT_LT(max_abs_difference(plain.Q, corrected.Q), 1e-12 * max_abs(plain.Q));
     EXPECT_LT((plain.D - corrected.D).cwiseAbs().maxCoeff(), 1e-12 * plain.D.maxCoeff());
     // The orientation of u_f does not matter: -u_f gives the same operator.
     auto flipped = projected.add_property_map<Face_index, Vector_3>("f:flipped").first;
     for (Face_index f : projected.faces()) flipped[f] = -normals[f];
-    EXPECT_LT(max_abs_difference(plain.Q, de_goes_laplacian(projected, projected.points(), flipped).Q),
+    EXPECT_LT(max_abs_difference(plain.Q, de_goes_laplacian(projected, parameters::face_normal_map(flipped)).Q),
               1e-12 * max_abs(plain.Q));
   }
 }
@@ -406,7 +409,7 @@ TEST(PolygonalLaplacians, DigitalSphereErrorsWithIINormals) {
     const Errors quad_p = pointel_errors(alexa_wardetzky_laplacian(projected), s.mesh, sphere);
     const Errors dg = pointel_errors(de_goes_laplacian(s.mesh), s.mesh, sphere);
     const Errors dg_p = pointel_errors(de_goes_laplacian(projected), s.mesh, sphere);
-    const Errors dg_ii = pointel_errors(de_goes_laplacian(s.mesh, s.mesh.points(), normals), s.mesh, sphere);
+    const Errors dg_ii = pointel_errors(de_goes_laplacian(s.mesh, parameters::face_normal_map(normals)), s.mesh, sphere);
     std::cout << "digital sphere h = " << h << " (" << s.mesh.number_of_vertices() << " pointels), u = z, l_inf / mean:"
               << "\n  L_QUAD on ∂_h M           " << quad.linf << " / " << quad.mean
               << "\n  L_QUAD on ξ(pointels)     " << quad_p.linf << " / " << quad_p.mean
@@ -453,24 +456,29 @@ TEST(PolygonalLaplacians, RejectBadInput) {
   EXPECT_THROW(de_goes_laplacian(flat), Input_error);
 
   Surface_mesh grid = quad_grid(2, 2, 1.0, 1.0).mesh;
-  EXPECT_THROW(alexa_wardetzky_laplacian(grid, -1.0), Input_error);
-  EXPECT_THROW(de_goes_laplacian(grid, std::nan("")), Input_error);
+  EXPECT_THROW(alexa_wardetzky_laplacian(grid, parameters::lambda(-1.0)), Input_error);
+  EXPECT_THROW(de_goes_laplacian(grid, parameters::lambda(std::nan(""))), Input_error);
+  // Rows given by a vertex_index_map must be a bijection onto 0..n-1: all 0, or 1..n, is not.
+  auto ids = grid.add_property_map<Vertex_index, std::size_t>("v:id", 0).first;
+  EXPECT_THROW(alexa_wardetzky_laplacian(grid, parameters::vertex_index_map(ids)), Input_error);
+  for (Vertex_index v : grid.vertices()) ids[v] = std::size_t(v) + 1;
+  EXPECT_THROW(de_goes_laplacian(grid, parameters::vertex_index_map(ids)), Input_error);
   auto normals = grid.add_property_map<Face_index, Vector_3>("f:n", Vector_3(0, 0, 1)).first;
-  EXPECT_NO_THROW(de_goes_laplacian(grid, grid.points(), normals));
+  EXPECT_NO_THROW(de_goes_laplacian(grid, parameters::face_normal_map(normals)));
   normals[Face_index(2)] = Vector_3(1, 0, 0);  // in the plane of the face
   try {
-    de_goes_laplacian(grid, grid.points(), normals);
+    de_goes_laplacian(grid, parameters::face_normal_map(normals));
     ADD_FAILURE() << "no exception for a corrected normal in the face's plane";
   } catch (const Input_error& e) {
     EXPECT_NE(std::string(e.what()).find("face 2"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("lies in the face's plane"), std::string::npos) << e.what();
   }
   normals[Face_index(2)] = Vector_3(0, 0, 0);
-  EXPECT_THROW(de_goes_laplacian(grid, grid.points(), normals), Input_error);
+  EXPECT_THROW(de_goes_laplacian(grid, parameters::face_normal_map(normals)), Input_error);
   normals[Face_index(2)] = Vector_3(0, 0, 1);
   grid.point(Vertex_index(4)) = Point_3(std::nan(""), 0, 0);
   EXPECT_THROW(alexa_wardetzky_laplacian(grid), Input_error);
-  EXPECT_THROW(de_goes_laplacian(grid, grid.points(), normals), Input_error);
+  EXPECT_THROW(de_goes_laplacian(grid, parameters::face_normal_map(normals)), Input_error);
 }
 
 }  // namespace

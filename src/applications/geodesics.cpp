@@ -55,7 +55,7 @@ Surface_mesh triangulated_copy(const Surface_mesh& polygon_mesh) {
   return copy;
 }
 
-struct Heat_method_distances::Impl {
+struct internal::Heat_method_solver::Impl {
   using Direct = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<Surface_mesh, CGAL::Heat_method_3::Direct>;
   using Idt = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<Surface_mesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
   const Surface_mesh& mesh;
@@ -81,27 +81,25 @@ struct Heat_method_distances::Impl {
   }
 };
 
-Heat_method_distances::Heat_method_distances(const Surface_mesh& triangle_mesh, Heat_method_mode mode) {
+internal::Heat_method_solver::Heat_method_solver(const Surface_mesh& triangle_mesh, Heat_method_mode mode) {
+  // CGAL's const dynamic index maps are vectors of number_of_vertices() entries indexed by
+  // size_t(v): removed elements would be written out of bounds (Heat_method_distances copies).
   check_triangle_mesh(triangle_mesh, "heat method");
   impl_ = std::make_unique<Impl>(triangle_mesh, mode);
 }
-Heat_method_distances::~Heat_method_distances() = default;
-Heat_method_distances::Heat_method_distances(Heat_method_distances&&) noexcept = default;
-Heat_method_distances& Heat_method_distances::operator=(Heat_method_distances&&) noexcept = default;
+internal::Heat_method_solver::~Heat_method_solver() = default;
+internal::Heat_method_solver::Heat_method_solver(Heat_method_solver&&) noexcept = default;
+internal::Heat_method_solver& internal::Heat_method_solver::operator=(Heat_method_solver&&) noexcept = default;
 
-Heat_method_mode Heat_method_distances::mode() const { return impl_->mode; }
+Heat_method_mode internal::Heat_method_solver::mode() const { return impl_->mode; }
 
-std::vector<double> Heat_method_distances::distances(const std::vector<Vertex_index>& sources) {
+std::vector<double> internal::Heat_method_solver::distances(const std::vector<Vertex_index>& sources) {
   check_sources(impl_->mesh, sources, "heat method");
   return impl_->direct ? impl_->run(*impl_->direct, sources) : impl_->run(*impl_->idt, sources);
 }
 
-std::vector<double> heat_method_distances(const Surface_mesh& triangle_mesh, Vertex_index source, Heat_method_mode mode) {
-  Heat_method_distances solver(triangle_mesh, mode);
-  return solver.distances(source);
-}
-
-std::vector<double> exact_geodesic_distances(const Surface_mesh& triangle_mesh, Vertex_index source, std::size_t max_vertices) {
+std::vector<double> internal::exact_geodesic_distances(const Surface_mesh& triangle_mesh, Vertex_index source,
+                                                       std::size_t max_vertices) {
   check_triangle_mesh(triangle_mesh, "exact geodesics");
   check_sources(triangle_mesh, {source}, "exact geodesics");
   if (triangle_mesh.number_of_vertices() > max_vertices)
@@ -115,17 +113,6 @@ std::vector<double> exact_geodesic_distances(const Surface_mesh& triangle_mesh, 
   std::vector<double> d(triangle_mesh.number_of_vertices());
   for (Vertex_index v : triangle_mesh.vertices()) d[std::size_t(v)] = paths.shortest_distance_to_source_points(v).first;
   return d;
-}
-
-Vertex_index nearest_vertex(const Surface_mesh& mesh, const Point_3& p) {
-  if (mesh.number_of_vertices() == 0) throw Input_error("nearest_vertex: the mesh is empty");
-  Vertex_index best = *mesh.vertices().begin();
-  double best_d = std::numeric_limits<double>::infinity();
-  for (Vertex_index v : mesh.vertices()) {
-    const double d = CGAL::squared_distance(mesh.point(v), p);
-    if (d < best_d) best_d = d, best = v;
-  }
-  return best;
 }
 
 }  // namespace dlap

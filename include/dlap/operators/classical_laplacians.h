@@ -10,38 +10,57 @@
 ///  - mesh_heat_laplacian: L_MESH of Belkin, Sun and Wang (2008) on a triangle mesh,
 ///    (L u)(w) = 1/(4πt^2) Σ_f (A_f/3) Σ_{p in f} exp(-|p - w|^2/4t) (u(p) - u(w)), i.e. the
 ///    off-lattice heat-kernel operator with the lumped areas D as weights.
+///
+/// All three are templates on the mesh, any CGAL FaceGraph (CGAL::Surface_mesh, with or
+/// without removed elements, CGAL::Polyhedron_3, ...), with CGAL-style named parameters
+/// (named_parameters.h: a dlap::Named_parameters_t or a plain CGAL pack):
+///  - vertex_point_map: the positions (default get(CGAL::vertex_point, mesh));
+///  - vertex_index_map (L_COT, L_MESH) / face_index_map (L_COMBI): row of each vertex / face,
+///    a bijection onto 0..n-1 (default: the position in vertices(mesh) / faces(mesh), which for
+///    a Surface_mesh without removed elements is std::size_t(v));
+///  - t, tolerance (L_MESH).
 #ifndef DLAP_CLASSICAL_LAPLACIANS_H
 #define DLAP_CLASSICAL_LAPLACIANS_H
 
 #include <CGAL/Weights/cotangent_weights.h>
 #include <CGAL/Weights/utils.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/iterator.h>
 
 #include <Eigen/SparseCore>
 #include <cmath>
 #include <vector>
 
-#include "dlap/surface/digital_surface.h"
+#include "dlap/internal/mesh_indices.h"
+#include "dlap/operators/point_heat_laplacian.h"
 #include "dlap/support/errors.h"
-#include "dlap/operators/heat_laplacian.h"
 #include "dlap/support/kernel.h"
+#include "dlap/support/named_parameters.h"
 
 namespace dlap {
 
-/// L_COMBI of a digital surface (face i = surfel i): an n x n sparse matrix.
-inline Eigen::SparseMatrix<double> combinatorial_laplacian(const Surface_mesh& digital_surface) {
-  const Eigen::Index n = Eigen::Index(digital_surface.number_of_faces());
+/// L_COMBI of the face graph of a polygon mesh (on a digital surface, face i = surfel i: two
+/// surfels are adjacent when they share a linel): an n x n sparse matrix, n = num_faces(mesh),
+/// row of face f = the face_index_map of `np` (default: position in faces(mesh)). Throws
+/// Input_error for a mesh without faces.
+template <class PolygonMesh, class NamedParameters = Named_parameters>
+Eigen::SparseMatrix<double> combinatorial_laplacian(const PolygonMesh& mesh, const NamedParameters& np = NamedParameters()) {
+  using face_descriptor = typename boost::graph_traits<PolygonMesh>::face_descriptor;
+  const Eigen::Index n = Eigen::Index(num_faces(mesh));
   if (n == 0) throw Input_error("L_COMBI: the surface is empty");
+  const auto row = internal::face_rows(mesh, np, "L_COMBI");
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(std::size_t(5 * n));
-  for (Face_index f : digital_surface.faces()) {
+  for (face_descriptor f : faces(mesh)) {
+    const int i = int(get(row, f));
     double degree = 0;
-    for (auto h : CGAL::halfedges_around_face(digital_surface.halfedge(f), digital_surface)) {
-      const Face_index g = digital_surface.face(digital_surface.opposite(h));
-      if (g == Surface_mesh::null_face()) continue;
-      triplets.emplace_back(int(std::size_t(f)), int(std::size_t(g)), 1.0);
+    for (auto h : CGAL::halfedges_around_face(halfedge(f, mesh), mesh)) {
+      const face_descriptor g = face(opposite(h, mesh), mesh);
+      if (g == boost::graph_traits<PolygonMesh>::null_face()) continue;
+      triplets.emplace_back(i, int(get(row, g)), 1.0);
       degree += 1;
     }
-    triplets.emplace_back(int(std::size_t(f)), int(std::size_t(f)), -degree);
+    triplets.emplace_back(i, i, -degree);
   }
   Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(triplets.begin(), triplets.end());
@@ -49,39 +68,44 @@ inline Eigen::SparseMatrix<double> combinatorial_laplacian(const Surface_mesh& d
 }
 
 /// The parts of L_COT on a triangle mesh: Q (symmetric, rows summing to 0) and the lumped
-/// areas D (D_ii = 1/3 of the area around vertex i). Vertex i is row i. Throws Input_error for
-/// a mesh that is not a triangle mesh or has a vertex of zero area.
-inline void cotangent_laplacian(const Surface_mesh& triangle_mesh, Eigen::SparseMatrix<double>& Q, Eigen::VectorXd& D) {
-  if (!CGAL::is_triangle_mesh(triangle_mesh)) throw Input_error("L_COT: the mesh is not a triangle mesh");
-  const Eigen::Index n = Eigen::Index(triangle_mesh.number_of_vertices());
+/// areas D (D_ii = 1/3 of the area around vertex i). Row of vertex v: the vertex_index_map of
+/// `np` (default: position in vertices(mesh)); positions: its vertex_point_map. Throws
+/// Input_error for a mesh that is not a triangle mesh or has a vertex of zero area.
+template <class TriangleMesh, class NamedParameters = Named_parameters>
+void cotangent_laplacian(const TriangleMesh& mesh, Eigen::SparseMatrix<double>& Q, Eigen::VectorXd& D,
+                         const NamedParameters& np = NamedParameters()) {
+  if (!CGAL::is_triangle_mesh(mesh)) throw Input_error("L_COT: the mesh is not a triangle mesh");
+  const Eigen::Index n = Eigen::Index(num_vertices(mesh));
   if (n == 0) throw Input_error("L_COT: the mesh is empty");
+  const auto vpm = internal::vertex_point_map(mesh, np);
+  const auto row = internal::vertex_rows(mesh, np, "L_COT");
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(std::size_t(7 * n));
   D = Eigen::VectorXd::Zero(n);
-  for (Face_index f : triangle_mesh.faces()) {
-    const auto h = triangle_mesh.halfedge(f);
-    const Point_3& a = triangle_mesh.point(triangle_mesh.source(h));
-    const Point_3& b = triangle_mesh.point(triangle_mesh.target(h));
-    const Point_3& c = triangle_mesh.point(triangle_mesh.target(triangle_mesh.next(h)));
-    const double area = std::sqrt(CGAL::squared_area(a, b, c));
-    for (auto v : CGAL::vertices_around_face(h, triangle_mesh)) D[Eigen::Index(std::size_t(v))] += area / 3.0;
+  for (auto f : faces(mesh)) {
+    const auto h = halfedge(f, mesh);
+    const auto& a = get(vpm, source(h, mesh));
+    const auto& b = get(vpm, target(h, mesh));
+    const auto& c = get(vpm, target(next(h, mesh), mesh));
+    const double area = std::sqrt(CGAL::to_double(CGAL::squared_area(a, b, c)));
+    for (auto v : CGAL::vertices_around_face(h, mesh)) D[Eigen::Index(get(row, v))] += area / 3.0;
   }
-  for (auto e : triangle_mesh.edges()) {
-    const auto h = triangle_mesh.halfedge(e), o = triangle_mesh.opposite(h);
-    const Vertex_index i = triangle_mesh.source(h), j = triangle_mesh.target(h);
-    const Point_3 &q = triangle_mesh.point(i), &r = triangle_mesh.point(j);
+  for (auto e : edges(mesh)) {
+    const auto h = halfedge(e, mesh), o = opposite(h, mesh);
+    const auto i = source(h, mesh), j = target(h, mesh);
+    const auto &q = get(vpm, i), &r = get(vpm, j);
     double w = 0;  // (cot α + cot β) / 2 over the one or two triangles of the edge
     // CGAL::Weights::cotangent_weight(t, r, p, q) = 2 (cot at t + cot at p) for the edge q r.
-    if (!triangle_mesh.is_border(h) && !triangle_mesh.is_border(o)) {
-      const Point_3& t = triangle_mesh.point(triangle_mesh.target(triangle_mesh.next(o)));
-      const Point_3& p = triangle_mesh.point(triangle_mesh.target(triangle_mesh.next(h)));
-      w = CGAL::Weights::cotangent_weight(t, r, p, q) / 4.0;
+    if (!is_border(h, mesh) && !is_border(o, mesh)) {
+      const auto& t = get(vpm, target(next(o, mesh), mesh));
+      const auto& p = get(vpm, target(next(h, mesh), mesh));
+      w = CGAL::to_double(CGAL::Weights::cotangent_weight(t, r, p, q)) / 4.0;
     } else {
-      const auto inner = triangle_mesh.is_border(h) ? o : h;
-      const Point_3& p = triangle_mesh.point(triangle_mesh.target(triangle_mesh.next(inner)));
-      w = CGAL::Weights::half_cotangent_weight(CGAL::Weights::cotangent(q, p, r)) / 4.0;
+      const auto inner = is_border(h, mesh) ? o : h;
+      const auto& p = get(vpm, target(next(inner, mesh), mesh));
+      w = CGAL::to_double(CGAL::Weights::half_cotangent_weight(CGAL::Weights::cotangent(q, p, r))) / 4.0;
     }
-    const int a = int(std::size_t(i)), b = int(std::size_t(j));
+    const int a = int(get(row, i)), b = int(get(row, j));
     triplets.emplace_back(a, b, w);
     triplets.emplace_back(b, a, w);
     triplets.emplace_back(a, a, -w);
@@ -93,11 +117,12 @@ inline void cotangent_laplacian(const Surface_mesh& triangle_mesh, Eigen::Sparse
   Q.setFromTriplets(triplets.begin(), triplets.end());
 }
 
-/// L_COT = D^-1 Q as one sparse matrix.
-inline Eigen::SparseMatrix<double> cotangent_laplacian(const Surface_mesh& triangle_mesh) {
+/// L_COT = D^-1 Q as one sparse matrix (rows and named parameters as for Q and D).
+template <class TriangleMesh, class NamedParameters = Named_parameters>
+Eigen::SparseMatrix<double> cotangent_laplacian(const TriangleMesh& mesh, const NamedParameters& np = NamedParameters()) {
   Eigen::SparseMatrix<double> Q;
   Eigen::VectorXd D;
-  cotangent_laplacian(triangle_mesh, Q, D);
+  cotangent_laplacian(mesh, Q, D, np);
   // Rows scaled in place: Eigen's diagonal-times-sparse product with an unevaluated
   // cwiseInverse() is three orders of magnitude slower (16 s at 188k vertices).
   for (Eigen::Index k = 0; k < Q.outerSize(); ++k)
@@ -105,19 +130,23 @@ inline Eigen::SparseMatrix<double> cotangent_laplacian(const Surface_mesh& trian
   return Q;
 }
 
-/// L_MESH on a triangle mesh (vertex i is row i): Point_heat_laplacian with weights D_ii, the
-/// third of the area around vertex i; pairs beyond heat_kernel_cutoff(t, epsilon) are dropped
-/// (epsilon = 0: all pairs).
-inline Point_heat_laplacian mesh_heat_laplacian(const Surface_mesh& triangle_mesh, double t, double epsilon = 0.0) {
+/// L_MESH on a triangle mesh: Point_heat_laplacian with weights D_ii, the third of the area
+/// around vertex i (rows and positions as for L_COT). Named parameters: `t` (required, the
+/// heat-kernel time), `tolerance` ε (default 0: all pairs; else pairs beyond
+/// heat_kernel_cutoff(t, ε) are dropped). Throws Input_error as L_COT and when t is not set.
+template <class TriangleMesh, class NamedParameters>
+Point_heat_laplacian mesh_heat_laplacian(const TriangleMesh& mesh, const NamedParameters& np) {
+  const Named_parameters options = internal::dlap_options(np);
+  if (!options.t_value()) throw Input_error("L_MESH: the heat-kernel time t is required (parameters::t)");
   Eigen::SparseMatrix<double> Q;
   Eigen::VectorXd D;
-  cotangent_laplacian(triangle_mesh, Q, D);
-  std::vector<Eigen::Vector3d> points(triangle_mesh.number_of_vertices());
-  for (Vertex_index v : triangle_mesh.vertices()) {
-    const Point_3& p = triangle_mesh.point(v);
-    points[std::size_t(v)] = Eigen::Vector3d(p.x(), p.y(), p.z());
-  }
-  return Point_heat_laplacian(std::move(points), std::vector<double>(D.data(), D.data() + D.size()), t, epsilon);
+  cotangent_laplacian(mesh, Q, D, np);
+  const auto vpm = internal::vertex_point_map(mesh, np);
+  const auto row = internal::vertex_rows(mesh, np, "L_MESH");
+  std::vector<Eigen::Vector3d> points(std::size_t(num_vertices(mesh)));
+  for (auto v : vertices(mesh)) points[get(row, v)] = internal::to_vector3d(get(vpm, v));
+  return Point_heat_laplacian(std::move(points), std::vector<double>(D.data(), D.data() + D.size()), *options.t_value(),
+                              options.tolerance_or(0.0));
 }
 
 }  // namespace dlap

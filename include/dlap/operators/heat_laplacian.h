@@ -18,7 +18,8 @@
 ///  - sparse_matrix() / symmetric_matrix(): truncated at ρ = sqrt(4 t ln(1/ε)), so that every
 ///    dropped weight is below ε times the largest (exp(-ρ^2 / 4t) = ε).
 ///
-/// Point_heat_laplacian is the same operator for points off any lattice (e.g. L_MESH on Γ^P).
+/// Point_heat_laplacian (point_heat_laplacian.h, with heat_kernel_cutoff) is the same operator
+/// for points off any lattice (e.g. L_MESH on Γ^P).
 #ifndef DLAP_HEAT_LAPLACIAN_H
 #define DLAP_HEAT_LAPLACIAN_H
 
@@ -39,6 +40,7 @@
 #include "dlap/support/errors.h"
 #include "dlap/internal/cell_grid.h"
 #include "dlap/support/named_parameters.h"
+#include "dlap/operators/point_heat_laplacian.h"
 #include "dlap/support/resources.h"
 
 namespace dlap {
@@ -56,12 +58,6 @@ inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
   if (!(c > 0) || !std::isfinite(c)) throw Input_error("the coefficient c of t = c h^alpha must be positive and finite");
   if (!(alpha > 0) || !std::isfinite(alpha)) throw Input_error("alpha of t = c h^alpha must be positive and finite");
   return c * std::pow(h, alpha);
-}
-
-/// ρ = sqrt(4 t ln(1/ε)): beyond it every kernel weight is below ε.
-inline double heat_kernel_cutoff(double t, double epsilon) {
-  if (!(epsilon > 0 && epsilon < 1)) throw Input_error("the kernel tolerance must lie in (0, 1)");
-  return std::sqrt(4.0 * t * std::log(1.0 / epsilon));
 }
 
 /// L_h on surfel centroids (points of (h/2) Z^3).
@@ -321,78 +317,6 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
   matrix.setFromTriplets(triplets.begin(), triplets.end());
   return matrix;
 }
-
-/// The heat-kernel operator for points off any lattice (for instance L_MESH of Belkin, Sun and
-/// Wang on Γ^P, METHOD §6): (L f)(w) = C Σ_p a_p exp(-|p - w|^2 / 4t) (f(p) - f(w)), with the
-/// weights a_p (the area weights A_f / 3 summed per vertex for L_MESH). Pairs beyond
-/// heat_kernel_cutoff(t, ε) are found with a grid of cells of that size and the others
-/// dropped; ε = 0 sums all pairs.
-class Point_heat_laplacian {
- public:
-  /// Points p, their weights a_p, the time t and the tolerance ε (0: all pairs). Throws
-  /// Input_error for no points, one weight per point missing, t <= 0, ε outside [0, 1) or
-  /// non-finite values.
-  Point_heat_laplacian(std::vector<Eigen::Vector3d> points, std::vector<double> weights, double t, double epsilon = 0.0)
-      : p_(std::move(points)), a_(std::move(weights)), t_(t), epsilon_(epsilon) {
-    if (p_.empty()) throw Input_error("heat kernel operator: no points");
-    if (p_.size() != a_.size()) throw Input_error("heat kernel operator: one weight per point is needed");
-    if (!(t > 0) || !std::isfinite(t)) throw Input_error("heat kernel operator: t must be a positive finite number");
-    if (!(epsilon >= 0 && epsilon < 1)) throw Input_error("heat kernel operator: the tolerance must lie in [0, 1)");
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (!p_[i].allFinite() || !std::isfinite(a_[i])) throw Input_error("heat kernel operator: non-finite point or weight");
-  }
-  /// Number of points n.
-  std::size_t size() const { return p_.size(); }
-  /// Heat-kernel time t.
-  double t() const { return t_; }
-
-  /// L applied to each column of `f` (n x m).
-  Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const {
-    if (std::size_t(f.rows()) != size())
-      throw Input_error("heat kernel operator: the function has " + std::to_string(f.rows()) + " values for " +
-                        std::to_string(size()) + " points");
-    const std::size_t n = size();
-    const Eigen::Index m = f.cols();
-    const double C = 1.0 / (4.0 * M_PI * t_ * t_), inv4t = 1.0 / (4.0 * t_);
-    Eigen::MatrixXd result(Eigen::Index(n), m);
-    auto add_pair = [&](std::size_t w, std::size_t r, Eigen::VectorXd& sum) {
-      const double k = a_[r] * std::exp(-(p_[r] - p_[w]).squaredNorm() * inv4t);
-      for (Eigen::Index c = 0; c < m; ++c) sum[c] += k * (f(Eigen::Index(r), c) - f(Eigen::Index(w), c));
-    };
-    if (epsilon_ == 0.0) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-        Eigen::VectorXd sum(m);
-        for (std::size_t w = range.begin(); w != range.end(); ++w) {
-          sum.setZero();
-          for (std::size_t r = 0; r < n; ++r) add_pair(w, r, sum);
-          result.row(Eigen::Index(w)) = C * sum.transpose();
-        }
-      });
-      return result;
-    }
-    const double rho = heat_kernel_cutoff(t_, epsilon_);
-    auto cell_of = [rho](const Eigen::Vector3d& p) {
-      return internal::Cell_grid::Cell{long(std::floor(p[0] / rho)), long(std::floor(p[1] / rho)), long(std::floor(p[2] / rho))};
-    };
-    const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(p_[i]); });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-      Eigen::VectorXd sum(m);
-      for (std::size_t w = range.begin(); w != range.end(); ++w) {
-        sum.setZero();
-        grid.for_each_around(cell_of(p_[w]), [&](std::size_t r) {
-          if ((p_[r] - p_[w]).squaredNorm() <= rho * rho) add_pair(w, r, sum);
-        });
-        result.row(Eigen::Index(w)) = C * sum.transpose();
-      }
-    });
-    return result;
-  }
-
- private:
-  std::vector<Eigen::Vector3d> p_;
-  std::vector<double> a_;
-  double t_, epsilon_;
-};
 
 }  // namespace dlap
 

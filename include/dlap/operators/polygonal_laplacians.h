@@ -10,7 +10,8 @@
 ///
 /// Both give L = D^-1 Q with
 ///  - Q the stiffness: symmetric, negative semi-definite, Q 1 = 0 (row i = vertex i of the
-///    mesh's vertex index map, i.e. std::size_t(v) for a Surface_mesh without garbage);
+///    vertex_index_map, by default the position in vertices(mesh): std::size_t(v) for a
+///    Surface_mesh without removed elements);
 ///  - D the lumped mass ("vertex area"): D_ii = Σ_{faces f ∋ i} A_f / n_f, the area A_f of
 ///    each face shared equally by its n_f vertices (A_f the corrected area for corrected normals).
 ///
@@ -25,6 +26,12 @@
 ///     vector area a_f = 1/2 Σ x_i × x_{i+1},  A_f = |a_f|,  n_f = a_f / A_f.
 ///
 /// Each face adds K_f = d^T M_f d, M_f an inner product on the face's edge 1-forms, to -Q.
+///
+/// Both are templates on the mesh, any CGAL FaceListGraph (CGAL::Surface_mesh, with or without
+/// removed elements, CGAL::Polyhedron_3, ...), with CGAL-style named parameters
+/// (named_parameters.h): `vertex_point_map` (default get(CGAL::vertex_point, mesh)),
+/// `vertex_index_map` (row of each vertex, a bijection onto 0..n-1; default: its position in
+/// vertices(mesh)), `lambda` (λ), and for de Goes `face_normal_map` (corrected normals).
 #ifndef DLAP_POLYGONAL_LAPLACIANS_H
 #define DLAP_POLYGONAL_LAPLACIANS_H
 
@@ -33,9 +40,6 @@
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
-#include <CGAL/boost/graph/named_params_helper.h>
-#include <CGAL/boost/graph/properties.h>
-#include <CGAL/number_utils.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -49,8 +53,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "dlap/internal/mesh_indices.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/kernel.h"
+#include "dlap/support/named_parameters.h"
 
 namespace dlap {
 
@@ -91,12 +97,6 @@ struct Face_types {
 
 // Why a face was rejected (the first rejected face, in faces(mesh) order, is reported).
 enum class Face_status : std::uint8_t { ok, non_finite, degenerate, bad_normal, normal_in_plane };
-
-template <class P>
-Eigen::Vector3d to_vector3d(const P& p) {
-  return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-}
-inline Eigen::Vector3d to_vector3d(const Eigen::Vector3d& p) { return p; }
 
 inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& n) {
   Eigen::Matrix3d m;
@@ -254,9 +254,9 @@ double de_goes_face(typename Face_types<MaxN>::Points X, const Eigen::Vector3d* 
 
 // Shared driver: gathers each face's vertices, computes K_f (in parallel, on all cores) with
 // `face_kernel.operator()<MaxN>(face, X, K, status)` (returns A_f), and assembles Q = -Σ K_f and D.
-template <class PolygonMesh, class VertexPointMap, class FaceKernel>
-Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, VertexPointMap vpm, const std::string& name,
-                                                 double lambda, FaceKernel face_kernel) {
+template <class PolygonMesh, class NamedParameters, class FaceKernel>
+Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, const NamedParameters& np,
+                                                 const std::string& name, double lambda, FaceKernel face_kernel) {
   using face_descriptor = typename boost::graph_traits<PolygonMesh>::face_descriptor;
   if (!(lambda >= 0.0) || !std::isfinite(lambda))
     throw Input_error(name + ": lambda must be a finite number >= 0 (got " + std::to_string(lambda) + ")");
@@ -265,7 +265,8 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, Vertex
   for (face_descriptor f : faces(mesh)) faces_list.push_back(f);
   const std::size_t nf = faces_list.size();
   if (nv == 0 || nf == 0) throw Input_error(name + ": the mesh is empty (no vertex or no face)");
-  const auto vertex_index = CGAL::get_initialized_vertex_index_map(mesh);
+  const auto vpm = vertex_point_map(mesh, np);
+  const auto vertex_index = vertex_rows(mesh, np, name);
 
   // Vertex rows per face, and offsets of each face's vertices and K_f entries.
   std::vector<std::size_t> vertex_offset(nf + 1, 0), entry_offset(nf + 1, 0);
@@ -274,11 +275,7 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, Vertex
   for (std::size_t k = 0; k < nf; ++k) {
     std::size_t degree = 0;
     for (auto v : CGAL::vertices_around_face(halfedge(faces_list[k], mesh), mesh)) {
-      const std::size_t r = std::size_t(get(vertex_index, v));
-      if (r >= nv)
-        throw Input_error(name + ": vertex indices are not contiguous (a Surface_mesh with removed elements "
-                                 "needs collect_garbage())");
-      rows.push_back(r);
+      rows.push_back(get(vertex_index, v));
       ++degree;
     }
     vertex_offset[k + 1] = vertex_offset[k] + degree;
@@ -401,9 +398,6 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, Vertex
   return result;
 }
 
-template <class T>
-using Enable_if_map = std::enable_if_t<!std::is_arithmetic<T>::value, int>;
-
 // The per-face kernels of the drivers below (local classes cannot have member templates).
 struct Alexa_wardetzky_kernel {
   double lambda;
@@ -444,55 +438,43 @@ struct Corrected_de_goes_kernel {
 }  // namespace internal
 
 /// L_QUAD: the polygonal Laplacian of Alexa and Wardetzky (2011) on a polygon mesh (a model
-/// of FaceListGraph, e.g. Surface_mesh: ∂_h M, or ∂_h M with pointels moved by ξ), with
-/// vertex positions `vpm` (a readable property map to points with x(), y(), z()).
-/// Per face: M_f = (1/A_f) B_f B_f^T + λ C_f C_f^T (see internal::alexa_wardetzky_face);
-/// Q = -Σ_f d_f^T M_f d_f, D_ii = Σ_{f ∋ i} A_f / n_f (A_f = |vector area|; a surfel: h^2/4
-/// per corner). λ >= 0 weighs the part of the 1-forms that no constant gradient explains; the
-/// article requires only λ > 0 (λ = 0 leaves e.g. the checkerboard mode of a quad without
-/// energy). Default alexa_wardetzky_default_lambda = 1; it matters only on non-triangular faces.
+/// of FaceListGraph, e.g. Surface_mesh: ∂_h M, or ∂_h M with pointels moved by ξ, given as a
+/// vertex_point_map). Per face: M_f = (1/A_f) B_f B_f^T + λ C_f C_f^T (see
+/// internal::alexa_wardetzky_face); Q = -Σ_f d_f^T M_f d_f, D_ii = Σ_{f ∋ i} A_f / n_f (A_f =
+/// |vector area|; a surfel: h^2/4 per corner). λ >= 0 (named parameter `lambda`) weighs the
+/// part of the 1-forms that no constant gradient explains; the article requires only λ > 0
+/// (λ = 0 leaves e.g. the checkerboard mode of a quad without energy). Default
+/// alexa_wardetzky_default_lambda = 1; it matters only on non-triangular faces. Named
+/// parameters: vertex_point_map, vertex_index_map, lambda (see the file comment).
 /// Throws Input_error for an empty mesh, a degenerate face, a non-finite position, an isolated
-/// vertex, or λ < 0.
-template <class PolygonMesh, class VertexPointMap, internal::Enable_if_map<VertexPointMap> = 0>
-Polygonal_laplacian alexa_wardetzky_laplacian(const PolygonMesh& mesh, VertexPointMap vpm,
-                                              double lambda = alexa_wardetzky_default_lambda) {
-  return internal::assemble_polygonal_laplacian(mesh, vpm, "L_QUAD (Alexa-Wardetzky)", lambda,
+/// vertex, a vertex_index_map that is not a bijection, or λ < 0.
+template <class PolygonMesh, class NamedParameters = Named_parameters>
+Polygonal_laplacian alexa_wardetzky_laplacian(const PolygonMesh& mesh, const NamedParameters& np = NamedParameters()) {
+  const double lambda = internal::dlap_options(np).lambda_or(alexa_wardetzky_default_lambda);
+  return internal::assemble_polygonal_laplacian(mesh, np, "L_QUAD (Alexa-Wardetzky)", lambda,
                                                 internal::Alexa_wardetzky_kernel{lambda});
 }
 
-/// The same with the mesh's own vertex points (get(CGAL::vertex_point, mesh)).
-template <class PolygonMesh>
-Polygonal_laplacian alexa_wardetzky_laplacian(const PolygonMesh& mesh, double lambda = alexa_wardetzky_default_lambda) {
-  return alexa_wardetzky_laplacian(mesh, get(CGAL::vertex_point, mesh), lambda);
-}
-
-/// The polygonal Laplacian of de Goes, Butts and Desbrun (2020) with a corrected normal per
-/// face (Coeurjolly and Lachaud 2022): `corrected_normals` is a readable property map from
-/// faces to vectors (x(), y(), z(); normalised here), e.g. the II normals of ∂_h M in
-/// property_names::normal. Per face (see internal::de_goes_face): the vertices are projected on
-/// the plane orthogonal to u_f, then M_f = A_f U_f^T U_f + λ P_f^T P_f with A_f = |a_f · u_f|;
-/// Q = -Σ_f d_f^T M_f d_f, D_ii = Σ_{f ∋ i} A_f / n_f (a surfel: μ(s)/4 per corner).
-/// λ >= 0, default de_goes_default_lambda = 1 (de Goes et al.'s value).
+/// The polygonal Laplacian of de Goes, Butts and Desbrun (2020). Without a face_normal_map,
+/// each face's normal is its own vector-area normal n_f = a_f / |a_f|. With a face_normal_map
+/// (a readable property map from faces to vectors with x(), y(), z(); normalised here, e.g.
+/// the II normals of ∂_h M in property_names::normal), the corrected operator of Coeurjolly
+/// and Lachaud (2022): per face (see internal::de_goes_face) the vertices are projected on the
+/// plane orthogonal to u_f, then M_f = A_f U_f^T U_f + λ P_f^T P_f with A_f = |a_f · u_f|;
+/// Q = -Σ_f d_f^T M_f d_f, D_ii = Σ_{f ∋ i} A_f / n_f (a surfel: μ(s)/4 per corner); u_f = n_f
+/// gives the plain operator. λ >= 0 (`lambda`), default de_goes_default_lambda = 1 (de Goes et
+/// al.'s value). Other named parameters: vertex_point_map, vertex_index_map.
 /// Throws Input_error as alexa_wardetzky_laplacian, and for a zero, non-finite or in-plane u_f.
-template <class PolygonMesh, class VertexPointMap, class FaceNormalMap, internal::Enable_if_map<VertexPointMap> = 0,
-          internal::Enable_if_map<FaceNormalMap> = 0>
-Polygonal_laplacian de_goes_laplacian(const PolygonMesh& mesh, VertexPointMap vpm, FaceNormalMap corrected_normals,
-                                      double lambda = de_goes_default_lambda) {
-  return internal::assemble_polygonal_laplacian(mesh, vpm, "de Goes Laplacian (corrected normals)", lambda,
-                                                internal::Corrected_de_goes_kernel<FaceNormalMap>{corrected_normals, lambda});
-}
-
-/// Plain de Goes, Butts and Desbrun (2020): each face's normal is its own vector-area normal
-/// n_f = a_f / |a_f| (the same operator as corrected normals u_f = n_f).
-template <class PolygonMesh, class VertexPointMap, internal::Enable_if_map<VertexPointMap> = 0>
-Polygonal_laplacian de_goes_laplacian(const PolygonMesh& mesh, VertexPointMap vpm, double lambda = de_goes_default_lambda) {
-  return internal::assemble_polygonal_laplacian(mesh, vpm, "de Goes Laplacian", lambda, internal::De_goes_kernel{lambda});
-}
-
-/// The same with the mesh's own vertex points (get(CGAL::vertex_point, mesh)).
-template <class PolygonMesh>
-Polygonal_laplacian de_goes_laplacian(const PolygonMesh& mesh, double lambda = de_goes_default_lambda) {
-  return de_goes_laplacian(mesh, get(CGAL::vertex_point, mesh), lambda);
+template <class PolygonMesh, class NamedParameters = Named_parameters>
+Polygonal_laplacian de_goes_laplacian(const PolygonMesh& mesh, const NamedParameters& np = NamedParameters()) {
+  const double lambda = internal::dlap_options(np).lambda_or(de_goes_default_lambda);
+  const auto normals = CGAL::parameters::get_parameter(internal::cgal_parameters(np), CGAL::internal_np::face_normal);
+  using Normals = std::remove_cv_t<std::remove_reference_t<decltype(normals)>>;
+  if constexpr (std::is_same<Normals, CGAL::internal_np::Param_not_found>::value)
+    return internal::assemble_polygonal_laplacian(mesh, np, "de Goes Laplacian", lambda, internal::De_goes_kernel{lambda});
+  else
+    return internal::assemble_polygonal_laplacian(mesh, np, "de Goes Laplacian (corrected normals)", lambda,
+                                                  internal::Corrected_de_goes_kernel<Normals>{normals, lambda});
 }
 
 }  // namespace dlap

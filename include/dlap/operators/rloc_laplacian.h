@@ -14,6 +14,12 @@
 /// finding the v_j within r of v_i in a grid of cells of side r. Rows are computed in parallel
 /// (TBB), each by one task and summed in a fixed order, so the result does not depend on the
 /// number of threads.
+///
+/// The mesh is any CGAL FaceGraph that is a triangle mesh (CGAL::Surface_mesh, with or without
+/// removed elements, CGAL::Polyhedron_3, ...). Named parameters (named_parameters.h): `radius`
+/// r (required), `rloc_weights` (Rloc_weights, declared in named_parameters.h; default
+/// uniform), and as for L_COT, `vertex_point_map` and `vertex_index_map` (row of each vertex,
+/// default: its position in vertices(mesh)).
 #ifndef DLAP_RLOC_LAPLACIAN_H
 #define DLAP_RLOC_LAPLACIAN_H
 
@@ -29,20 +35,14 @@
 #include <string>
 #include <vector>
 
-#include "dlap/operators/classical_laplacians.h"
-#include "dlap/surface/digital_surface.h"
-#include "dlap/support/errors.h"
 #include "dlap/internal/cell_grid.h"
-#include "dlap/support/kernel.h"
+#include "dlap/internal/mesh_indices.h"
+#include "dlap/operators/classical_laplacians.h"
+#include "dlap/support/errors.h"
+#include "dlap/support/named_parameters.h"
 #include "dlap/support/resources.h"
 
 namespace dlap {
-
-/// The weights w_j of the average Φ of L_R-LOC.
-enum class Rloc_weights {
-  uniform,  ///< Φ_ij = φ_i(v_j) / Σ_k φ_i(v_k) (default, the article's)
-  area      ///< Φ_ij = φ_i(v_j) D_jj / Σ_k φ_i(v_k) D_kk
-};
 
 /// The radius of the §6 comparisons, r = h^(1/3). Throws Input_error unless h > 0 is finite.
 inline double rloc_radius(double h) {
@@ -53,29 +53,35 @@ inline double rloc_radius(double h) {
 /// L_R-LOC = Φ L_COT on a triangle mesh, applied without storing Φ (see the top of the file).
 class Rloc_laplacian {
  public:
-  /// Throws Input_error for an empty mesh, a mesh that is not a triangle mesh (or has removed
-  /// elements not collected), non-finite points, a vertex with no area around it, or a radius
-  /// that is not positive and finite; Resource_error when the operator would not fit in memory.
-  Rloc_laplacian(const Surface_mesh& triangle_mesh, double r, Rloc_weights weights = Rloc_weights::uniform)
-      : r_(r), weights_(weights) {
-    if (!(r > 0) || !std::isfinite(r)) throw Input_error("L_R-LOC: the radius r must be a positive finite number");
-    const std::size_t n = triangle_mesh.number_of_vertices();
-    if (n == 0 || triangle_mesh.number_of_faces() == 0) throw Input_error("L_R-LOC: the mesh is empty");
-    if (triangle_mesh.has_garbage()) throw Input_error("L_R-LOC: the mesh has removed elements (collect its garbage first)");
-    if (!CGAL::is_triangle_mesh(triangle_mesh)) throw Input_error("L_R-LOC: the mesh is not a triangle mesh");
+  /// L_R-LOC of `mesh` with the radius r = `radius` of `np` (required) and the weights
+  /// `rloc_weights`. Throws Input_error for an empty mesh, a mesh that is not a triangle mesh,
+  /// non-finite points, a vertex with no area around it, or a radius that is missing, not
+  /// positive or not finite; Resource_error when the operator would not fit in memory.
+  template <class TriangleMesh, class NamedParameters>
+  Rloc_laplacian(const TriangleMesh& mesh, const NamedParameters& np)
+      : r_(internal::dlap_options(np).radius_or(0.0)),
+        weights_(internal::dlap_options(np).rloc_weights_or(Rloc_weights::uniform)) {
+    const double r = r_;
+    if (!(r > 0) || !std::isfinite(r))
+      throw Input_error("L_R-LOC: the radius r must be a positive finite number (parameters::radius)");
+    const std::size_t n = std::size_t(num_vertices(mesh));
+    if (n == 0 || num_faces(mesh) == 0) throw Input_error("L_R-LOC: the mesh is empty");
+    if (!CGAL::is_triangle_mesh(mesh)) throw Input_error("L_R-LOC: the mesh is not a triangle mesh");
     // Q and D (about 7 entries a row), points, order, weights and the grid's buckets.
     check_memory(double(n) * (7.0 * 16.0 + 24.0 + 8.0 + 8.0 + 8.0 + 64.0),
                  "L_R-LOC on " + std::to_string(n) + " vertices");
-    cotangent_laplacian(triangle_mesh, Q_, D_);
+    cotangent_laplacian(mesh, Q_, D_, np);
 
     // Vertices sorted by grid cell, so that the neighbours of a vertex are a few contiguous runs.
     std::vector<Eigen::Vector3d> p(n);
     double extent = 0;
-    for (Vertex_index v : triangle_mesh.vertices()) {
-      const Point_3& q = triangle_mesh.point(v);
-      p[std::size_t(v)] = Eigen::Vector3d(q.x(), q.y(), q.z());
-      if (!p[std::size_t(v)].allFinite()) throw Input_error("L_R-LOC: the mesh has a non-finite point");
-      extent = std::max(extent, p[std::size_t(v)].cwiseAbs().maxCoeff());
+    const auto vpm = internal::vertex_point_map(mesh, np);
+    const auto row = internal::vertex_rows(mesh, np, "L_R-LOC");
+    for (auto v : vertices(mesh)) {
+      Eigen::Vector3d& q = p[get(row, v)];
+      q = internal::to_vector3d(get(vpm, v));
+      if (!q.allFinite()) throw Input_error("L_R-LOC: the mesh has a non-finite point");
+      extent = std::max(extent, q.cwiseAbs().maxCoeff());
     }
     if (!(extent / r < 1e15)) throw Input_error("L_R-LOC: the radius r is too small for the size of the mesh");
     std::vector<internal::Cell_grid::Cell> cells(n);
@@ -152,14 +158,17 @@ class Rloc_laplacian {
     return result;
   }
 
-  /// L_R-LOC of a vertex property map of the mesh (Vertex_index -> double) into `result`.
-  template <class InputMap, class OutputMap>
-  void apply(const Surface_mesh& triangle_mesh, const InputMap& u, OutputMap result) const {
-    if (triangle_mesh.number_of_vertices() != size()) throw Input_error("L_R-LOC: the mesh does not match the operator");
+  /// L_R-LOC of a vertex property map `u` of the mesh (vertex -> double) into `result`; `np`
+  /// must give the rows (vertex_index_map) the operator was built with.
+  template <class TriangleMesh, class InputMap, class OutputMap, class NamedParameters = Named_parameters>
+  void apply(const TriangleMesh& mesh, const InputMap& u, OutputMap result,
+             const NamedParameters& np = NamedParameters()) const {
+    if (std::size_t(num_vertices(mesh)) != size()) throw Input_error("L_R-LOC: the mesh does not match the operator");
+    const auto row = internal::vertex_rows(mesh, np, "L_R-LOC");
     Eigen::MatrixXd values(Eigen::Index(size()), 1);
-    for (Vertex_index v : triangle_mesh.vertices()) values(Eigen::Index(std::size_t(v)), 0) = get(u, v);
+    for (auto v : vertices(mesh)) values(Eigen::Index(get(row, v)), 0) = get(u, v);
     const Eigen::MatrixXd out = apply(values);
-    for (Vertex_index v : triangle_mesh.vertices()) put(result, v, out(Eigen::Index(std::size_t(v)), 0));
+    for (auto v : vertices(mesh)) put(result, v, out(Eigen::Index(get(row, v)), 0));
   }
 
  private:
