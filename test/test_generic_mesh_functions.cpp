@@ -37,24 +37,32 @@ using namespace dlap;
 using Polyhedron = CGAL::Polyhedron_3<Kernel>;
 using Dense = Eigen::MatrixXd;
 
-// The same vertices and faces as `plain`, after a dummy triangle that is then removed
-// (Euler::remove_face also removes its three isolated vertices and edges): removed elements
-// before every real one, not collected.
-Surface_mesh with_removed_elements(const Surface_mesh& plain) {
-  Surface_mesh mesh;
-  const Vertex_index a = mesh.add_vertex(Point_3(9, 9, 9)), b = mesh.add_vertex(Point_3(9, 9, 8)),
-                     c = mesh.add_vertex(Point_3(9, 8, 9));
-  const auto dummy = mesh.add_face(a, b, c);
-  for (Vertex_index v : plain.vertices()) mesh.add_vertex(plain.point(v));
-  std::vector<Vertex_index> face;
-  for (auto f : plain.faces()) {
-    face.clear();
-    for (Vertex_index v : CGAL::vertices_around_face(plain.halfedge(f), plain)) face.push_back(Vertex_index(std::size_t(v) + 3));
-    mesh.add_face(face);
+// The vertices and faces of `mesh` added again in order by add_face, optionally after a dummy
+// triangle that is then removed (Euler::remove_face also removes its three isolated vertices
+// and edges): removed elements before every real one, not collected. Rebuilding a rebuilt mesh
+// gives the same faces, each from the same vertex (add_face makes halfedge(f) end at the first),
+// so a plain rebuilt mesh and its copy with removed elements do every sum in the same order.
+Surface_mesh rebuilt(const Surface_mesh& mesh, bool with_removed) {
+  Surface_mesh out;
+  std::size_t offset = 0;
+  Surface_mesh::Face_index dummy;
+  if (with_removed) {
+    const Vertex_index a = out.add_vertex(Point_3(9, 9, 9)), b = out.add_vertex(Point_3(9, 9, 8)),
+                       c = out.add_vertex(Point_3(9, 8, 9));
+    dummy = out.add_face(a, b, c);
+    offset = 3;
   }
-  CGAL::Euler::remove_face(mesh.halfedge(dummy), mesh);
-  return mesh;
+  for (Vertex_index v : mesh.vertices()) out.add_vertex(mesh.point(v));
+  std::vector<Vertex_index> face;
+  for (auto f : mesh.faces()) {
+    face.clear();
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) face.push_back(Vertex_index(std::size_t(v) + offset));
+    out.add_face(face);
+  }
+  if (with_removed) CGAL::Euler::remove_face(out.halfedge(dummy), out);
+  return out;
 }
+Surface_mesh with_removed_elements(const Surface_mesh& plain) { return rebuilt(plain, true); }
 
 Polyhedron as_polyhedron(const Surface_mesh& plain) {
   Polyhedron p;
@@ -68,17 +76,19 @@ Eigen::Vector3d position(const Mesh& mesh, typename boost::graph_traits<Mesh>::v
   return Eigen::Vector3d(p.x(), p.y(), p.z());
 }
 
+// A point as a map key, to 1e-9 (sums of the same points in another order may differ in the last bit).
+using Key = std::array<long long, 3>;
+Key key_of(const Eigen::Vector3d& p) { return {std::llround(p.x() * 1e9), std::llround(p.y() * 1e9), std::llround(p.z() * 1e9)}; }
+
 // For each row of `mesh` (its position in vertices(mesh), the default rows), the row of the
 // vertex of `plain` at the same point: found by geometry, not by any index of the code.
 template <class Mesh>
 std::vector<Eigen::Index> vertex_rows_in_plain(const Mesh& mesh, const Surface_mesh& plain) {
-  std::map<std::array<double, 3>, Eigen::Index> at;
-  for (Vertex_index v : plain.vertices()) at[{plain.point(v).x(), plain.point(v).y(), plain.point(v).z()}] = Eigen::Index(std::size_t(v));
+  std::map<Key, Eigen::Index> at;
+  for (Vertex_index v : plain.vertices()) at[key_of(position(plain, v))] = Eigen::Index(std::size_t(v));
+  EXPECT_EQ(at.size(), plain.number_of_vertices());
   std::vector<Eigen::Index> rows;
-  for (auto v : vertices(mesh)) {
-    const Eigen::Vector3d p = position(mesh, v);
-    rows.push_back(at.at({p.x(), p.y(), p.z()}));
-  }
+  for (auto v : vertices(mesh)) rows.push_back(at.at(key_of(position(mesh, v))));
   EXPECT_EQ(rows.size(), plain.number_of_vertices());
   return rows;
 }
@@ -89,10 +99,11 @@ std::vector<Eigen::Index> face_rows_in_plain(const Mesh& mesh, const Surface_mes
   auto key = [](const auto& m, auto f) {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     for (auto v : CGAL::vertices_around_face(halfedge(f, m), m)) s += position(m, v);
-    return std::array<double, 3>{s.x(), s.y(), s.z()};
+    return key_of(s);
   };
-  std::map<std::array<double, 3>, Eigen::Index> at;
+  std::map<Key, Eigen::Index> at;
   for (auto f : plain.faces()) at[key(plain, f)] = Eigen::Index(std::size_t(f));
+  EXPECT_EQ(at.size(), plain.number_of_faces());
   std::vector<Eigen::Index> rows;
   for (auto f : faces(mesh)) rows.push_back(at.at(key(mesh, f)));
   EXPECT_EQ(rows.size(), plain.number_of_faces());
@@ -115,16 +126,18 @@ double permuted_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b, c
 // The coordinates of the vertices, row by row (default rows).
 template <class Mesh>
 Dense coordinates(const Mesh& mesh) {
-  Dense x(Eigen::Index(num_vertices(mesh)), 3);
+  Dense x(Eigen::Index(internal::vertex_count(mesh)), 3);
   Eigen::Index i = 0;
   for (auto v : vertices(mesh)) x.row(i++) = position(mesh, v).transpose();
   return x;
 }
 
-// Γ of the digital unit ball at h = 0.2: a closed, generic triangle mesh (516 vertices).
+// Γ of the digital unit ball at h = 0.2: a closed, generic triangle mesh, rebuilt (see rebuilt).
 Surface_mesh closed_triangle_mesh() {
-  return make_dual_triangulation(make_digital_surface(gauss_digitize(Sphere_shape(), 0.2)).mesh);
+  return rebuilt(make_dual_triangulation(make_digital_surface(gauss_digitize(Sphere_shape(), 0.2)).mesh), false);
 }
+// ∂_h M of the digital unit ball at h = 0.25: closed, quads, rebuilt.
+Surface_mesh closed_quad_mesh() { return rebuilt(make_digital_surface(gauss_digitize(Sphere_shape(), 0.25)).mesh, false); }
 
 // A flat (z = 0.3) N x N grid of squares of side s, interior vertices moved at random in the
 // plane; quads, or each square split along one diagonal. `interior` gets their rows.
@@ -220,7 +233,7 @@ void expect_polygon_operators_match(const Mesh& mesh, const Surface_mesh& plain,
   EXPECT_EQ(permuted_difference(combi, combi_plain, pf), 0.0);  // integers
   EXPECT_EQ((combi.diagonal().array() + 4.0).abs().maxCoeff(), 0.0);  // 4 neighbours per surfel
   EXPECT_EQ(combi.rowwise().sum().cwiseAbs().maxCoeff(), 0.0);
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(Eigen::Index(num_vertices(mesh)));
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(Eigen::Index(internal::vertex_count(mesh)));
   for (int op = 0; op < 2; ++op) {
     const Polygonal_laplacian P = op == 0 ? alexa_wardetzky_laplacian(mesh) : de_goes_laplacian(mesh),
                               P_plain = op == 0 ? alexa_wardetzky_laplacian(plain) : de_goes_laplacian(plain);
@@ -231,12 +244,12 @@ void expect_polygon_operators_match(const Mesh& mesh, const Surface_mesh& plain,
 }
 
 TEST(GenericMeshFunctions, PolygonOperatorsWithRemovedElements) {
-  const Surface_mesh plain = make_digital_surface(gauss_digitize(Sphere_shape(), 0.25)).mesh;
+  const Surface_mesh plain = closed_quad_mesh();
   expect_polygon_operators_match(with_removed_elements(plain), plain, 0.0);
 }
 
 TEST(GenericMeshFunctions, PolygonOperatorsOnAPolyhedron) {
-  const Surface_mesh plain = make_digital_surface(gauss_digitize(Sphere_shape(), 0.25)).mesh;
+  const Surface_mesh plain = closed_quad_mesh();
   // The polygonal assembly sums each entry over its faces in faces(mesh) order, the same in the
   // copy; only the per-face matrices can differ, by the starting vertex of each face.
   expect_polygon_operators_match(as_polyhedron(plain), plain, 1e-13);
@@ -262,12 +275,13 @@ void expect_linear_precision(const Mesh& mesh, const Surface_mesh& plain, const 
     for (Eigen::Index k : interior) {
       const Eigen::Index i = plain_to_mesh[std::size_t(k)];
       EXPECT_NEAR(Lu[i], 0.0, 1e-11);
-      if (std::min({x(i, 0), x(i, 1), 1.0 - x(i, 0), 1.0 - x(i, 1)}) > r + 0.1 + 0.025) {  // the stencil and the cap inside
+      // Farther than r from the border: every vertex of the cap is interior, where L_COT u = 0.
+      if (std::min({x(i, 0), x(i, 1), 1.0 - x(i, 0), 1.0 - x(i, 1)}) > r) {
         EXPECT_NEAR(Ru[i], 0.0, 1e-11);
         ++far;
       }
     }
-    EXPECT_GT(far, 9);
+    EXPECT_EQ(far, 25);  // x, y in 0.3 .. 0.7 (jitter 0.025 < 0.05)
   } else {
     for (const Polygonal_laplacian& P : {alexa_wardetzky_laplacian(mesh), de_goes_laplacian(mesh)}) {
       const Eigen::VectorXd Lu = P.laplacian() * u;
@@ -318,7 +332,7 @@ TEST(GenericMeshFunctions, PropertyMapsInTheNamedParameters) {
   // Within a grid cell R-LOC sums in row order, reversed here: equal to rounding.
   EXPECT_LT(permuted_difference(R_reversed, R, reverse), 1e-12 * R.cwiseAbs().maxCoeff());
 
-  Surface_mesh quads = make_digital_surface(gauss_digitize(Sphere_shape(), 0.25)).mesh;
+  Surface_mesh quads = closed_quad_mesh();
   auto own = quads.add_property_map<Face_index, Vector_3>("f:own").first;
   auto big = quads.add_property_map<Vertex_index, Point_3>("v:big").first;
   for (auto f : quads.faces()) {
@@ -337,23 +351,10 @@ TEST(GenericMeshFunctions, PropertyMapsInTheNamedParameters) {
 // The heat method on the three meshes gives the same distances, written into a vertex property
 // map; analytic check: 0 at the source, and within ē / 0.5 relative of the great circle at
 // distance >= 0.5 (the heat step smooths over about sqrt(t) = ē, the mean edge length).
-// A writable distance map of the mesh: a dynamic property map (CGAL's of a const Surface_mesh
-// has number_of_vertices() entries indexed by size_t(v), too few with removed vertices: a vector
-// of num_vertices() entries, removed ones included, is used for a Surface_mesh).
-template <class Mesh>
-auto distance_map(const Mesh& mesh, std::vector<double>&) {
-  return get(CGAL::dynamic_vertex_property_t<double>(), mesh);
-}
-auto distance_map(const Surface_mesh& mesh, std::vector<double>& storage) {
-  storage.assign(mesh.num_vertices(), -1.0);
-  return CGAL::make_property_map(storage);
-}
-
 template <class Mesh>
 std::vector<double> heat_distances_in_plain_rows(const Mesh& mesh, const Surface_mesh& plain, Heat_method_mode mode) {
   const std::vector<Eigen::Index> p = vertex_rows_in_plain(mesh, plain);
-  std::vector<double> storage;
-  auto d = distance_map(mesh, storage);
+  auto d = get(CGAL::dynamic_vertex_property_t<double>(), mesh);  // a writable vertex map of any mesh
   const auto source = nearest_vertex(mesh, Point_3(0, 0, 2));
   heat_method_distances(mesh, source, d, parameters::heat_method_mode(mode));
   std::vector<double> out(p.size());

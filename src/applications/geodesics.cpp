@@ -82,8 +82,8 @@ struct internal::Heat_method_solver::Impl {
 };
 
 internal::Heat_method_solver::Heat_method_solver(const Surface_mesh& triangle_mesh, Heat_method_mode mode) {
-  // CGAL's const dynamic index maps are vectors of number_of_vertices() entries indexed by
-  // size_t(v): removed elements would be written out of bounds (Heat_method_distances copies).
+  // No removed elements: CGAL's heat method sizes its matrices by num_vertices(), which counts
+  // removed vertices too (their rows would stay empty); Heat_method_distances runs on a copy.
   check_triangle_mesh(triangle_mesh, "heat method");
   impl_ = std::make_unique<Impl>(triangle_mesh, mode);
 }

@@ -102,7 +102,7 @@ class Heat_method_distances {
   /// Throws Input_error when `mesh` is not a non-empty triangle mesh.
   explicit Heat_method_distances(const TriangleMesh& mesh, const NamedParameters& np = NamedParameters())
       : mesh_(&mesh), rows_(internal::vertex_rows(mesh, Named_parameters(), "heat method")) {
-    if (num_vertices(mesh) == 0 || num_faces(mesh) == 0) throw Input_error("heat method: the mesh is empty");
+    if (internal::vertex_count(mesh) == 0 || internal::face_count(mesh) == 0) throw Input_error("heat method: the mesh is empty");
     if (!CGAL::is_triangle_mesh(mesh)) throw Input_error("heat method: the mesh is not a triangle mesh (see triangulated_copy)");
     const Heat_method_mode mode = internal::dlap_options(np).heat_method_mode_or(Heat_method_mode::direct);
     using CGAL_NP = std::remove_cv_t<std::remove_reference_t<decltype(internal::cgal_parameters(np))>>;
@@ -115,14 +115,14 @@ class Heat_method_distances {
     }
     // A compact copy: vertex k of the copy is the vertex of row k (its position in vertices(mesh)).
     const auto vpm = internal::vertex_point_map(mesh, np);
-    const std::size_t n = std::size_t(num_vertices(mesh));
+    const std::size_t n = internal::vertex_count(mesh);
     std::vector<Point_3> points(n);
     for (vertex_descriptor v : vertices(mesh)) {
       const Eigen::Vector3d p = internal::to_vector3d(get(vpm, v));
       points[get(rows_, v)] = Point_3(p.x(), p.y(), p.z());
     }
     copy_ = std::make_unique<Surface_mesh>();
-    copy_->reserve(n, std::size_t(num_edges(mesh)), std::size_t(num_faces(mesh)));
+    copy_->reserve(n, internal::edge_count(mesh), internal::face_count(mesh));
     for (const Point_3& p : points) copy_->add_vertex(p);
     std::vector<Vertex_index> face;
     for (auto f : faces(mesh)) {
@@ -188,7 +188,7 @@ void exact_geodesic_distances(const Surface_mesh& triangle_mesh, Vertex_index so
 template <class PolygonMesh, class NamedParameters = Named_parameters>
 typename boost::graph_traits<PolygonMesh>::vertex_descriptor nearest_vertex(const PolygonMesh& mesh, const Point_3& p,
                                                                             const NamedParameters& np = NamedParameters()) {
-  if (num_vertices(mesh) == 0) throw Input_error("nearest_vertex: the mesh is empty");
+  if (internal::vertex_count(mesh) == 0) throw Input_error("nearest_vertex: the mesh is empty");
   const auto vpm = internal::vertex_point_map(mesh, np);
   auto best = *vertices(mesh).begin();
   double best_d = std::numeric_limits<double>::infinity();

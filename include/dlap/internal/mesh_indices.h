@@ -3,12 +3,12 @@
 // the vertex positions, read from CGAL-style named parameters.
 //
 // Rows are the vertex_index_map / face_index_map of the named parameters when given (checked to
-// be a bijection onto 0..n-1), else the position in vertices(mesh) / faces(mesh). Not CGAL's
+// be a bijection onto 0..n-1), else the position in vertices(mesh) / faces(mesh); n is the
+// number of elements in vertices(mesh) / faces(mesh). Neither CGAL's num_vertices(mesh) nor
 // get_initialized_vertex_index_map: on a CGAL::Surface_mesh with removed, uncollected elements
-// it returns the mesh's own index (size_t(v), not below num_vertices(mesh)) without repair, and
-// CGAL 5.5's dynamic maps of a const Surface_mesh are vectors of num_vertices(mesh) entries
-// indexed by size_t(v), i.e. out of bounds there too. For a Surface_mesh without removed
-// elements the position is size_t(v), the rows dlap has always used.
+// num_vertices() counts the removed ones too (it bounds the indices) and the index map is
+// size_t(v), valid in CGAL's sense but with gaps, i.e. empty rows for removed vertices. For a
+// Surface_mesh without removed elements the position is size_t(v), the rows dlap always used.
 #ifndef DLAP_INTERNAL_MESH_INDICES_H
 #define DLAP_INTERNAL_MESH_INDICES_H
 
@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -71,12 +72,33 @@ struct Row_storage<CGAL::Surface_mesh<Point>, Key, DynamicTag> {
   }
 };
 
+// The number of vertices / faces / edges in vertices(mesh) / faces(mesh) / edges(mesh).
 template <class PolygonMesh>
-std::size_t vertex_capacity(const PolygonMesh& mesh) { return std::size_t(num_vertices(mesh)); }
+std::size_t vertex_count(const PolygonMesh& mesh) {
+  return std::size_t(std::distance(vertices(mesh).begin(), vertices(mesh).end()));
+}
+template <class Point>
+std::size_t vertex_count(const CGAL::Surface_mesh<Point>& mesh) { return std::size_t(mesh.number_of_vertices()); }
+template <class PolygonMesh>
+std::size_t face_count(const PolygonMesh& mesh) {
+  return std::size_t(std::distance(faces(mesh).begin(), faces(mesh).end()));
+}
+template <class Point>
+std::size_t face_count(const CGAL::Surface_mesh<Point>& mesh) { return std::size_t(mesh.number_of_faces()); }
+template <class PolygonMesh>
+std::size_t edge_count(const PolygonMesh& mesh) {
+  return std::size_t(std::distance(edges(mesh).begin(), edges(mesh).end()));
+}
+template <class Point>
+std::size_t edge_count(const CGAL::Surface_mesh<Point>& mesh) { return std::size_t(mesh.number_of_edges()); }
+
+// Storage bounds: num_vertices() / num_faces() count removed elements of a Surface_mesh too.
+template <class PolygonMesh>
+std::size_t vertex_capacity(const PolygonMesh& mesh) { return vertex_count(mesh); }
 template <class Point>
 std::size_t vertex_capacity(const CGAL::Surface_mesh<Point>& mesh) { return std::size_t(mesh.num_vertices()); }
 template <class PolygonMesh>
-std::size_t face_capacity(const PolygonMesh& mesh) { return std::size_t(num_faces(mesh)); }
+std::size_t face_capacity(const PolygonMesh& mesh) { return face_count(mesh); }
 template <class Point>
 std::size_t face_capacity(const CGAL::Surface_mesh<Point>& mesh) { return std::size_t(mesh.num_faces()); }
 
@@ -110,7 +132,7 @@ template <class PolygonMesh, class NamedParameters>
 auto vertex_rows(const PolygonMesh& mesh, const NamedParameters& np, const std::string& who) {
   using Vertex = typename boost::graph_traits<PolygonMesh>::vertex_descriptor;
   auto rows = Row_storage<PolygonMesh, Vertex, CGAL::dynamic_vertex_property_t<std::size_t>>::make(mesh, vertex_capacity(mesh));
-  fill_rows(rows, vertices(mesh), std::size_t(num_vertices(mesh)),
+  fill_rows(rows, vertices(mesh), vertex_count(mesh),
             CGAL::parameters::get_parameter(cgal_parameters(np), CGAL::internal_np::vertex_index), who, "vertex");
   return rows;
 }
@@ -120,7 +142,7 @@ template <class PolygonMesh, class NamedParameters>
 auto face_rows(const PolygonMesh& mesh, const NamedParameters& np, const std::string& who) {
   using Face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
   auto rows = Row_storage<PolygonMesh, Face, CGAL::dynamic_face_property_t<std::size_t>>::make(mesh, face_capacity(mesh));
-  fill_rows(rows, faces(mesh), std::size_t(num_faces(mesh)),
+  fill_rows(rows, faces(mesh), face_count(mesh),
             CGAL::parameters::get_parameter(cgal_parameters(np), CGAL::internal_np::face_index), who, "face");
   return rows;
 }

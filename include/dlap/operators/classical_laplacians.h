@@ -40,13 +40,13 @@
 namespace dlap {
 
 /// L_COMBI of the face graph of a polygon mesh (on a digital surface, face i = surfel i: two
-/// surfels are adjacent when they share a linel): an n x n sparse matrix, n = num_faces(mesh),
+/// surfels are adjacent when they share a linel): an n x n sparse matrix, n the number of faces,
 /// row of face f = the face_index_map of `np` (default: position in faces(mesh)). Throws
 /// Input_error for a mesh without faces.
 template <class PolygonMesh, class NamedParameters = Named_parameters>
 Eigen::SparseMatrix<double> combinatorial_laplacian(const PolygonMesh& mesh, const NamedParameters& np = NamedParameters()) {
   using face_descriptor = typename boost::graph_traits<PolygonMesh>::face_descriptor;
-  const Eigen::Index n = Eigen::Index(num_faces(mesh));
+  const Eigen::Index n = Eigen::Index(internal::face_count(mesh));
   if (n == 0) throw Input_error("L_COMBI: the surface is empty");
   const auto row = internal::face_rows(mesh, np, "L_COMBI");
   std::vector<Eigen::Triplet<double>> triplets;
@@ -75,7 +75,7 @@ template <class TriangleMesh, class NamedParameters = Named_parameters>
 void cotangent_laplacian(const TriangleMesh& mesh, Eigen::SparseMatrix<double>& Q, Eigen::VectorXd& D,
                          const NamedParameters& np = NamedParameters()) {
   if (!CGAL::is_triangle_mesh(mesh)) throw Input_error("L_COT: the mesh is not a triangle mesh");
-  const Eigen::Index n = Eigen::Index(num_vertices(mesh));
+  const Eigen::Index n = Eigen::Index(internal::vertex_count(mesh));
   if (n == 0) throw Input_error("L_COT: the mesh is empty");
   const auto vpm = internal::vertex_point_map(mesh, np);
   const auto row = internal::vertex_rows(mesh, np, "L_COT");
@@ -143,7 +143,7 @@ Point_heat_laplacian mesh_heat_laplacian(const TriangleMesh& mesh, const NamedPa
   cotangent_laplacian(mesh, Q, D, np);
   const auto vpm = internal::vertex_point_map(mesh, np);
   const auto row = internal::vertex_rows(mesh, np, "L_MESH");
-  std::vector<Eigen::Vector3d> points(std::size_t(num_vertices(mesh)));
+  std::vector<Eigen::Vector3d> points(internal::vertex_count(mesh));
   for (auto v : vertices(mesh)) points[get(row, v)] = internal::to_vector3d(get(vpm, v));
   return Point_heat_laplacian(std::move(points), std::vector<double>(D.data(), D.data() + D.size()), *options.t_value(),
                               options.tolerance_or(0.0));

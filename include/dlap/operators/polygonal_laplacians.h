@@ -260,7 +260,7 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, const 
   using face_descriptor = typename boost::graph_traits<PolygonMesh>::face_descriptor;
   if (!(lambda >= 0.0) || !std::isfinite(lambda))
     throw Input_error(name + ": lambda must be a finite number >= 0 (got " + std::to_string(lambda) + ")");
-  const std::size_t nv = std::size_t(num_vertices(mesh));
+  const std::size_t nv = vertex_count(mesh);
   std::vector<face_descriptor> faces_list;
   for (face_descriptor f : faces(mesh)) faces_list.push_back(f);
   const std::size_t nf = faces_list.size();

@@ -64,8 +64,8 @@ class Rloc_laplacian {
     const double r = r_;
     if (!(r > 0) || !std::isfinite(r))
       throw Input_error("L_R-LOC: the radius r must be a positive finite number (parameters::radius)");
-    const std::size_t n = std::size_t(num_vertices(mesh));
-    if (n == 0 || num_faces(mesh) == 0) throw Input_error("L_R-LOC: the mesh is empty");
+    const std::size_t n = internal::vertex_count(mesh);
+    if (n == 0 || internal::face_count(mesh) == 0) throw Input_error("L_R-LOC: the mesh is empty");
     if (!CGAL::is_triangle_mesh(mesh)) throw Input_error("L_R-LOC: the mesh is not a triangle mesh");
     // Q and D (about 7 entries a row), points, order, weights and the grid's buckets.
     check_memory(double(n) * (7.0 * 16.0 + 24.0 + 8.0 + 8.0 + 8.0 + 64.0),
@@ -163,7 +163,7 @@ class Rloc_laplacian {
   template <class TriangleMesh, class InputMap, class OutputMap, class NamedParameters = Named_parameters>
   void apply(const TriangleMesh& mesh, const InputMap& u, OutputMap result,
              const NamedParameters& np = NamedParameters()) const {
-    if (std::size_t(num_vertices(mesh)) != size()) throw Input_error("L_R-LOC: the mesh does not match the operator");
+    if (internal::vertex_count(mesh) != size()) throw Input_error("L_R-LOC: the mesh does not match the operator");
     const auto row = internal::vertex_rows(mesh, np, "L_R-LOC");
     Eigen::MatrixXd values(Eigen::Index(size()), 1);
     for (auto v : vertices(mesh)) values(Eigen::Index(get(row, v)), 0) = get(u, v);
