@@ -100,7 +100,7 @@ nlohmann::json estimate_mean_curvature(const std::string& estimator, const Digit
     info = {{"radius", s.radius}};
   } else if (estimator == "rloc") {
     const double r = p.radius ? *p.radius : rloc_radius(surface.h());
-    const Rloc_laplacian L(make_dual_triangulation(surface), r);
+    const Rloc_laplacian L(make_dual_triangulation(surface), dlap::parameters::radius(r));
     mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
     info = {{"r", r}};
   } else if (estimator == "ii") {

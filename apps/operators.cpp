@@ -105,12 +105,12 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
     info_ = {{"nonzeros", L->nonZeros()}, {"triangles", g.number_of_faces()}};
     apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
   } else if (name == "mesh" || name == "mesh-p") {
-    auto L = std::make_shared<Point_heat_laplacian>(mesh_heat_laplacian(gamma(), parameters.t, parameters.tolerance));
+    auto L = std::make_shared<Point_heat_laplacian>(mesh_heat_laplacian(gamma(), dlap::parameters::t(parameters.t).tolerance(parameters.tolerance)));
     info_ = {{"t", parameters.t}, {"tolerance", parameters.tolerance}};
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
   } else if (name == "rloc" || name == "rloc-p") {
-    auto L = std::make_shared<Rloc_laplacian>(gamma(), parameters.r,
-                                              parameters.area_weighted ? Rloc_weights::area : Rloc_weights::uniform);
+    auto L = std::make_shared<Rloc_laplacian>(gamma(), dlap::parameters::radius(parameters.r).rloc_weights(
+                                                           parameters.area_weighted ? Rloc_weights::area : Rloc_weights::uniform));
     info_ = {{"r", parameters.r}, {"weights", parameters.area_weighted ? "area" : "uniform"}};
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
   } else {  // quad, quad-p, degoes: on the pointels (vertex i of ∂_h M)
@@ -130,10 +130,10 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
     const auto points = CGAL::make_property_map(positions);
     Polygonal_laplacian pieces;
     if (name == "degoes") {
-      pieces = de_goes_laplacian(surface, points, digital_surface.normal_map());
+      pieces = de_goes_laplacian(surface, dlap::parameters::vertex_point_map(points).face_normal_map(digital_surface.normal_map()));
       info_ = {{"lambda", de_goes_default_lambda}, {"corrected_normals", "estimated"}};
     } else {
-      pieces = alexa_wardetzky_laplacian(surface, points);
+      pieces = alexa_wardetzky_laplacian(surface, dlap::parameters::vertex_point_map(points));
       info_ = {{"lambda", alexa_wardetzky_default_lambda}};
     }
     auto L = std::make_shared<Eigen::SparseMatrix<double>>(pieces.laplacian());

@@ -45,7 +45,7 @@ enum Operator { quad = 0, de_goes_ii = 1 };
 dlap::Polygonal_laplacian build(const Sphere_case& s, Operator op) {
   const dlap::Surface_mesh& mesh = s.surface.mesh();
   return op == quad ? dlap::alexa_wardetzky_laplacian(mesh)
-                    : dlap::de_goes_laplacian(mesh, mesh.points(), s.surface.normal_map());
+                    : dlap::de_goes_laplacian(mesh, dlap::parameters::face_normal_map(s.surface.normal_map()));
 }
 
 void counters(benchmark::State& state, const Sphere_case& s, const dlap::Polygonal_laplacian& P) {
