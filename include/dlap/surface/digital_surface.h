@@ -54,7 +54,7 @@ struct Surfel {
 /// Digital topology used to glue surfels at non-manifold places (see the file comment).
 enum class Adjacency { interior_6, interior_18 };
 
-/// Options of make_digital_surface().
+/// Options of Digital_surface and make_digital_surface_mesh().
 struct Digital_surface_options {
   Adjacency adjacency = Adjacency::interior_6;  ///< gluing at non-manifold linels and pointels
   bool parallel = true;  ///< scan the volume on all cores (TBB)
@@ -158,20 +158,15 @@ Surfel next_surfel_across_linel(const Volume& volume, const Surfel& s, int b, in
 
 }  // namespace internal
 
-/// Builds the quad mesh of ∂_h M of `volume` into `mesh` (cleared first), for any voxel
-/// storage; Digital_surface (below) owns one built this way. Face i is the i-th surfel in the
-/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Adds the
-/// face properties centroid, trivial normal and surfel. Returns the voxel-face index.
-/// Throws Input_error when the volume has no inside voxel.
+namespace internal {
+
+// Step 1 of the builder: the keys of every surfel, slab by slab (z), in key order. Throws
+// Input_error when there is none.
 template <class Storage>
-Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Surface_mesh& mesh,
-                                  const Digital_surface_options& options = {}) {
+std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, const Surfel_index& key_maker, bool parallel) {
   const Lattice_point lo = volume.lower();
   const std::array<int, 3> dims = volume.dims();
   const std::size_t nx = std::size_t(dims[0]), ny = std::size_t(dims[1]), nz = std::size_t(dims[2]);
-  const Surfel_index key_maker(lo, dims, {});
-
-  // 1. Surfels, slab by slab (z), in key order.
   std::vector<std::vector<std::uint64_t>> slab_keys(nz);
   auto scan_slab = [&](std::size_t k) {
     std::vector<std::uint64_t>& keys = slab_keys[k];
@@ -190,7 +185,7 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
       }
     }
   };
-  if (options.parallel)
+  if (parallel)
     tbb::parallel_for(std::size_t(0), nz, scan_slab);
   else
     for (std::size_t k = 0; k < nz; ++k) scan_slab(k);
@@ -204,24 +199,21 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
     keys.insert(keys.end(), slab.begin(), slab.end());
     std::vector<std::uint64_t>().swap(slab);
   }
-  // Surfels from their keys (same order).
-  std::vector<Surfel> surfels(n);
-  for (std::size_t f = 0; f < n; ++f) {
-    const std::uint64_t linear = keys[f] / 6;
-    const int d = int(keys[f] % 6);
-    surfels[f].voxel = volume.point(std::size_t(linear));
-    surfels[f].axis = d / 2;
-    surfels[f].sign = (d % 2) ? 1 : -1;
-  }
-  Surfel_index index(lo, dims, std::move(keys));
+  return keys;
+}
 
-  // 2. Glue halfedges across linels: halfedge 4f + m is edge m of face f.
+// Step 2: halfedge 4f + m is edge m of face f; opposite[e] is the halfedge across its linel,
+// following the bel adjacency.
+template <class Storage>
+std::vector<std::uint32_t> glue_surfels(const Binary_volume<Storage>& volume, const std::vector<Surfel>& surfels,
+                                        const Surfel_index& index, const Digital_surface_options& options) {
+  const std::size_t n = surfels.size();
   std::vector<std::uint32_t> opposite(4 * n);
   auto glue = [&](std::size_t f) {
     const Surfel& s = surfels[f];
     for (int m = 0; m < 4; ++m) {
-      const internal::Linel_direction d = internal::halfedge_direction(s.axis, s.sign, m);
-      const Surfel t = internal::next_surfel_across_linel(volume, s, d.axis, d.sign, options.adjacency);
+      const Linel_direction d = halfedge_direction(s.axis, s.sign, m);
+      const Surfel t = next_surfel_across_linel(volume, s, d.axis, d.sign, options.adjacency);
       // From t, the same linel lies towards L - centre(t), in doubled coordinates.
       std::array<int, 3> linel{2 * s.voxel[0], 2 * s.voxel[1], 2 * s.voxel[2]};
       linel[s.axis] += s.sign;
@@ -230,7 +222,7 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
       towards[t.axis] -= t.sign;
       int b = 0;
       while (b < 3 && towards[b] == 0) ++b;
-      const int mt = internal::halfedge_toward(t.axis, t.sign, b, towards[b] > 0 ? 1 : -1);
+      const int mt = halfedge_toward(t.axis, t.sign, b, towards[b] > 0 ? 1 : -1);
       const std::optional<Face_index> g = index.face(t);
       opposite[4 * f + std::size_t(m)] = std::uint32_t(4 * std::size_t(*g) + std::size_t(mt));
     }
@@ -239,22 +231,27 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
     tbb::parallel_for(std::size_t(0), n, glue);
   else
     for (std::size_t f = 0; f < n; ++f) glue(f);
+  return opposite;
+}
 
-  // 3. Vertices: one per umbrella, i.e. per orbit of h -> opposite(next(h)) (halfedges into
-  // the same pointel). A pointel with several umbrellas becomes several vertices.
-  auto next_halfedge = [](std::uint32_t h) { return (h & ~std::uint32_t(3)) | ((h + 1) & 3); };
+inline std::uint32_t next_halfedge(std::uint32_t h) { return (h & ~std::uint32_t(3)) | ((h + 1) & 3); }
+
+// Step 3: vertices, one per umbrella, i.e. per orbit of h -> opposite(next(h)) (halfedges into
+// the same pointel): a pointel with several umbrellas becomes several vertices. Fills the
+// target vertex of every halfedge and returns the vertex positions.
+inline std::vector<Point_3> umbrella_vertices(const std::vector<Surfel>& surfels, const std::vector<std::uint32_t>& opposite,
+                                              double h, const std::array<double, 3>& origin, std::vector<std::uint32_t>& target) {
+  const std::size_t n = surfels.size();
   const std::uint32_t unassigned = ~std::uint32_t(0);
-  std::vector<std::uint32_t> target(4 * n, unassigned);
+  target.assign(4 * n, unassigned);
   std::vector<Point_3> points;
   points.reserve(n + 16);
-  const double h = volume.h();
-  const std::array<double, 3> origin = volume.origin();
   for (std::uint32_t start = 0; start < 4 * n; ++start) {
     if (target[start] != unassigned) continue;
     const std::uint32_t v = std::uint32_t(points.size());
     // Target of halfedge 4f + m is corner m + 1 of face f.
     const Surfel& s = surfels[start / 4];
-    const auto corner = internal::surfel_corners(s.sign)[(start + 1) % 4];
+    const auto corner = surfel_corners(s.sign)[(start + 1) % 4];
     std::array<double, 3> p;
     for (int a = 0; a < 3; ++a) p[a] = s.voxel[a];
     p[s.axis] += 0.5 * s.sign;
@@ -267,8 +264,13 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
       e = opposite[next_halfedge(e)];
     } while (e != start);
   }
+  return points;
+}
 
-  // 4. The Surface_mesh, wired directly (no search for existing edges: the gluing is known).
+// Step 4: the Surface_mesh, wired directly (no search for existing edges: the gluing is known).
+inline void wire_quad_mesh(const std::vector<Point_3>& points, const std::vector<std::uint32_t>& opposite,
+                           const std::vector<std::uint32_t>& target, Surface_mesh& mesh) {
+  const std::size_t n = opposite.size() / 4;
   mesh.clear();
   mesh.reserve(Surface_mesh::size_type(points.size()), Surface_mesh::size_type(2 * n), Surface_mesh::size_type(n));
   for (const Point_3& p : points) mesh.add_vertex(p);
@@ -290,12 +292,15 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
     mesh.set_halfedge(v, halfedge[e]);
     if (e % 4 == 0) mesh.set_halfedge(f, halfedge[e]);
   }
+}
 
-  // 5. Face properties.
-  auto centroids = mesh.add_property_map<Face_index, Point_3>(internal::centroid_property).first;
-  auto normals = mesh.add_property_map<Face_index, Vector_3>(internal::trivial_normal_property).first;
-  auto cells = mesh.add_property_map<Face_index, Surfel>(internal::surfel_property).first;
-  for (std::size_t i = 0; i < n; ++i) {
+// Step 5: the face properties centroid, trivial normal and surfel.
+inline void add_surfel_properties(const std::vector<Surfel>& surfels, double h, const std::array<double, 3>& origin,
+                                  Surface_mesh& mesh) {
+  auto centroids = mesh.add_property_map<Face_index, Point_3>(centroid_property).first;
+  auto normals = mesh.add_property_map<Face_index, Vector_3>(trivial_normal_property).first;
+  auto cells = mesh.add_property_map<Face_index, Surfel>(surfel_property).first;
+  for (std::size_t i = 0; i < surfels.size(); ++i) {
     const Surfel& s = surfels[i];
     const Face_index f{Surface_mesh::size_type(i)};
     std::array<double, 3> c{double(s.voxel[0]), double(s.voxel[1]), double(s.voxel[2])};
@@ -306,6 +311,33 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
     normals[f] = Vector_3(t[0], t[1], t[2]);
     cells[f] = s;
   }
+}
+
+}  // namespace internal
+
+/// Builds the quad mesh of ∂_h M of `volume` into `mesh` (cleared first), for any voxel
+/// storage; Digital_surface (below) owns one built this way. Face i is the i-th surfel in the
+/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Adds the
+/// face properties centroid, trivial normal and surfel. Returns the voxel-face index.
+/// Throws Input_error when the volume has no inside voxel.
+template <class Storage>
+Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Surface_mesh& mesh,
+                                       const Digital_surface_options& options = {}) {
+  const Surfel_index key_maker(volume.lower(), volume.dims(), {});
+  std::vector<std::uint64_t> keys = internal::surfel_keys(volume, key_maker, options.parallel);
+  std::vector<Surfel> surfels(keys.size());
+  for (std::size_t f = 0; f < keys.size(); ++f) {
+    const int d = int(keys[f] % 6);
+    surfels[f].voxel = volume.point(std::size_t(keys[f] / 6));
+    surfels[f].axis = d / 2;
+    surfels[f].sign = (d % 2) ? 1 : -1;
+  }
+  Surfel_index index(volume.lower(), volume.dims(), std::move(keys));
+  const std::vector<std::uint32_t> opposite = internal::glue_surfels(volume, surfels, index, options);
+  std::vector<std::uint32_t> target;
+  const std::vector<Point_3> points = internal::umbrella_vertices(surfels, opposite, volume.h(), volume.origin(), target);
+  internal::wire_quad_mesh(points, opposite, target, mesh);
+  internal::add_surfel_properties(surfels, volume.h(), volume.origin(), mesh);
   return index;
 }
 
