@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   dlap::install_interrupt_handlers();  // SIGINT/SIGTERM: remove temporaries, exit 130/143
   CLI::App app{"dlap: Laplace-Beltrami operator and differential geometry on digital surfaces"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "dlap 0.1.0");
+  app.set_version_flag("--version", "dlap " DLAP_VERSION_STRING);
   std::vector<dlap::cli::Command> commands;
   try {
     commands.push_back(dlap::cli::add_surface_command(app));
