@@ -1,7 +1,7 @@
 /// \file
 /// Named parameters for dlap's algorithms, in the spirit of CGAL's:
 ///
-///     dlap::estimate_ii_normals(surface, volume, normals, dlap::parameters::radius_k(3).parallel(false));
+///     dlap::estimate_ii_normals(surface, normals, dlap::parameters::radius_k(3).parallel(false));
 ///     dlap::cotangent_laplacian(polyhedron, dlap::parameters::vertex_point_map(points).vertex_index_map(ids));
 ///
 /// One value type carries every option; each function documents the ones it reads and their
