@@ -56,14 +56,7 @@ struct Curvature_command {
       if (normals == "ii") surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
       mesh.remove_property_map(ii_normals);
     }
-    if (normals == "true") {
-      if (in.shape)
-        set_true_normals(surface, *in.shape);
-      else
-        set_true_normals(surface, *in.mesh);
-    } else if (normals == "trivial") {
-      estimate_normals(surface, Normal_estimator::trivial);
-    }
+    if (normals != "ii") estimate_chosen_normals(surface, normals, in, {}, progress);
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;

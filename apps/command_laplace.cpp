@@ -85,19 +85,9 @@ struct Laplace_command {
     // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},
                               {"normals", normals}, {"extension", ext}, {"method", method}};
-    if (normals == "ii") {
-      Named_parameters ii;
-      if (radius_k) ii = ii.radius_k(*radius_k);
-      summary["radius"] = estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals"))).radius;
-    } else if (normals == "true") {
-      if (in.shape)
-        set_true_normals(surface, *in.shape);
-      else
-        set_true_normals(surface, *in.mesh);
-    } else {
-      estimate_normals(surface, Normal_estimator::trivial);
-    }
-    summary["area"] = surface.normals_info().area;
+    const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, progress);
+    if (normals == "ii") summary["radius"] = info.radius;
+    summary["area"] = info.area;
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     // The operator, timed from its construction to its result.

@@ -7,6 +7,7 @@
 #include "dlap/volume/digitization.h"
 #include "dlap/support/errors.h"
 #include "dlap/io/volume_io.h"
+#include "dlap/estimation/normal_estimation.h"
 
 namespace dlap::cli {
 
@@ -66,6 +67,21 @@ void add_input_options(CLI::App& command, Input_options& o) {
       ->group("Input");
   command.add_option("--adjacency", o.adjacency, "digital topology of the inside: 6 (default) or 18")
       ->check(CLI::IsMember({6, 18}))->group("Input");
+}
+
+Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
+                                     const std::optional<double>& radius_k, const Progress& progress) {
+  if (normals == "ii") {
+    Named_parameters ii;
+    if (radius_k) ii = ii.radius_k(*radius_k);
+    return estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals")));
+  }
+  if (normals == "true") {
+    if (in.shape) return set_true_normals(surface, *in.shape);
+    if (in.mesh) return set_true_normals(surface, *in.mesh);
+    throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
+  }
+  return estimate_normals(surface, Normal_estimator::trivial);
 }
 
 Digital_surface_options surface_options(const Input_options& options) {

@@ -72,6 +72,12 @@ Loaded_input load_input(const Input_options& options, const Progress& progress);
 
 Digital_surface_options surface_options(const Input_options& options);
 
+/// The normals of --normals ii|true|trivial (ii with R = K h^(1/3), K = `radius_k` or 2, with
+/// progress), stored in `surface` with the measures μ. Throws Input_error for true normals of
+/// an input without a known surface.
+Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
+                                     const std::optional<double>& radius_k, const Progress& progress);
+
 }  // namespace dlap::cli
 
 #endif

@@ -51,7 +51,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
-#include <boost/property_map/property_map.hpp>
+#include <CGAL/property_map.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -99,19 +99,6 @@ namespace internal {
 
 inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
 inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
-// A Face_index -> T property map over a vector the caller owns (face i is entry i).
-template <class T>
-struct Face_vector_map {
-  using key_type = Face_index;
-  using value_type = T;
-  using reference = T&;
-  using category = boost::read_write_property_map_tag;
-  std::vector<T>* values;
-  explicit Face_vector_map(std::vector<T>& v) : values(&v) {}
-  friend T get(const Face_vector_map& m, Face_index f) { return (*m.values)[std::size_t(f)]; }
-  friend void put(const Face_vector_map& m, Face_index f, const T& value) { (*m.values)[std::size_t(f)] = value; }
-};
 
 inline void check_measure_input(const Surface_mesh& mesh, const char* what) {
   if (mesh.number_of_faces() == 0) throw Input_error(std::string(what) + ": the surface is empty");
@@ -360,7 +347,7 @@ Corrected_curvature_summary estimate_corrected_mean_curvatures(const Digital_sur
                                                                const Named_parameters& np = {}) {
   const std::size_t n = surface.number_of_surfels();
   std::vector<double> mu0_values(n, 0.0), mu1_values(n, 0.0);
-  const internal::Face_vector_map<double> mu0(mu0_values), mu1(mu1_values);
+  const auto mu0 = CGAL::make_property_map(mu0_values), mu1 = CGAL::make_property_map(mu1_values);
   if (field == Corrected_normal_field::constant)
     compute_constant_corrected_measures(surface.mesh(), surface.normal_map(), mu0, mu1);
   else

@@ -62,8 +62,9 @@ II_summary estimate_ii_principal_curvatures(const Digital_surface& surface, K1Ma
   const double R = ii_radius(h, np);
   std::vector<internal::II_principal> estimates(surface.number_of_surfels());
   II_summary summary;
-  summary.radius = internal::for_each_ii_covariance<false>(
-      surface, np, "integral invariant curvature estimation",
+  summary.radius = R;
+  internal::for_each_ii_covariance<false>(
+      surface, R, np, "integral invariant curvature estimation",
       [&](std::size_t i, const Surfel&, const Eigen::Matrix3d& J, const Eigen::Vector3d&, double) {
         estimates[i] = internal::ii_principal_from_covariance(J, h, R);
       });

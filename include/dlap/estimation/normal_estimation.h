@@ -214,13 +214,15 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
 // and the II principal curvatures. For each surfel i it calls
 // visit(i, surfel, J, outward, count), with J the centred covariance in voxel units, `outward`
 // the direction that orients the normal and `count` the number of voxels |X_R| (the mean
-// of the two balls' counts for II_kernel::dgtal). R and the checks as ii_radius(); parallel
-// and cancellable through np.parallel and np.callback. `brute_force` scans the ball's
-// bounding cube instead of summing rows of runs (the reference, same integers).
+// of the two balls' counts for II_kernel::dgtal). R is the caller's ii_radius(h, np); throws
+// Input_error when the ball is larger than the shape. Parallel and cancellable through
+// np.parallel and np.callback. `brute_force` scans the ball's bounding cube instead of summing
+// rows of runs (the reference, same integers).
 template <bool brute_force, class Visit>
-double for_each_ii_covariance(const Digital_surface& surface, const Named_parameters& np, const char* what, Visit&& visit) {
+void for_each_ii_covariance(const Digital_surface& surface, double R, const Named_parameters& np, const char* what,
+                            Visit&& visit) {
   const double h = surface.h();
-  const double R = ii_radius(h, np), rho = R / h;
+  const double rho = R / h;
   const Binary_volume<>& volume = surface.volume();
   const auto cells = surface.surfel_map();
   const std::size_t n = surface.number_of_surfels();
@@ -295,7 +297,6 @@ double for_each_ii_covariance(const Digital_surface& surface, const Named_parame
   else
     for (std::size_t i = 0; i < n; i += 256) estimate_range(i, std::min(n, i + 256));
   if (cancelled) throw Error(std::string(what) + " cancelled");
-  return R;
 }
 
 // II normals and Ĥ_II (METHOD §3) from the covariances.
@@ -305,8 +306,9 @@ II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, Curvat
   const double R = ii_radius(h, np);
   std::vector<II_estimate> estimates(surface.number_of_surfels());
   II_summary summary;
-  summary.radius = for_each_ii_covariance<brute_force>(
-      surface, np, "integral invariant estimation",
+  summary.radius = R;
+  for_each_ii_covariance<brute_force>(
+      surface, R, np, "integral invariant estimation",
       [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
         estimates[i] = ii_from_covariance(J, outward, count, s, h, R);
       });
@@ -381,21 +383,6 @@ II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, Norma
   return internal::estimate_ii<true>(surface, normals, &mean_curvatures, np);
 }
 
-/// μ(s) = h^2 |n̂(s) · n_s| of any normals into `measures`; returns the estimated area Σ μ
-/// (METHOD §3). Digital_surface::set_normals() does the same for the surface's own normals.
-template <class NormalMap, class MeasureMap>
-double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures) {
-  const double h = surface.h();
-  const auto trivial = surface.trivial_normal_map();
-  double area = 0.0;
-  for (Face_index f : surface.mesh().faces()) {
-    const double mu = h * h * std::abs(get(normals, f) * trivial[f]);
-    put(measures, f, mu);
-    area += mu;
-  }
-  return area;
-}
-
 /// CGAL's jet_estimate_normals (degree 2) on the surfel centroids: the `neighbors` nearest
 /// (default 48), or all centroids within `radius` if given (then `neighbors` caps their
 /// number, 0 = no cap); oriented outward (towards the trivial normal).
@@ -406,6 +393,25 @@ void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Norma
 /// centroids within R / 2; oriented outward (towards the trivial normal).
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
+
+namespace internal {
+// Runs `estimate(normals)` (which fills a temporary face property and returns what produced it)
+// and makes the result the surface's normals; the temporary goes, and the surface stays as it
+// was when the estimator throws.
+template <class Estimate>
+Normals_info store_estimated_normals(Digital_surface& surface, Estimate&& estimate) {
+  Digital_surface::Normal_map normals =  // not const: remove_property_map takes it by reference
+      surface.mesh().add_property_map<Face_index, Vector_3>("dlap:estimated_normal").first;
+  try {
+    surface.set_normals(normals, estimate(normals));
+  } catch (...) {
+    surface.mesh().remove_property_map(normals);
+    throw;
+  }
+  surface.mesh().remove_property_map(normals);
+  return surface.normals_info();
+}
+}  // namespace internal
 
 /// The normal estimators of estimate_normals().
 enum class Normal_estimator {
@@ -420,53 +426,34 @@ enum class Normal_estimator {
 /// Returns what is also kept as surface.normals_info().
 inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator estimator = Normal_estimator::ii,
                                      const Named_parameters& np = {}) {
-  Digital_surface::Normal_map normals =
-      surface.mesh().add_property_map<Face_index, Vector_3>("dlap:estimated_normal").first;
-  Normals_info info;
-  try {
+  return internal::store_estimated_normals(surface, [&](Digital_surface::Normal_map normals) -> Normals_info {
     switch (estimator) {
       case Normal_estimator::ii: {
         const II_summary summary = estimate_ii_normals(surface, normals, np);
-        info = {"ii", summary.radius, summary.fallbacks, 0.0};
-        break;
+        return {"ii", summary.radius, summary.fallbacks, 0.0};
       }
       case Normal_estimator::trivial:
         estimate_trivial_normals(surface, normals);
-        info = {"trivial", 0.0, 0, 0.0};
-        break;
+        return {"trivial", 0.0, 0, 0.0};
       case Normal_estimator::jet:
         estimate_jet_normals(surface, normals, np);
-        info = {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
-        break;
+        return {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
       case Normal_estimator::vcm:
         estimate_vcm_normals(surface, normals, np);
-        info = {"vcm", ii_radius(surface.h(), np), 0, 0.0};
-        break;
+        return {"vcm", ii_radius(surface.h(), np), 0, 0.0};
     }
-    surface.set_normals(normals, info);
-  } catch (...) {
-    surface.mesh().remove_property_map(normals);  // the surface stays as it was
-    throw;
-  }
-  surface.mesh().remove_property_map(normals);
-  return surface.normals_info();
+    throw Input_error("estimate_normals: unknown estimator");
+  });
 }
 
 /// The true normals of a known shape (estimate_true_normals), stored in `surface` with the
 /// measures μ, as estimate_normals() does.
 template <class Shape>
 Normals_info set_true_normals(Digital_surface& surface, const Shape& shape, const Named_parameters& np = {}) {
-  Digital_surface::Normal_map normals =
-      surface.mesh().add_property_map<Face_index, Vector_3>("dlap:true_normal").first;
-  try {
+  return internal::store_estimated_normals(surface, [&](Digital_surface::Normal_map normals) -> Normals_info {
     estimate_true_normals(surface, shape, normals, np);
-    surface.set_normals(normals, {"true", 0.0, 0, 0.0});
-  } catch (...) {
-    surface.mesh().remove_property_map(normals);
-    throw;
-  }
-  surface.mesh().remove_property_map(normals);
-  return surface.normals_info();
+    return {"true", 0.0, 0, 0.0};
+  });
 }
 
 }  // namespace dlap

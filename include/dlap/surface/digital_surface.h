@@ -372,6 +372,14 @@ struct Normals_info {
   double area = 0.0;            ///< Σ μ(s), the estimated area
 };
 
+class Digital_surface;
+
+/// μ(s) = h^2 |n̂(s) · n_s| of any normals (a readable Face_index -> Vector_3 map) into
+/// `measures`; returns the estimated area Σ μ (METHOD §3). Digital_surface::set_normals() uses
+/// it for the surface's own normals.
+template <class NormalMap, class MeasureMap>
+double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures);
+
 /// The digital surface ∂_h M of a voxel set, and what is estimated on it.
 ///
 /// It owns the voxels (a Binary_volume), the quad mesh (face i is surfel i), the voxel-face
@@ -470,18 +478,11 @@ class Digital_surface {
   /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` is filled in.
   template <class NormalMap>
   void set_normals(const NormalMap& normals, Normals_info info) {
-    const double h = this->h();
+    grid_.step();  // throws for anisotropic voxels before anything changes
     Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
-    const Normal_map trivial = trivial_normal_map();
-    info.area = 0.0;
-    for (std::size_t i = 0; i < number_of_surfels(); ++i) {
-      const Face_index f = face(i);
-      const Vector_3 n = get(normals, f);
-      stored[f] = n;
-      mu[f] = h * h * std::abs(n * trivial[f]);
-      info.area += mu[f];
-    }
+    for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
+    info.area = compute_surfel_measures(*this, stored, mu);
     normals_info_ = std::move(info);
     has_normals_ = true;
   }
@@ -505,6 +506,19 @@ class Digital_surface {
   Normals_info normals_info_;
   bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
+
+template <class NormalMap, class MeasureMap>
+double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures) {
+  const double h = surface.h();
+  const auto trivial = surface.trivial_normal_map();
+  double area = 0.0;
+  for (Face_index f : surface.mesh().faces()) {
+    const double mu = h * h * std::abs(get(normals, f) * trivial[f]);
+    put(measures, f, mu);
+    area += mu;
+  }
+  return area;
+}
 
 /// V - E + F of a mesh.
 template <class PolygonMesh>
