@@ -24,6 +24,8 @@ option(DLAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(DLAP_BUILD_FUZZERS "Build the libFuzzer programs of fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
 # DLAP_USE_AVX2 (OFF) and dlap_use_cpu_flags(): see the file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_cpu_flags.cmake)
+# DLAP_PRECOMPILED_HEADERS (ON), dlap_precompile() and dlap_reuse_precompiled(): see the file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_precompiled_headers.cmake)
 
 if(DLAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -32,7 +34,18 @@ endif()
 
 find_package(CGAL 5.5 REQUIRED COMPONENTS ImageIO)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(TBB REQUIRED)
+# oneTBB is optional (DLAP_WITH_TBB): without it every loop runs serially (support/parallel.h).
+option(DLAP_WITH_TBB "Run dlap's loops in parallel on oneTBB when it is found" ON)
+set(DLAP_TBB_TARGET "")
+if(DLAP_WITH_TBB)
+  find_package(TBB QUIET)
+  if(TBB_FOUND)
+    set(DLAP_TBB_TARGET TBB::tbb)
+  endif()
+endif()
+if(NOT DLAP_TBB_TARGET)
+  message(STATUS "dlap: oneTBB off or not found: the library runs serially")
+endif()
 find_package(ZLIB REQUIRED)
 find_package(muparser REQUIRED)
 
@@ -45,10 +58,14 @@ target_include_directories(dlap PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(dlap PUBLIC cxx_std_17)
-target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen TBB::tbb
+target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen ${DLAP_TBB_TARGET}
                            PRIVATE ZLIB::ZLIB muparser::muparser)
 target_compile_options(dlap PRIVATE -Wall -Wextra)
+if(DLAP_TBB_TARGET)
+  target_compile_definitions(dlap PUBLIC DLAP_HAS_TBB=1)
+endif()
 dlap_use_cpu_flags(dlap)
+dlap_precompile(dlap)
 if(DLAP_USE_AVX2)
   # Part of dlap's usage requirements: every user of the headers must agree with the
   # library on Eigen's alignment (see cmake/dlap_cpu_flags.cmake).
@@ -70,6 +87,11 @@ install(TARGETS dlap EXPORT dlapTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/dlap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT dlapTargets NAMESPACE dlap:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dlap)
+if(DLAP_TBB_TARGET)
+  set(DLAP_HAS_TBB_CONFIG TRUE)
+else()
+  set(DLAP_HAS_TBB_CONFIG FALSE)
+endif()
 configure_package_config_file(cmake/dlapConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dlapConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dlap)
@@ -82,14 +104,25 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dlapConfig.cmake ${CMAKE_CURRENT_BINAR
 if(DLAP_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
+  # The experiments E1-E4 of METHOD §8 (not installed): `dlap study` runs them, the tests
+  # check their claims in-process.
+  file(GLOB DLAP_EXPERIMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp)
+  add_library(dlap_experiments STATIC ${DLAP_EXPERIMENT_SOURCES})
+  target_include_directories(dlap_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dlap_experiments PUBLIC dlap PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_options(dlap_experiments PRIVATE -Wall -Wextra)
+  dlap_use_cpu_flags(dlap_experiments)
+  dlap_precompile(dlap_experiments)
+
   file(GLOB DLAP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
   add_executable(dlap_cli ${DLAP_APP_SOURCES})
   set_target_properties(dlap_cli PROPERTIES OUTPUT_NAME dlap)
-  target_link_libraries(dlap_cli PRIVATE dlap CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(dlap_cli PRIVATE dlap dlap_experiments CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(dlap_cli PRIVATE -Wall -Wextra)
   # The version of `dlap --version`, from project() above: the one place it is written.
   target_compile_definitions(dlap_cli PRIVATE DLAP_VERSION_STRING="${PROJECT_VERSION}")
   dlap_use_cpu_flags(dlap_cli)
+  dlap_reuse_precompiled(dlap_cli dlap_experiments)
   install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -16,16 +16,19 @@
 namespace dlap::cli {
 namespace {
 
+// The face property of the output mesh that holds Ĥ_II (it comes with the II normals).
+constexpr const char* ii_mean_curvature_property = "f:ii_mean_curvature";
+
 struct Curvature_command {
   Input_options input;
   Output_options output;
-  Curvature_parameters parameters;
+  Mean_curvature_parameters parameters;
   std::string estimator = "lh";
   std::string normals = "ii";
   bool ascii = false;
 
   int run() const {
-    check_curvature_parameters(estimator, parameters);
+    check_mean_curvature_parameters(estimator, parameters);
     if (!output.output.empty() && !ends_with(output.output, ".ply") && !ends_with(output.output, ".off"))
       throw Input_error("cannot write " + output.output + ": the output must be a .ply file (or .off, geometry only)");
     const Progress progress(output.quiet || output.json);
@@ -60,8 +63,10 @@ struct Curvature_command {
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
-    const nlohmann::json info = estimate_mean_curvature(estimator, surface, parameters, H);
-    for (const auto& [key, value] : info.items()) summary[key] = value;
+    Mean_curvature_parameters with_ii = parameters;
+    if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
+      with_ii.ii_mean_curvature = ii_map.first;
+    add_report(summary, estimate_mean_curvature(estimator, surface, with_ii, H));
     const double seconds = progress.seconds() - start;
     summary["seconds"] = seconds;
     progress.step("estimated the mean curvature (" + estimator + ") in " + std::to_string(seconds) + " s");
@@ -74,7 +79,9 @@ struct Curvature_command {
     summary["min"] = lo;
     summary["max"] = hi;
     if (in.shape) {
-      const Curvature_error e = curvature_error(surface, *in.shape, H, true);
+      const Mean_curvature_error e =
+          mean_curvature_error(surface, *in.shape, H, mesh.add_property_map<Face_index, double>("f:truth").first,
+                               mesh.add_property_map<Face_index, double>("f:error").first);
       summary["linf"] = e.linf;
       summary["mean_error"] = e.mean;
     }
@@ -106,8 +113,8 @@ Command add_curvature_command(CLI::App& app) {
   add_output_options(*sub, command->output,
                      "write the surface (.ply: face properties mean_curvature [ii_mean_curvature truth error])");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
-  sub->add_option("--estimator", command->estimator, "the estimator:" + curvature_estimator_help())
-      ->check(CLI::IsMember(curvature_estimator_names()))->capture_default_str()->group("Estimator");
+  sub->add_option("--estimator", command->estimator, "the estimator:" + registry_help(mean_curvature_estimator_names(), mean_curvature_estimator_description))
+      ->check(CLI::IsMember(mean_curvature_estimator_names()))->capture_default_str()->group("Estimator");
   sub->add_option("--normals", command->normals, "normals that orient the estimate (and give μ for lh): ii, true, trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Estimator");
   add_curvature_options(*sub, command->parameters);

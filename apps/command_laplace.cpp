@@ -10,12 +10,12 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/operators/heat_laplacian.h"
+#include "dlap/operators/surface_operator.h"
 #include "dlap/io/mesh_output.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/shapes/ground_truth.h"
 #include "dlap/surface/surface_functions.h"
 #include "inputs.h"
-#include "operators.h"
 
 namespace dlap::cli {
 namespace {
@@ -92,7 +92,7 @@ struct Laplace_command {
 
     // The operator, timed from its construction to its result.
     const double start = progress.seconds();
-    Operator_parameters op;
+    Surface_operator_parameters op;
     op.t = heat_kernel_time(h, np);
     op.r = radius ? *radius : std::cbrt(h);
     op.method = method;
@@ -100,7 +100,7 @@ struct Laplace_command {
     op.area_weighted = area_weighted;
     const Surface_operator L(operator_name, surface, xi, op);
     summary["operator"] = operator_name;
-    for (const auto& [key, value] : L.info().items()) summary[key] = value;
+    add_report(summary, L.report());
     if (!t) {
       summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
       summary["c"] = c ? *c : 0.1;
@@ -170,8 +170,8 @@ Command add_laplace_command(CLI::App& app) {
   auto* c = sub->add_option("--c", command->c, "coefficient of t = c h^alpha (default 0.1)")->group("Operator");
   auto* t = sub->add_option("--t", command->t, "absolute heat kernel time t (instead of c h^alpha)")->group("Operator");
   t->excludes(alpha)->excludes(c);
-  sub->add_option("--operator", command->operator_name, "the operator:" + operator_help())
-      ->check(CLI::IsMember(operator_names()))->capture_default_str()->group("Operator");
+  sub->add_option("--operator", command->operator_name, "the operator:" + registry_help(surface_operator_names(), surface_operator_description))
+      ->check(CLI::IsMember(surface_operator_names()))->capture_default_str()->group("Operator");
   sub->add_option("--r", command->radius, "hat radius r of rloc, rloc-p (default h^(1/3))")->group("Operator");
   sub->add_flag("--area-weighted", command->area_weighted, "rloc: area-weighted normalisation of Φ")->group("Operator");
   sub->add_option("--method", command->method, "lh: fast (exact separable convolution), dense (pairwise sum), sparse (truncated matrix)")

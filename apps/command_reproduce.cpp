@@ -22,11 +22,16 @@
 
 #include "commands.h"
 #include "dlap/support/errors.h"
-#include "study_tools.h"
+#include "experiments/study_tools.h"
 
 extern char** environ;
 
 namespace dlap::cli {
+
+using experiments::make_output_directory;
+using experiments::number;
+using experiments::run_script;
+using experiments::write_table;
 namespace {
 
 namespace fs = std::filesystem;

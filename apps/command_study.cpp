@@ -1,234 +1,20 @@
-// dlap study: the experiments of METHOD §8, one command each.
-//   dlap study consistency   E1: pointwise consistency of L_h on the unit sphere for several α (here);
-//   dlap study comparison    E2: L_h against the operators of §6 (study_comparison.cpp).
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <map>
+// dlap study: the experiments of METHOD §8, one subcommand each. The experiments themselves
+// live in experiments/ (E1 e1_consistency, E2 e2_comparison, E3 e3_curvature, E4
+// e4_spectrum); this file only maps the flags onto them.
 #include <memory>
-#include <numeric>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.h"
-#include "dlap/support/convergence.h"
-#include "dlap/shapes/ambient_functions.h"
-#include "dlap/surface/digital_surface.h"
-#include "dlap/volume/digitization.h"
-#include "dlap/support/errors.h"
-#include "dlap/operators/heat_laplacian.h"
-#include "dlap/io/mesh_output.h"
-#include "dlap/estimation/normal_estimation.h"
-#include "dlap/surface/surface_functions.h"
-#include "inputs.h"
-#include "study_tools.h"
+#include "dlap/estimation/mean_curvature_estimators.h"
+#include "dlap/operators/surface_operator.h"
+#include "experiments/e1_consistency.h"
+#include "experiments/e2_comparison.h"
+#include "experiments/e3_curvature.h"
+#include "experiments/e4_spectrum.h"
 
 namespace dlap::cli {
-namespace {
-
-namespace fs = std::filesystem;
-
-struct E1_row {
-  std::string normals;
-  double h;
-  std::size_t surfels;
-  double alpha, c, t;
-  std::string u;
-  double linf, mean_error, seconds;
-};
-
-struct E1_gamma {
-  std::string normals, u;
-  double alpha, c;
-  double gamma_linf, gamma_mean;
-  std::size_t points;
-  double h_min, h_max;
-};
-
-struct Consistency_command {
-  std::vector<double> h_list;
-  bool quick = false;
-  std::string normals = "ii";
-  std::optional<double> radius_k;
-  std::string out = "doc/results/e1";
-  std::string plot_script;
-  bool no_plot = false;
-  bool json = false;
-  bool quiet = false;
-
-  // The grid of METHOD §8 E1.
-  const std::vector<std::string> functions{"z", "x2", "ex"};
-  const std::vector<double> alphas{1.0, 2.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 12.0};
-  const std::vector<double> coefficients{0.1, 1.0};
-
-  std::vector<double> steps() const {
-    if (!h_list.empty()) return h_list;
-    if (quick) return {0.1, 0.07, 0.05, 0.035, 0.025};
-    return {0.1, 0.07, 0.05, 0.035, 0.025, 0.02, 0.014, 0.01};
-  }
-
-  std::vector<std::string> estimators() const {
-    if (normals == "both") return {"ii", "true"};
-    return {normals};
-  }
-
-  static void write_rows(const fs::path& dir, const std::vector<E1_row>& rows, const std::vector<E1_gamma>& gammas,
-                         const nlohmann::json& meta) {
-    write_table(dir / "e1.csv", [&](std::ostream& csv) {
-      csv << "normals,h,surfels,alpha,c,t,u,linf,mean_error,seconds\n";
-      for (const E1_row& r : rows)
-        csv << r.normals << ',' << number(r.h) << ',' << r.surfels << ',' << number(r.alpha) << ',' << number(r.c)
-            << ',' << number(r.t) << ',' << r.u << ',' << number(r.linf) << ',' << number(r.mean_error) << ','
-            << number(r.seconds, "%.4g") << '\n';
-    });
-    nlohmann::json j = meta;
-    j["rows"] = nlohmann::json::array();
-    for (const E1_row& r : rows)
-      j["rows"].push_back({{"normals", r.normals}, {"h", r.h}, {"surfels", r.surfels}, {"alpha", r.alpha},
-                           {"c", r.c}, {"t", r.t}, {"u", r.u}, {"linf", r.linf}, {"mean_error", r.mean_error},
-                           {"seconds", r.seconds}});
-    j["gamma"] = nlohmann::json::array();
-    for (const E1_gamma& g : gammas)
-      j["gamma"].push_back({{"normals", g.normals}, {"u", g.u}, {"alpha", g.alpha}, {"c", g.c},
-                            {"gamma_linf", g.gamma_linf}, {"gamma_mean", g.gamma_mean}, {"points", g.points},
-                            {"h_min", g.h_min}, {"h_max", g.h_max}});
-    write_table(dir / "e1.json", [&](std::ostream& file) { file << j.dump(1) << '\n'; });
-  }
-
-  std::vector<E1_gamma> fit(const std::vector<E1_row>& rows) const {
-    std::vector<E1_gamma> gammas;
-    for (const std::string& n : estimators())
-      for (const std::string& u : functions)
-        for (double c : coefficients)
-          for (double a : alphas) {
-            std::vector<double> h, linf, mean;
-            for (const E1_row& r : rows)
-              if (r.normals == n && r.u == u && r.c == c && r.alpha == a && r.linf > 0 && r.mean_error > 0)
-                h.push_back(r.h), linf.push_back(r.linf), mean.push_back(r.mean_error);
-            if (h.size() < 2) continue;
-            gammas.push_back({n, u, a, c, fitted_rate(h, linf), fitted_rate(h, mean), h.size(),
-                              *std::min_element(h.begin(), h.end()), *std::max_element(h.begin(), h.end())});
-          }
-    return gammas;
-  }
-
-  static void write_gamma(const fs::path& dir, const std::vector<E1_gamma>& gammas) {
-    write_table(dir / "gamma.csv", [&](std::ostream& csv) {
-      csv << "normals,u,alpha,c,gamma_linf,gamma_mean,points,h_min,h_max\n";
-      for (const E1_gamma& g : gammas)
-        csv << g.normals << ',' << g.u << ',' << number(g.alpha) << ',' << number(g.c) << ','
-            << number(g.gamma_linf, "%.4f") << ',' << number(g.gamma_mean, "%.4f") << ',' << g.points << ','
-            << number(g.h_min) << ',' << number(g.h_max) << '\n';
-    });
-  }
-
-  int run() const {
-    const std::vector<double> hs = steps();
-    check_steps(hs, 0.5);
-    if (radius_k && !(*radius_k > 0)) throw Input_error("--radius-k must be positive");
-    const fs::path dir = make_output_directory(out);
-
-    const Progress progress(quiet || json);
-    const Sphere_shape sphere;
-    std::vector<std::unique_ptr<Ambient_function>> us;
-    for (const std::string& name : functions) us.push_back(make_ambient_function(name));
-    nlohmann::json meta = {{"experiment", "E1"},
-                           {"description", "consistency of L_h on the unit sphere, t = c h^alpha (METHOD §8)"},
-                           {"shape", "sphere radius 1"},
-                           {"extension", "tube"},
-                           {"method", "fast"},
-                           {"h_list", hs}};
-    if (radius_k) meta["radius_k"] = *radius_k;
-
-    std::vector<E1_row> rows;
-    for (double h : hs) {
-      Digital_surface surface(gauss_digitize(sphere, h));
-      const std::size_t n = surface.number_of_surfels();
-      // The three functions as the columns of one signal, and their truth at ξ(ṡ).
-      Eigen::MatrixXd f(Eigen::Index(n), Eigen::Index(us.size())), truth(Eigen::Index(n), Eigen::Index(us.size()));
-      for (std::size_t k = 0; k < us.size(); ++k) {
-        f.col(Eigen::Index(k)) = tube_extension(surface, sphere, *us[k]);
-        truth.col(Eigen::Index(k)) = true_laplace_beltrami(surface, sphere, *us[k]);
-      }
-      progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels");
-      for (const std::string& estimator : estimators()) {
-        Named_parameters ii;
-        if (radius_k) ii = ii.radius_k(*radius_k);
-        const double area = (estimator == "ii" ? estimate_normals(surface, Normal_estimator::ii, ii)
-                                               : set_true_normals(surface, sphere)).area;
-        progress.step("  " + estimator + " normals, area " + number(area, "%.5f") + " (4π = 12.56637)");
-        for (double c : coefficients)
-          for (double a : alphas) {
-            const double start = progress.seconds();
-            const Heat_laplacian L(surface, parameters::t_coefficient(c).alpha(a));
-            const Eigen::MatrixXd lh = L.apply(f);
-            const double seconds = progress.seconds() - start;
-            std::string line = "    alpha " + fraction_label(a) + ", c " + number(c) + ": t = " + number(L.t(), "%.4g") +
-                               ", linf";
-            for (std::size_t k = 0; k < us.size(); ++k) {
-              const Eigen::VectorXd error = (lh.col(Eigen::Index(k)) - truth.col(Eigen::Index(k))).cwiseAbs();
-              rows.push_back({estimator, h, n, a, c, L.t(), functions[k], error.maxCoeff(), error.mean(), seconds});
-              line += " " + functions[k] + " " + number(error.maxCoeff(), "%.3g");
-            }
-            progress.step(line + " (" + number(seconds, "%.2f") + " s)");
-          }
-      }
-      // Rewritten after every step, so that an interrupted study keeps what it computed.
-      std::vector<E1_row> sorted = rows;
-      std::stable_sort(sorted.begin(), sorted.end(), [](const E1_row& x, const E1_row& y) { return x.normals < y.normals; });
-      write_rows(dir, sorted, fit(rows), meta);
-    }
-    const std::vector<E1_gamma> gammas = fit(rows);
-    write_gamma(dir, gammas);
-    progress.step("wrote " + (dir / "e1.csv").string() + ", e1.json and gamma.csv");
-
-    std::string skipped;
-    if (no_plot)
-      skipped = "--no-plot";
-    else
-      skipped = run_plot_script("plot_e1.py", plot_script, dir, quiet || json);
-    if (skipped.empty())
-      progress.step("plotted " + (dir / "e1_*.png").string());
-    else
-      std::cerr << "dlap: warning: plot skipped: " << skipped << std::endl;
-
-    if (json) {
-      nlohmann::json summary = {{"out", dir.string()}, {"rows", rows.size()}, {"plotted", skipped.empty()}};
-      if (!skipped.empty()) summary["plot_skipped"] = skipped;
-      summary["gamma"] = nlohmann::json::array();
-      for (const E1_gamma& g : gammas)
-        summary["gamma"].push_back({{"normals", g.normals}, {"u", g.u}, {"alpha", g.alpha}, {"c", g.c},
-                                    {"gamma_linf", g.gamma_linf}, {"gamma_mean", g.gamma_mean}});
-      std::cout << summary.dump() << std::endl;
-    } else {
-      std::cout << "E1: fitted rate gamma of err ~ h^gamma on the unit sphere (h from " << number(hs.back()) << " to "
-                << number(hs.front()) << ")\n";
-      std::cout << "normals  u    alpha  c     gamma_linf  gamma_mean\n";
-      for (const E1_gamma& g : gammas) {
-        char line[128];
-        std::snprintf(line, sizeof line, "%-8s %-4s %-6s %-5s %10.3f  %10.3f\n", g.normals.c_str(), g.u.c_str(),
-                      fraction_label(g.alpha).c_str(), number(g.c, "%g").c_str(), g.gamma_linf, g.gamma_mean);
-        std::cout << line;
-      }
-      std::cout << "tables: " << (dir / "e1.csv").string() << ", " << (dir / "e1.json").string() << ", "
-                << (dir / "gamma.csv").string() << "\n";
-      std::cout << (skipped.empty() ? "plots: " + (dir / "e1_*.png").string() : "plots: skipped (" + skipped + ")")
-                << "\n";
-    }
-    return 0;
-  }
-};
-
-}  // namespace
 
 Command add_consistency_study(CLI::App& study) {
-  auto e1 = std::make_shared<Consistency_command>();
+  auto e1 = std::make_shared<experiments::Consistency_study>();
   CLI::App* sub = study.add_subcommand(
       "consistency", "E1: l∞ and mean error of L_h u vs Δ_S u on the unit sphere, u in {z, x2, ex}, "
                      "t = c h^alpha for alpha in {1, 2/3, 1/3, 1/6, 1/12} and c in {0.1, 1}; fitted rates and plots");
@@ -246,9 +32,74 @@ Command add_consistency_study(CLI::App& study) {
   return [e1, sub]() { return sub->parsed() ? e1->run() : -1; };
 }
 
-}  // namespace dlap::cli
+Command add_comparison_study(CLI::App& study) {
+  auto e2 = std::make_shared<experiments::Comparison_study>();
+  CLI::App* sub = study.add_subcommand(
+      "comparison", "E2: l∞ and mean error of L_h and of the operators of METHOD §6 on the unit sphere, u in "
+                    "{z, x2, ex}, t = r = c h^(1/3); fitted rates and one plot per u");
+  sub->add_option("--h-list", e2->h_list, "grid steps (default 0.1 0.07 0.05 0.035 0.025 0.02)")->delimiter(',');
+  sub->add_flag("--quick", e2->quick, "h in 0.1 0.07 0.05");
+  sub->add_option("--operators", e2->operators, "the operators (default all):" + registry_help(surface_operator_names(), surface_operator_description))->delimiter(',');
+  sub->add_option("--c", e2->c, "t = c h^(1/3) for lh, mesh and mesh-p (METHOD §6: c = 1)")->capture_default_str();
+  sub->add_flag("--area-weighted", e2->area_weighted, "rloc, rloc-p: area-weighted normalisation of Φ");
+  sub->add_option("--mesh-min-h", e2->mesh_min_h, "skip L_MESH (all pairs, O(n^2)) below this h")->capture_default_str();
+  sub->add_option("--out", e2->out, "output directory (e2.csv, e2.json, gamma.csv, e2_*.png)")->capture_default_str();
+  sub->add_option("--plot-script", e2->plot_script, "the plotting script (default: scripts/plot_e2.py of the source tree)");
+  sub->add_flag("--no-plot", e2->no_plot, "write the tables only");
+  sub->add_flag("--json", e2->json, "print one JSON object (the fitted rates) instead of the table");
+  sub->add_flag("-q,--quiet", e2->quiet, "no progress lines on stderr");
+  return [e2, sub]() { return sub->parsed() ? e2->run() : -1; };
+}
 
-namespace dlap::cli {
+Command add_curvature_study(CLI::App& study) {
+  auto e3 = std::make_shared<experiments::Curvature_study>();
+  CLI::App* sub = study.add_subcommand(
+      "curvature", "E3: l∞ and mean error of the mean-curvature estimators of METHOD §7 on the Goursat surface, "
+                   "a sphere of radius 2, the torus and the ellipsoid; fitted rates, plots, Ĥ_{L_h} picture");
+  sub->add_option("--shapes", e3->shapes, "shapes (default goursat sphere torus ellipsoid)")->delimiter(',');
+  sub->add_option("--estimators", e3->estimators, "estimators (default all):" + registry_help(mean_curvature_estimator_names(), mean_curvature_estimator_description))
+      ->delimiter(',');
+  sub->add_option("--goursat-h", e3->goursat_steps, "Goursat grid steps (default 0.5 0.4 0.3 0.2 0.15 0.1)")
+      ->delimiter(',');
+  sub->add_option("--h-list", e3->other_steps, "grid steps of the other shapes (default 0.1 0.07 0.05 0.035 0.025)")
+      ->delimiter(',');
+  sub->add_flag("--quick", e3->quick, "Goursat h in 0.5 0.4 0.3, the others in 0.1 0.07 0.05");
+  sub->add_option("--radius-k", e3->radius_k, "II radius R = K h^(1/3) but on the Goursat surface")->capture_default_str();
+  sub->add_option("--c", e3->c, "lh: t = c h^(1/3) but on the Goursat surface")->capture_default_str();
+  sub->add_option("--goursat-c", e3->goursat_c, "lh: c on the Goursat surface (its smallest radius of curvature is about 2.5)")
+      ->capture_default_str();
+  sub->add_option("--goursat-radius-k", e3->goursat_radius_k, "II radius K on the Goursat surface (DGtal's reference: 3)")
+      ->capture_default_str();
+  sub->add_option("--picture-h", e3->picture_h, "h of the Goursat PLY goursat_lh.ply (Ĥ_{L_h})")->capture_default_str();
+  sub->add_option("--out", e3->out, "output directory (e3.csv, e3.json, gamma.csv, e3_*.png)")->capture_default_str();
+  sub->add_option("--plot-script", e3->plot_script, "the plotting script (default: scripts/plot_e3.py of the source tree)");
+  sub->add_flag("--no-plot", e3->no_plot, "write the tables only");
+  sub->add_flag("--json", e3->json, "print one JSON object (the fitted rates) instead of the table");
+  sub->add_flag("-q,--quiet", e3->quiet, "no progress lines on stderr");
+  return [e3, sub]() { return sub->parsed() ? e3->run() : -1; };
+}
+
+Command add_spectrum_study(CLI::App& study) {
+  auto e4 = std::make_shared<experiments::Spectrum_study>();
+  CLI::App* sub = study.add_subcommand(
+      "spectrum", "E4: first eigenvalues of L_h (t = h, 0.1 h^(1/3), 0.1 h) and L_COT on Γ, Γ^P on the unit sphere "
+                  "vs -l(l+1) (multiplicities 1, 3, 5, 7); tables and plots");
+  sub->add_option("--h-list", e4->h_list, "grid steps (default 0.2 0.1 0.07 0.05 0.035)")->delimiter(',');
+  sub->add_flag("--quick", e4->quick, "h in 0.2 0.1 0.07");
+  sub->add_option("--count", e4->count, "eigenvalues per operator (16: l = 0 to 3)")->capture_default_str();
+  sub->add_option("--normals", e4->normals, "normals of μ for L_h: ii or true")
+      ->check(CLI::IsMember({"ii", "true"}))->capture_default_str();
+  sub->add_option("--out", e4->out, "output directory (e4.csv, clusters.csv, e4.json, e4_*.png)")->capture_default_str();
+  sub->add_option("--plot-script", e4->plot_script, "the plotting script (default: scripts/plot_e4.py of the source tree)");
+  sub->add_flag("--no-plot", e4->no_plot, "write the tables only");
+  sub->add_flag("--no-geodesics", e4->no_geodesics,
+                "skip the geodesic distances (heat method on the triangulated ∂_h M, Γ and Γ^P; geodesics.csv)");
+  sub->add_option("--exact-vertices", e4->exact_vertices, "exact polyhedral geodesics on meshes up to this many vertices")
+      ->capture_default_str();
+  sub->add_flag("--json", e4->json, "print one JSON object (the clusters at the finest h) instead of the table");
+  sub->add_flag("-q,--quiet", e4->quiet, "no progress lines on stderr");
+  return [e4, sub]() { return sub->parsed() ? e4->run() : -1; };
+}
 
 Command add_study_command(CLI::App& app) {
   CLI::App* study = app.add_subcommand("study", "Reproduce the experiments of METHOD §8 (one subcommand each)");

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <variant>
 
 #include "commands.h"
 #include "dlap/surface/digital_surface.h"
@@ -27,6 +28,17 @@ void print_summary(const nlohmann::json& summary, const Output_options& options)
     return;
   }
   for (auto it = summary.begin(); it != summary.end(); ++it) std::cout << it.key() << "  " << it.value() << "\n";
+}
+
+void add_report(nlohmann::json& summary, const Report& report) {
+  for (const auto& [key, value] : report.entries())
+    std::visit([&summary, &key = key](const auto& v) { summary[key] = v; }, value);
+}
+
+std::string registry_help(const std::vector<std::string>& names, std::string (*describe)(const std::string&)) {
+  std::string text;
+  for (const std::string& name : names) text += "\n  " + name + ": " + describe(name);
+  return text;
 }
 
 namespace {

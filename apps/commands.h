@@ -7,6 +7,10 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dlap/support/report.h"
 
 namespace dlap::cli {
 
@@ -22,6 +26,12 @@ void add_output_options(CLI::App& command, Output_options& options, const std::s
 
 /// Prints a command's summary: one JSON object with --json, else "key  value" lines.
 void print_summary(const nlohmann::json& summary, const Output_options& options);
+
+/// Adds each entry of a library Report to `summary` (integers stay integers).
+void add_report(nlohmann::json& summary, const Report& report);
+
+/// "\n  name: description" for each name, for --help.
+std::string registry_help(const std::vector<std::string>& names, std::string (*describe)(const std::string&));
 
 Command add_surface_command(CLI::App& app);
 Command add_normals_command(CLI::App& app);

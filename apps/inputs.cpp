@@ -11,28 +11,6 @@
 
 namespace dlap::cli {
 
-void Progress::step(const std::string& what) const {
-  if (quiet_) return;
-  std::fprintf(stderr, "[dlap %7.2f s] %s\n", seconds(), what.c_str());
-}
-
-std::function<bool(double)> Progress::percent(const std::string& what) const {
-  if (quiet_) return [](double) { return true; };
-  // Called from worker threads: the last printed decile is shared.
-  auto last = std::make_shared<std::atomic<int>>(0);
-  return [this, what, last](double fraction) {
-    const int decile = int(fraction * 10.0);
-    int seen = last->load();
-    while (decile > seen) {
-      if (last->compare_exchange_weak(seen, decile)) {
-        step(what + ": " + std::to_string(10 * decile) + "%");
-        break;
-      }
-    }
-    return true;
-  };
-}
-
 void add_input_options(CLI::App& command, Input_options& o) {
   auto* shape = command.add_option("--shape", o.shape, "built-in implicit shape (default: sphere)")
                     ->check(CLI::IsMember({"sphere", "ellipsoid", "torus", "goursat"}))

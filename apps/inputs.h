@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 
 #include <Eigen/Core>
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -17,6 +16,7 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/io/mesh_input.h"
+#include "dlap/support/progress.h"
 
 namespace dlap::cli {
 
@@ -39,23 +39,6 @@ struct Input_options {
 };
 
 void add_input_options(CLI::App& command, Input_options& options);
-
-/// Progress and timing lines on stderr (silenced by --quiet).
-class Progress {
- public:
-  explicit Progress(bool quiet) : quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-  void step(const std::string& what) const;
-  /// A callback for long algorithms (named parameter `callback`): prints "what: 10%",
-  /// "what: 20%", ... on stderr; never cancels.
-  std::function<bool(double)> percent(const std::string& what) const;
-
- private:
-  bool quiet_;
-  std::chrono::steady_clock::time_point start_;
-};
 
 /// The loaded input: the voxel set and, when known, the true surface.
 struct Loaded_input {

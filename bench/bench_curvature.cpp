@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "dlap/support/parallel.h"
 #include "dlap/estimation/corrected_curvature.h"
 #include "dlap/volume/digitization.h"
 #include "dlap/estimation/ii_curvature.h"
@@ -57,7 +58,7 @@ Case& case_for(const std::string& shape, double h) {
   c->truth.resize(n);
   const auto centroids = c->surface.centroid_map();
   const Implicit_shape& s = *c->shape;
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+  dlap::internal::parallel_for_each_index(n, [&](std::size_t i) {
     const Point_3& p = centroids[Face_index(Surface_mesh::size_type(i))];
     c->truth[i] = s.mean_curvature(s.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
   });

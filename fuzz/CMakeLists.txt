@@ -33,7 +33,7 @@ set(DLAP_FUZZ_SOURCES
 add_library(dlap_fuzz_readers STATIC ${DLAP_FUZZ_SOURCES})
 target_include_directories(dlap_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(dlap_fuzz_readers PUBLIC cxx_std_17)
-target_link_libraries(dlap_fuzz_readers PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen TBB::tbb
+target_link_libraries(dlap_fuzz_readers PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen ${DLAP_TBB_TARGET}
                                         PRIVATE ZLIB::ZLIB muparser::muparser)
 target_compile_options(dlap_fuzz_readers PRIVATE -Wall -Wextra ${DLAP_FUZZ_FLAGS})
 

@@ -2,18 +2,31 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every test/test_*.cpp is one GoogleTest program, mirroring one header of include/dlap
-# (test_cli*.cpp run the dlap tool itself).
+# (test_cli*.cpp run the dlap tool itself; test_experiments.cpp checks experiments/).
+# One precompiled header for every test program (cmake/precompiled.h and GoogleTest), on an
+# empty anchor target with the tests' flags.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precompiled_anchor.cpp "")
+add_library(dlap_test_precompiled OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_anchor.cpp)
+target_link_libraries(dlap_test_precompiled PRIVATE dlap GTest::gtest)
+target_compile_options(dlap_test_precompiled PRIVATE -Wall -Wextra)
+dlap_use_cpu_flags(dlap_test_precompiled)
+dlap_precompile(dlap_test_precompiled <gtest/gtest.h>)
+
 file(GLOB DLAP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${DLAP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX MATCH "^test_cli" is_cli_test ${name})
-  if(is_cli_test AND NOT TARGET dlap_cli)
+  if((is_cli_test AND NOT TARGET dlap_cli) OR (name STREQUAL "test_experiments" AND NOT TARGET dlap_experiments))
     continue()
   endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dlap GTest::gtest GTest::gtest_main)
+  if(name STREQUAL "test_experiments")
+    target_link_libraries(${name} PRIVATE dlap_experiments)
+  endif()
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   dlap_use_cpu_flags(${name})
+  dlap_reuse_precompiled(${name} dlap_test_precompiled)
   target_compile_definitions(${name} PRIVATE DLAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   if(is_cli_test)
     find_package(nlohmann_json 3 REQUIRED)

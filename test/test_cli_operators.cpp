@@ -36,19 +36,6 @@ TEST(CliOperators, EveryOperatorReportsTheSameKeys) {
   }
 }
 
-TEST(CliOperators, ConvergenceAsTheTheoryPredicts) {
-  // t = 0.1 h^(1/3), u = z on the unit sphere (max |Δ_S z| = 2). Theory, not measured values
-  // (METHOD §6, doc/e2.md): L_h and L_MESH on Γ^P converge, so halving h reduces their error;
-  // L_COT on Γ and L_COMBI / h^2 are not consistent on a digital surface (the staircase), so
-  // their error does not vanish: it stays above max |Δ_S z| itself. The rates are the library's
-  // tests (test_classical_laplacians, test_convergence); here, that each flag reaches its operator.
-  auto linf = [](double h, const std::string& op) {
-    return json("laplace --h " + std::to_string(h) + " --operator " + op)["linf"].get<double>();
-  };
-  for (const char* op : {"lh", "mesh-p"}) EXPECT_LT(linf(0.05, op), linf(0.1, op)) << op;
-  for (const char* op : {"cot", "combi"}) EXPECT_GT(linf(0.05, op), 2.0) << op;
-}
-
 TEST(CliOperators, BadOperatorRequestsAreRejected) {
   std::string err;
   EXPECT_EQ(run("laplace --h 0.2 --operator nonsense", &err).code, 2);

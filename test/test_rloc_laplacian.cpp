@@ -3,7 +3,10 @@
 #include "dlap/operators/rloc_laplacian.h"
 
 #include <gtest/gtest.h>
+#include "dlap/support/parallel.h"
+#if DLAP_HAS_TBB
 #include <tbb/task_arena.h>
+#endif
 
 #include <cmath>
 #include <iostream>
@@ -70,6 +73,7 @@ TEST(RlocLaplacian, MatchesADenseAverage) {
   }
 }
 
+#if DLAP_HAS_TBB
 TEST(RlocLaplacian, DoesNotDependOnTheNumberOfThreads) {
   const Surface_mesh mesh = jittered_icosphere();
   const Eigen::MatrixXd u = vertex_coordinates(mesh);
@@ -78,6 +82,7 @@ TEST(RlocLaplacian, DoesNotDependOnTheNumberOfThreads) {
   tbb::task_arena(1).execute([&] { serial = L.apply(u); });
   EXPECT_EQ((L.apply(u) - serial).cwiseAbs().maxCoeff(), 0.0);
 }
+#endif
 
 TEST(RlocLaplacian, IsTheCotangentLaplacianForARadiusBelowTheEdges) {
   // φ_i(v_j) = 0 for every j != i, so Φ = I.

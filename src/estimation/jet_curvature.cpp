@@ -3,8 +3,7 @@
 #include "dlap/estimation/jet_curvature.h"
 
 #include <CGAL/Monge_via_jet_fitting.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -118,8 +117,7 @@ Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parame
     }
   };
   if (np.parallel_or(true))
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
-                      [&](const tbb::blocked_range<std::size_t>& range) { fit_range(range.begin(), range.end()); });
+    internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) { fit_range(range_begin, range_end); });
   else
     fit_range(0, n);
 

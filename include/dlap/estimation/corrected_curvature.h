@@ -47,9 +47,7 @@
 #ifndef DLAP_CORRECTED_CURVATURE_H
 #define DLAP_CORRECTED_CURVATURE_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <CGAL/property_map.h>
 
@@ -160,7 +158,7 @@ void compute_constant_corrected_measures(const Surface_mesh& mesh, const NormalM
   const std::size_t n = mesh.number_of_faces();
   std::vector<Eigen::Vector3d> u(n);
   for (std::size_t i = 0; i < n; ++i) u[i] = internal::corrected_normal(normals, Face_index(Surface_mesh::size_type(i)));
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+  internal::parallel_for_each_index(n, [&](std::size_t i) {
     const Face_index f(static_cast<Surface_mesh::size_type>(i));
     Eigen::Vector3d area = Eigen::Vector3d::Zero();
     double m1 = 0.0;
@@ -203,9 +201,9 @@ void compute_interpolated_corrected_measures(const Surface_mesh& mesh, const Nor
       throw Input_error("ICNC measures: face " + std::to_string(std::size_t(f)) + " has " + std::to_string(degree) +
                         " vertices; only triangles and quads are supported");
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+  internal::parallel_for_ranges(n, 1024, [&](std::size_t range_begin, std::size_t range_end) {
     std::vector<Eigen::Vector3d> x, uv;
-    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+    for (std::size_t i = range_begin; i < range_end; ++i) {
       const Face_index f(static_cast<Surface_mesh::size_type>(i));
       x.clear();
       uv.clear();
@@ -289,7 +287,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
     std::uint32_t current = 0;
     std::vector<std::uint32_t> queue;
   };
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  internal::Per_thread<Scratch> scratch;
   auto measure_range = [&](std::size_t begin, std::size_t end) {
     Scratch& local = scratch.local();
     if (local.stamp.size() != n) local.stamp.assign(n, 0), local.current = 0;
@@ -323,8 +321,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
     }
   };
   if (np.parallel_or(true))
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) { measure_range(r.begin(), r.end()); });
+    internal::parallel_for_ranges(n, 256, [&](std::size_t r_begin, std::size_t r_end) { measure_range(r_begin, r_end); });
   else
     measure_range(0, n);
   summary.min_faces = n;

@@ -20,8 +20,7 @@
 #ifndef DLAP_NORMAL_ESTIMATION_H
 #define DLAP_NORMAL_ESTIMATION_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Eigenvalues>
 #include <array>
@@ -292,8 +291,7 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
     if (callback && *callback && !(*callback)(double(total) / double(n))) cancelled = true;
   };
   if (np.parallel_or(true))
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) { estimate_range(r.begin(), r.end()); });
+    internal::parallel_for_ranges(n, 256, [&](std::size_t r_begin, std::size_t r_end) { estimate_range(r_begin, r_end); });
   else
     for (std::size_t i = 0; i < n; i += 256) estimate_range(i, std::min(n, i + 256));
   if (cancelled) throw Error(std::string(what) + " cancelled");
@@ -349,7 +347,7 @@ void estimate_true_normals(const Digital_surface& surface, const Shape& shape, N
     result[i] = Vector_3(v[0], v[1], v[2]);
   };
   if (np.parallel_or(true))
-    tbb::parallel_for(std::size_t(0), n, run);
+    internal::parallel_for_each_index(n, run);
   else
     for (std::size_t i = 0; i < n; ++i) run(i);
   for (std::size_t i = 0; i < n; ++i) put(normals, Digital_surface::face(i), result[i]);

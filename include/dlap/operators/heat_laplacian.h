@@ -23,9 +23,7 @@
 #ifndef DLAP_HEAT_LAPLACIAN_H
 #define DLAP_HEAT_LAPLACIAN_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/task_arena.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -175,9 +173,9 @@ inline Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   };
   // One block of planes per thread (every blocks-th plane, for balance), each with its own
   // accumulator, summed in block order: the result does not depend on the scheduling.
-  const std::size_t blocks = std::min<std::size_t>(nonempty.size(), std::size_t(std::max(1, tbb::this_task_arena::max_concurrency())));
+  const std::size_t blocks = std::min<std::size_t>(nonempty.size(), std::size_t(std::max(1, internal::max_concurrency())));
   std::vector<Workspace> workspaces(blocks);
-  tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+  internal::parallel_for_each_index(blocks, [&](std::size_t b) {
     Workspace& w = workspaces[b];
     w.accumulated = Row_matrix::Zero(Eigen::Index(n), signals);
     for (std::size_t p = b; p < nonempty.size(); p += blocks) {
@@ -240,9 +238,9 @@ inline Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) con
   Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(n), m);
   const double scale = 0.25 * h_ * h_ / (4.0 * t_);  // |ṙ - ṡ|^2 / 4t from half-lattice units
   const double C = normalization();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+  internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) {
     Eigen::VectorXd sum(m);
-    for (std::size_t s = range.begin(); s != range.end(); ++s) {
+    for (std::size_t s = range_begin; s != range_end; ++s) {
       sum.setZero();
       for (std::size_t r = 0; r < n; ++r) {
         if (r == s) continue;
@@ -277,7 +275,7 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
   };
   // Count first, so that a matrix too large for memory is refused before it is built.
   std::vector<std::size_t> counts(n, 0);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t s) { for_neighbours(s, [&](std::size_t, double) { ++counts[s]; }); });
+  internal::parallel_for_each_index(n, [&](std::size_t s) { for_neighbours(s, [&](std::size_t, double) { ++counts[s]; }); });
   double nonzeros = double(n);
   for (std::size_t c : counts) nonzeros += double(c);
   check_memory(nonzeros * 2.0 * (sizeof(double) + sizeof(int)),
@@ -286,7 +284,7 @@ inline Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool
                "use a smaller t or a larger tolerance, or apply L_h without a matrix");
   const double C = normalization();
   std::vector<std::vector<Eigen::Triplet<double>>> rows(n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t s) {
+  internal::parallel_for_each_index(n, [&](std::size_t s) {
     auto& row = rows[s];
     row.reserve(counts[s] + 1);
     const double scale_s = symmetric ? mu_[Eigen::Index(s)] : 1.0;

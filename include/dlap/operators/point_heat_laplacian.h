@@ -6,8 +6,7 @@
 #ifndef DLAP_POINT_HEAT_LAPLACIAN_H
 #define DLAP_POINT_HEAT_LAPLACIAN_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Core>
 #include <cmath>
@@ -63,9 +62,9 @@ class Point_heat_laplacian {
       for (Eigen::Index c = 0; c < m; ++c) sum[c] += k * (f(Eigen::Index(r), c) - f(Eigen::Index(w), c));
     };
     if (epsilon_ == 0.0) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) {
         Eigen::VectorXd sum(m);
-        for (std::size_t w = range.begin(); w != range.end(); ++w) {
+        for (std::size_t w = range_begin; w != range_end; ++w) {
           sum.setZero();
           for (std::size_t r = 0; r < n; ++r) add_pair(w, r, sum);
           result.row(Eigen::Index(w)) = C * sum.transpose();
@@ -78,9 +77,9 @@ class Point_heat_laplacian {
       return internal::Cell_grid::Cell{long(std::floor(p[0] / rho)), long(std::floor(p[1] / rho)), long(std::floor(p[2] / rho))};
     };
     const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(p_[i]); });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+    internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) {
       Eigen::VectorXd sum(m);
-      for (std::size_t w = range.begin(); w != range.end(); ++w) {
+      for (std::size_t w = range_begin; w != range_end; ++w) {
         sum.setZero();
         grid.for_each_around(cell_of(p_[w]), [&](std::size_t r) {
           if ((p_[r] - p_[w]).squaredNorm() <= rho * rho) add_pair(w, r, sum);

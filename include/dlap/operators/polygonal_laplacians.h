@@ -35,8 +35,7 @@
 #ifndef DLAP_POLYGONAL_LAPLACIANS_H
 #define DLAP_POLYGONAL_LAPLACIANS_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -302,8 +301,8 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, const 
     for (Eigen::Index r = 0; r < n; ++r)
       for (Eigen::Index s = 0; s < n; ++s) *out++ = K(r, s);
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 512), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+  internal::parallel_for_ranges(nf, 512, [&](std::size_t range_begin, std::size_t range_end) {
+    for (std::size_t k = range_begin; k != range_end; ++k) {
       if (vertex_offset[k + 1] - vertex_offset[k] <= 8)
         compute(std::integral_constant<int, 8>(), k);
       else
@@ -353,9 +352,9 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, const 
     columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
   };
   std::vector<std::size_t> row_size(nv);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+  internal::parallel_for_ranges(nv, 1024, [&](std::size_t range_begin, std::size_t range_end) {
     std::vector<std::size_t> columns;
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    for (std::size_t i = range_begin; i != range_end; ++i) {
       row_pattern(i, columns);
       row_size[i] = columns.size();
     }
@@ -373,9 +372,9 @@ Polygonal_laplacian assemble_polygonal_laplacian(const PolygonMesh& mesh, const 
   double* value = result.Q.valuePtr();
   outer[0] = 0;
   for (std::size_t i = 0; i < nv; ++i) outer[i + 1] = outer[i] + int(row_size[i]);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+  internal::parallel_for_ranges(nv, 1024, [&](std::size_t range_begin, std::size_t range_end) {
     std::vector<std::size_t> columns;
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    for (std::size_t i = range_begin; i != range_end; ++i) {
       row_pattern(i, columns);
       int* row_inner = inner + outer[i];
       double* row_value = value + outer[i];

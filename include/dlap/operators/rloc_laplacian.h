@@ -23,8 +23,7 @@
 #ifndef DLAP_RLOC_LAPLACIAN_H
 #define DLAP_RLOC_LAPLACIAN_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -138,9 +137,9 @@ class Rloc_laplacian {
     }
     Eigen::MatrixXd result(Eigen::Index(n), m);
     const double inv_r = 1.0 / r_, r2 = r_ * r_;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 32), [&](const tbb::blocked_range<std::size_t>& range) {
+    internal::parallel_for_ranges(n, 32, [&](std::size_t range_begin, std::size_t range_end) {
       std::vector<double> sum(static_cast<std::size_t>(signals));
-      for (std::size_t s = range.begin(); s != range.end(); ++s) {
+      for (std::size_t s = range_begin; s != range_end; ++s) {
         std::fill(sum.begin(), sum.end(), 0.0);
         const Eigen::Vector3d& ps = points_[s];
         grid_->for_each_around(cell_of(ps), [&](std::size_t j) {

@@ -1,6 +1,7 @@
 /// \file
 /// Ground truth of METHOD §4: the Laplace-Beltrami operator of an ambient function
-/// restricted to an implicit surface, and the surface quantities at projected points.
+/// restricted to an implicit surface, and the surface quantities at projected points; the
+/// spectrum of the unit sphere and of the Gaussian-kernel operator that L_h discretises.
 #ifndef DLAP_GROUND_TRUTH_H
 #define DLAP_GROUND_TRUTH_H
 
@@ -27,6 +28,19 @@ inline double laplace_beltrami_at_projection(const Implicit_shape& shape, const 
                                              const Eigen::Vector3d& x) {
   return laplace_beltrami(shape, u, shape.project(x));
 }
+
+/// The degree l of the index-th eigenvalue (from 0, in increasing |λ|) of the Laplace–Beltrami
+/// operator of the unit sphere: 0; 1 1 1; 2 (x5); ... Its eigenvalue is -l(l + 1).
+int unit_sphere_eigenvalue_degree(int index);
+
+/// The eigenvalue of degree l of the continuous Gaussian-kernel operator that L_h discretises,
+/// (L_t f)(x) = 1/(4πt²) ∫_S exp(-|x - y|² / 4t) (f(y) - f(x)) dy, on the unit sphere. By the
+/// Funk–Hecke formula (|x - y|² = 2 - 2s, s = cos θ) with s = 1 - 2tu:
+///   λ_l(t) = 1/t ∫_0^{1/t} e^{-u} (P_l(1 - 2tu) - 1) du
+/// (l = 1: -2 (1 - e^{-1/t} (1 + 1/t)); to first order in t, -l(l+1) + (t/2) l(l+1) (l(l+1) - 2)).
+/// It separates the kernel's bias (λ_l(t) + l(l+1)) from the discretisation error (λ - λ_l(t)).
+/// Simpson's rule on 4000 intervals; t > 0 (unit sphere: t in units of radius²).
+double unit_sphere_gaussian_kernel_eigenvalue(int l, double t);
 
 }  // namespace dlap
 

@@ -19,8 +19,7 @@
 #ifndef DLAP_DIGITAL_SURFACE_H
 #define DLAP_DIGITAL_SURFACE_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -186,7 +185,7 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
     }
   };
   if (parallel)
-    tbb::parallel_for(std::size_t(0), nz, scan_slab);
+    internal::parallel_for_each_index(nz, scan_slab);
   else
     for (std::size_t k = 0; k < nz; ++k) scan_slab(k);
   std::size_t n = 0;
@@ -228,7 +227,7 @@ std::vector<std::uint32_t> glue_surfels(const Binary_volume<Storage>& volume, co
     }
   };
   if (options.parallel)
-    tbb::parallel_for(std::size_t(0), n, glue);
+    internal::parallel_for_each_index(n, glue);
   else
     for (std::size_t f = 0; f < n; ++f) glue(f);
   return opposite;

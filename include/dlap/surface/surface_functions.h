@@ -12,8 +12,7 @@
 #ifndef DLAP_SURFACE_FUNCTIONS_H
 #define DLAP_SURFACE_FUNCTIONS_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Core>
 
@@ -31,8 +30,8 @@ template <class Visit>
 void for_each_centroid(const Digital_surface& surface, Visit&& visit) {
   const auto centroids = surface.centroid_map();
   const std::size_t n = surface.number_of_surfels();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+  internal::parallel_for_ranges(n, 256, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t i = r_begin; i != r_end; ++i) {
       const Point_3& c = centroids[Face_index(Surface_mesh::size_type(i))];
       visit(Eigen::Index(i), Eigen::Vector3d(c.x(), c.y(), c.z()));
     }

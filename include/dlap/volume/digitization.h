@@ -11,8 +11,7 @@
 #ifndef DLAP_DIGITIZATION_H
 #define DLAP_DIGITIZATION_H
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "dlap/support/parallel.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -93,8 +92,7 @@ Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digiti
   };
   static_assert(std::size_t(64) * 1024 % Storage::write_granularity == 0, "chunk must align with storage words");
   if (options.parallel)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks),
-                      [&](const tbb::blocked_range<std::size_t>& r) { digitize_chunks(r.begin(), r.end()); });
+    internal::parallel_for_ranges(chunks, 1, [&](std::size_t begin, std::size_t end) { digitize_chunks(begin, end); });
   else
     digitize_chunks(0, chunks);
   return volume;

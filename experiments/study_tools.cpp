@@ -1,4 +1,4 @@
-#include "study_tools.h"
+#include "experiments/study_tools.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include "dlap/support/errors.h"
 #include "dlap/io/mesh_output.h"
 
-namespace dlap::cli {
+namespace dlap::experiments {
 
 namespace fs = std::filesystem;
 
@@ -102,4 +102,4 @@ std::string run_script(const std::string& name, const std::string& override, con
   return {};
 }
 
-}  // namespace dlap::cli
+}  // namespace dlap::experiments

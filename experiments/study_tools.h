@@ -1,7 +1,7 @@
 // Pieces shared by the `dlap study` experiments: number formatting, the output directory,
 // atomic table writing and the matplotlib plotting scripts of scripts/.
-#ifndef DLAP_APPS_STUDY_TOOLS_H
-#define DLAP_APPS_STUDY_TOOLS_H
+#ifndef DLAP_EXPERIMENTS_STUDY_TOOLS_H
+#define DLAP_EXPERIMENTS_STUDY_TOOLS_H
 
 #include <filesystem>
 #include <functional>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace dlap::cli {
+namespace dlap::experiments {
 
 /// printf-style formatting of one number ("%.10g" by default).
 std::string number(double v, const char* format = "%.10g");
@@ -36,6 +36,6 @@ std::string run_plot_script(const std::string& name, const std::string& override
 std::string run_script(const std::string& name, const std::string& override, const std::vector<std::string>& args,
                        bool quiet);
 
-}  // namespace dlap::cli
+}  // namespace dlap::experiments
 
 #endif

@@ -1,10 +1,5 @@
-// dlap study spectrum: experiment E4 of METHOD §8. The first eigenvalues of L_h (symmetric
-// form A = M L_h, μ from II normals) for several schedules t(h), and of L_COT on Γ and Γ^P,
-// on the unit sphere against -l(l+1) with multiplicity 2l + 1, for a range of h; for L_h
-// also against the continuous Gaussian-kernel operator's λ_l(t), which isolates the bias of
-// the kernel from the error of the digitisation. Also the geodesic distances of CGAL's heat
-// method (direct and intrinsic Delaunay) and the exact polyhedral ones on the triangulated
-// ∂_h M, Γ and Γ^P against the great circle (geodesics.csv).
+#include "experiments/e4_spectrum.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,21 +10,21 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "commands.h"
 #include "dlap/surface/digital_surface.h"
 #include "dlap/volume/digitization.h"
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/support/errors.h"
 #include "dlap/applications/geodesics.h"
 #include "dlap/operators/heat_laplacian.h"
+#include "dlap/shapes/ground_truth.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/io/mesh_output.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/applications/spectrum.h"
-#include "inputs.h"
-#include "study_tools.h"
+#include "dlap/support/progress.h"
+#include "experiments/study_tools.h"
 
-namespace dlap::cli {
+namespace dlap::experiments {
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,40 +33,6 @@ std::string e4_number(double v, const char* format = "%.10g") {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, v);
   return buffer;
-}
-
-// The degree l of the index-th eigenvalue of the sphere (0; 1 1 1; 2 x5; ...) and -l(l+1).
-int sphere_degree(int index) {
-  int l = 0;
-  while ((l + 1) * (l + 1) <= index) ++l;
-  return l;
-}
-
-// The eigenvalue of degree l of the continuous Gaussian-kernel operator that L_h discretises,
-// (L_t f)(x) = 1/(4πt^2) ∫_S exp(-|x - y|^2 / 4t) (f(y) - f(x)) dy on the unit sphere. By the
-// Funk–Hecke formula (|x - y|^2 = 2 - 2s, s = cos θ), with s = 1 - 2tu:
-//   λ_l(t) = 1/t ∫_0^{1/t} e^{-u} (P_l(1 - 2tu) - 1) du
-// (l = 1: -2 (1 - e^{-1/t} (1 + 1/t)); to first order in t, -l(l+1) + (t/2) l(l+1) (l(l+1) - 2)).
-// It separates the kernel's bias (λ_l(t) + l(l+1)) from the discretisation error (λ - λ_l(t)).
-double gaussian_kernel_eigenvalue(int l, double t) {
-  auto legendre = [l](double s) {
-    double a = 1.0, b = s;
-    if (l == 0) return 1.0;
-    for (int k = 2; k <= l; ++k) {
-      const double c = ((2.0 * k - 1.0) * s * b - (k - 1.0) * a) / k;
-      a = b, b = c;
-    }
-    return b;
-  };
-  const double upper = std::min(1.0 / t, 60.0);  // e^-60: below double precision of the result
-  const int intervals = 4000;                     // Simpson, even
-  const double du = upper / intervals;
-  double sum = 0.0;
-  for (int i = 0; i <= intervals; ++i) {
-    const double u = i * du, w = (i == 0 || i == intervals) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-    sum += w * std::exp(-u) * (legendre(1.0 - 2.0 * t * u) - 1.0);
-  }
-  return sum * du / 3.0 / t;
 }
 
 struct E4_row {
@@ -108,19 +69,8 @@ struct E4_geodesic {
   double seconds;
 };
 
-struct Spectrum_study {
-  std::vector<double> h_list;
-  bool quick = false;
-  int count = 16;
-  std::string normals = "ii";
-  std::string out = "doc/results/e4";
-  std::string plot_script;
-  bool no_plot = false;
-  bool no_geodesics = false;
-  std::size_t exact_vertices = 8000;  // exact polyhedral geodesics up to this size (quadratic)
-  bool json = false;
-  bool quiet = false;
-
+// The schedules and the run of E4, on top of the options.
+struct Spectrum_command : Spectrum_study {
   // t = c h^α for L_h: t = h is the test setting (biased by about +12t at l = 2);
   // t = 0.1 h^(1/3) is E1's default (α = 1/3 in the article's convergence range, but t
   // shrinks slowly); t = 0.1 h sends the bias to 0 fastest.
@@ -239,17 +189,17 @@ struct Spectrum_study {
   void record(const Eigenpairs& e, double h, std::size_t n, const std::string& op, const std::string& schedule, double t,
               double seconds, std::vector<E4_row>& rows, std::vector<E4_cluster>& clusters) const {
     for (int i = 0; i < int(e.values.size()); ++i) {
-      const int l = sphere_degree(i);
+      const int l = unit_sphere_eigenvalue_degree(i);
       const double exact = l == 0 ? 0.0 : -double(l) * double(l + 1);  // not -0
       // l = 0: the exact value is 0, the "relative" error is |λ| itself.
       const double error = l == 0 ? std::abs(e.values[i]) : std::abs(e.values[i] - exact) / std::abs(exact);
-      const double kernel = std::isnan(t) ? t : gaussian_kernel_eigenvalue(l, t);
+      const double kernel = std::isnan(t) ? t : unit_sphere_gaussian_kernel_eigenvalue(l, t);
       rows.push_back({h, n, op, schedule, t, i, l, e.values[i], exact, error, seconds, e.mode, e.operations, kernel});
     }
     for (int l = 1; (l + 1) * (l + 1) <= int(e.values.size()); ++l) {
       const Eigen::VectorXd cluster = e.values.segment(l * l, 2 * l + 1);
       const double exact = -double(l) * double(l + 1), mean = cluster.mean();
-      const double kernel = std::isnan(t) ? t : gaussian_kernel_eigenvalue(l, t);
+      const double kernel = std::isnan(t) ? t : unit_sphere_gaussian_kernel_eigenvalue(l, t);
       clusters.push_back({h, n, op, schedule, t, l, mean, cluster.maxCoeff() - cluster.minCoeff(), exact,
                           std::abs(mean - exact) / std::abs(exact), kernel, std::abs(mean - kernel) / std::abs(kernel)});
     }
@@ -364,26 +314,6 @@ struct Spectrum_study {
 
 }  // namespace
 
-Command add_spectrum_study(CLI::App& study) {
-  auto e4 = std::make_shared<Spectrum_study>();
-  CLI::App* sub = study.add_subcommand(
-      "spectrum", "E4: first eigenvalues of L_h (t = h, 0.1 h^(1/3), 0.1 h) and L_COT on Γ, Γ^P on the unit sphere "
-                  "vs -l(l+1) (multiplicities 1, 3, 5, 7); tables and plots");
-  sub->add_option("--h-list", e4->h_list, "grid steps (default 0.2 0.1 0.07 0.05 0.035)")->delimiter(',');
-  sub->add_flag("--quick", e4->quick, "h in 0.2 0.1 0.07");
-  sub->add_option("--count", e4->count, "eigenvalues per operator (16: l = 0 to 3)")->capture_default_str();
-  sub->add_option("--normals", e4->normals, "normals of μ for L_h: ii or true")
-      ->check(CLI::IsMember({"ii", "true"}))->capture_default_str();
-  sub->add_option("--out", e4->out, "output directory (e4.csv, clusters.csv, e4.json, e4_*.png)")->capture_default_str();
-  sub->add_option("--plot-script", e4->plot_script, "the plotting script (default: scripts/plot_e4.py of the source tree)");
-  sub->add_flag("--no-plot", e4->no_plot, "write the tables only");
-  sub->add_flag("--no-geodesics", e4->no_geodesics,
-                "skip the geodesic distances (heat method on the triangulated ∂_h M, Γ and Γ^P; geodesics.csv)");
-  sub->add_option("--exact-vertices", e4->exact_vertices, "exact polyhedral geodesics on meshes up to this many vertices")
-      ->capture_default_str();
-  sub->add_flag("--json", e4->json, "print one JSON object (the clusters at the finest h) instead of the table");
-  sub->add_flag("-q,--quiet", e4->quiet, "no progress lines on stderr");
-  return [e4, sub]() { return sub->parsed() ? e4->run() : -1; };
-}
+int Spectrum_study::run() const { return Spectrum_command{{*this}}.run(); }
 
-}  // namespace dlap::cli
+}  // namespace dlap::experiments

@@ -1,9 +1,10 @@
-// The operators of `dlap laplace --operator` (see operators.h). This file is the one place
-// that includes every operator header, so that the other commands compile quickly.
-#include "operators.h"
+// The operator registry (see surface_operator.h). This file is the one place that includes
+// every operator header, so that its users compile quickly.
+#include "dlap/operators/surface_operator.h"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <memory>
 
 #include "dlap/operators/classical_laplacians.h"
 #include "dlap/surface/dual_triangulation.h"
@@ -14,7 +15,7 @@
 #include "dlap/operators/rloc_laplacian.h"
 #include "dlap/surface/surface_functions.h"
 
-namespace dlap::cli {
+namespace dlap {
 namespace {
 
 struct Operator_entry {
@@ -41,7 +42,7 @@ const std::vector<Operator_entry>& entries() {
 
 }  // namespace
 
-const std::vector<std::string>& operator_names() {
+const std::vector<std::string>& surface_operator_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> list;
     for (const auto& e : entries()) list.push_back(e.name);
@@ -50,25 +51,24 @@ const std::vector<std::string>& operator_names() {
   return names;
 }
 
-std::string operator_help() {
-  std::string text;
-  for (const auto& e : entries()) text += std::string("\n  ") + e.name + ": " + e.help;
-  return text;
+std::string surface_operator_description(const std::string& name) {
+  for (const auto& e : entries())
+    if (name == e.name) return e.help;
+  return {};
 }
 
-Surface_operator::Surface_operator(const std::string& name, const Digital_surface& digital_surface, const Projection& xi,
-                                   const Operator_parameters& parameters)
+Surface_operator::Surface_operator(const std::string& name, const Digital_surface& digital_surface,
+                                   const Surface_projection& xi, const Surface_operator_parameters& parameters)
     : name_(name) {
   const Surface_mesh& surface = digital_surface.mesh();
   const double h = digital_surface.h();
-  const auto& names = operator_names();
+  const auto& names = surface_operator_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw Input_error("unknown operator '" + name + "'");
   const bool projected = name.size() > 2 && name.compare(name.size() - 2, 2, "-p") == 0;
   if (projected && !xi)
     throw Input_error("operator " + name + " needs the true surface to project on (implicit shape, formula or mesh input)");
-  const Eigen::MatrixXd centroids = centroid_coordinates(digital_surface);
-  sites_ = centroids;
+  sites_ = centroid_coordinates(digital_surface);
 
   // Γ or Γ^P, shared by the operators on the dual triangulation.
   auto gamma = [&]() {
@@ -81,65 +81,72 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
 
   if (name == "lh") {
     auto L = std::make_shared<Heat_laplacian>(digital_surface, parameters::t(parameters.t));
-    info_ = {{"t", L->t()}, {"method", parameters.method}};
+    report_.set("t", L->t()).set("method", parameters.method);
     if (parameters.method == "fast") {
       apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
     } else if (parameters.method == "dense") {
       apply_ = [L](const Eigen::MatrixXd& f) { return L->apply_dense(f); };
     } else if (parameters.method == "sparse") {
       auto A = std::make_shared<Eigen::SparseMatrix<double>>(L->sparse_matrix(parameters.tolerance));
-      info_["tolerance"] = parameters.tolerance;
-      info_["cutoff"] = heat_kernel_cutoff(L->t(), parameters.tolerance);
-      info_["nonzeros"] = A->nonZeros();
+      report_.set("tolerance", parameters.tolerance)
+          .set("cutoff", heat_kernel_cutoff(L->t(), parameters.tolerance))
+          .set("nonzeros", A->nonZeros());
       apply_ = [A](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*A * f); };
     } else {
       throw Input_error("operator lh: unknown method '" + parameters.method + "' (fast, dense or sparse)");
     }
   } else if (name == "combi") {
     auto L = std::make_shared<Eigen::SparseMatrix<double>>(combinatorial_laplacian(surface) / (h * h));
-    info_ = {{"nonzeros", L->nonZeros()}, {"scale", "1/h^2"}};
+    report_.set("nonzeros", L->nonZeros()).set("scale", "1/h^2");
     apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
   } else if (name == "cot" || name == "cot-p") {
     const Surface_mesh g = gamma();
     auto L = std::make_shared<Eigen::SparseMatrix<double>>(cotangent_laplacian(g));
-    info_ = {{"nonzeros", L->nonZeros()}, {"triangles", g.number_of_faces()}};
+    report_.set("nonzeros", L->nonZeros()).set("triangles", g.number_of_faces());
     apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
   } else if (name == "mesh" || name == "mesh-p") {
     auto L = std::make_shared<Point_heat_laplacian>(mesh_heat_laplacian(gamma(), dlap::parameters::t(parameters.t).tolerance(parameters.tolerance)));
-    info_ = {{"t", parameters.t}, {"tolerance", parameters.tolerance}};
+    report_.set("t", parameters.t).set("tolerance", parameters.tolerance);
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
   } else if (name == "rloc" || name == "rloc-p") {
     auto L = std::make_shared<Rloc_laplacian>(gamma(), dlap::parameters::radius(parameters.r).rloc_weights(
                                                            parameters.area_weighted ? Rloc_weights::area : Rloc_weights::uniform));
-    info_ = {{"r", parameters.r}, {"weights", parameters.area_weighted ? "area" : "uniform"}};
+    report_.set("r", parameters.r).set("weights", parameters.area_weighted ? "area" : "uniform");
     apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
-  } else {  // quad, quad-p, degoes: on the pointels (vertex i of ∂_h M)
-    on_pointels_ = true;
-    sites_.resize(Eigen::Index(surface.number_of_vertices()), 3);
-    std::vector<Point_3> positions(surface.number_of_vertices());
-    for (Vertex_index v : surface.vertices()) {
-      const Point_3& p = surface.point(v);
-      sites_.row(Eigen::Index(std::size_t(v))) << p.x(), p.y(), p.z();
-      if (projected) {
-        const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
-        positions[std::size_t(v)] = Point_3(q[0], q[1], q[2]);
-      } else {
-        positions[std::size_t(v)] = p;
-      }
-    }
-    const auto points = CGAL::make_property_map(positions);
-    Polygonal_laplacian pieces;
-    if (name == "degoes") {
-      pieces = de_goes_laplacian(surface, dlap::parameters::vertex_point_map(points).face_normal_map(digital_surface.normal_map()));
-      info_ = {{"lambda", de_goes_default_lambda}, {"corrected_normals", "estimated"}};
-    } else {
-      pieces = alexa_wardetzky_laplacian(surface, dlap::parameters::vertex_point_map(points));
-      info_ = {{"lambda", alexa_wardetzky_default_lambda}};
-    }
-    auto L = std::make_shared<Eigen::SparseMatrix<double>>(pieces.laplacian());
-    info_["nonzeros"] = L->nonZeros();
-    apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
+  } else {  // quad, quad-p, degoes
+    build_on_pointels(digital_surface, xi, projected);
   }
 }
 
-}  // namespace dlap::cli
+// quad, quad-p, degoes: on the pointels (vertex i of ∂_h M).
+void Surface_operator::build_on_pointels(const Digital_surface& digital_surface, const Surface_projection& xi,
+                                         bool projected) {
+  const Surface_mesh& surface = digital_surface.mesh();
+  on_pointels_ = true;
+  sites_.resize(Eigen::Index(surface.number_of_vertices()), 3);
+  std::vector<Point_3> positions(surface.number_of_vertices());
+  for (Vertex_index v : surface.vertices()) {
+    const Point_3& p = surface.point(v);
+    sites_.row(Eigen::Index(std::size_t(v))) << p.x(), p.y(), p.z();
+    if (projected) {
+      const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
+      positions[std::size_t(v)] = Point_3(q[0], q[1], q[2]);
+    } else {
+      positions[std::size_t(v)] = p;
+    }
+  }
+  const auto points = CGAL::make_property_map(positions);
+  Polygonal_laplacian pieces;
+  if (name_ == "degoes") {
+    pieces = de_goes_laplacian(surface, dlap::parameters::vertex_point_map(points).face_normal_map(digital_surface.normal_map()));
+    report_.set("lambda", de_goes_default_lambda).set("corrected_normals", "estimated");
+  } else {
+    pieces = alexa_wardetzky_laplacian(surface, dlap::parameters::vertex_point_map(points));
+    report_.set("lambda", alexa_wardetzky_default_lambda);
+  }
+  auto L = std::make_shared<Eigen::SparseMatrix<double>>(pieces.laplacian());
+  report_.set("nonzeros", L->nonZeros());
+  apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };
+}
+
+}  // namespace dlap

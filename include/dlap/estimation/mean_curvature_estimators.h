@@ -1,0 +1,61 @@
+// Every mean-curvature estimator of dlap on a digital surface, chosen by name (METHOD §3, §7):
+// `dlap curvature --estimator`, experiment E3 and the tests use this registry.
+//
+// Each estimator writes Ĥ (1/length, outward normals: H > 0 on a sphere) to a face property
+// map and returns a Report of what it used (t, radius, neighbours, ...).
+#ifndef DLAP_ESTIMATION_MEAN_CURVATURE_ESTIMATORS_H
+#define DLAP_ESTIMATION_MEAN_CURVATURE_ESTIMATORS_H
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlap/shapes/implicit_shapes.h"
+#include "dlap/support/report.h"
+#include "dlap/surface/digital_surface.h"
+
+namespace dlap {
+
+/// lh, ii, jet, rloc, cnc, icnc, in the order of the documentation.
+const std::vector<std::string>& mean_curvature_estimator_names();
+/// One sentence on the estimator `name` (empty for an unknown name).
+std::string mean_curvature_estimator_description(const std::string& name);
+
+/// Ĥ per surfel (face of the digital surface), in 1/length.
+using Mean_curvature_map = Surface_mesh::Property_map<Face_index, double>;
+
+/// Absent values take each estimator's default.
+struct Mean_curvature_parameters {
+  std::optional<double> t;            ///< lh: the heat-kernel time t (length²), else t = c h^alpha
+  std::optional<double> c;            ///< lh: the coefficient c of t = c h^alpha (default 0.5)
+  std::optional<double> alpha;        ///< lh: the exponent alpha of t = c h^alpha (default 1/3)
+  std::optional<double> radius_k;     ///< ii: R = K h^(1/3) (default K = 2)
+  std::optional<double> radius;       ///< jet, cnc, icnc and rloc radius (defaults h^(1/3))
+  /// ii: Ĥ_II already computed with the II normals (estimate_ii_normals); without it, the
+  /// estimator runs the II pass itself.
+  std::optional<Mean_curvature_map> ii_mean_curvature;
+};
+
+/// Throws Input_error for an unknown estimator or a parameter that is not a positive finite
+/// number (before any heavy work).
+void check_mean_curvature_parameters(const std::string& estimator, const Mean_curvature_parameters& parameters);
+
+/// Writes Ĥ of `estimator` to `H`. `surface` holds the orienting normals and the measures
+/// (estimate_normals). Returns what the estimator used.
+Report estimate_mean_curvature(const std::string& estimator, const Digital_surface& surface,
+                               const Mean_curvature_parameters& parameters, Mean_curvature_map H);
+
+/// The error of an estimate against the truth, in 1/length.
+struct Mean_curvature_error {
+  double linf = 0;  ///< max over the surfels of |Ĥ - H(ξ(ṡ))|
+  double mean = 0;  ///< mean over the surfels of |Ĥ - H(ξ(ṡ))|
+};
+/// |Ĥ - H(ξ(ṡ))| over the surfels, against the true surface `shape`; writes H(ξ(ṡ)) and the
+/// error to `truth` and `error` when given.
+Mean_curvature_error mean_curvature_error(const Digital_surface& surface, const Implicit_shape& shape,
+                                          Mean_curvature_map H, std::optional<Mean_curvature_map> truth = {},
+                                          std::optional<Mean_curvature_map> error = {});
+
+}  // namespace dlap
+
+#endif

@@ -1,0 +1,144 @@
+// The mean-curvature registry (see mean_curvature_estimators.h): the one file that includes
+// every estimator header.
+#include "dlap/estimation/mean_curvature_estimators.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dlap/applications/mean_curvature.h"
+#include "dlap/estimation/corrected_curvature.h"
+#include "dlap/estimation/jet_curvature.h"
+#include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/operators/rloc_laplacian.h"
+#include "dlap/support/errors.h"
+#include "dlap/surface/dual_triangulation.h"
+#include "dlap/surface/surface_functions.h"
+
+namespace dlap {
+namespace {
+
+struct Estimator_entry {
+  const char* name;
+  const char* description;
+};
+
+const std::vector<Estimator_entry>& entries() {
+  static const std::vector<Estimator_entry> list = {
+      {"lh", "-1/2 n̂ · L_h x, L_h applied to the centroid coordinates (METHOD §7)"},
+      {"ii", "Integral Invariants, from the volume of the ball of radius R (METHOD §3)"},
+      {"jet", "jet fitting (CGAL Monge_via_jet_fitting, degree 2) on the centroids within R = h^(1/3)"},
+      {"rloc", "-1/2 n̂ · L_R-LOC x on Γ (hat radius r = h^(1/3))"},
+      {"cnc", "corrected normal current, constant II normals per surfel, ball R = h^(1/3)"},
+      {"icnc", "corrected normal current, II normals interpolated from the pointels, ball R = h^(1/3)"},
+  };
+  return list;
+}
+
+Named_parameters radius_parameters(const Mean_curvature_parameters& p) {
+  return p.radius ? parameters::radius(*p.radius) : Named_parameters();
+}
+
+void check_positive(const std::optional<double>& v, const std::string& name) {
+  if (v && !(*v > 0 && std::isfinite(*v))) throw Input_error(name + " must be a positive finite number");
+}
+
+Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p,
+                               Mean_curvature_map H) {
+  // Curvature needs a wider kernel than Δ_S u (heat_mean_curvature_time: c = 0.5 by default).
+  Named_parameters np;
+  if (p.t) np = np.t(*p.t);
+  if (p.c) np = np.t_coefficient(*p.c);
+  if (p.alpha) np = np.alpha(*p.alpha);
+  return Report().set("t", estimate_heat_laplacian_mean_curvature(surface, H, np));
+}
+
+Report jet_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
+  const Jet_curvature_summary s = estimate_jet_mean_curvatures(surface, H, radius_parameters(p));
+  return Report()
+      .set("radius", s.radius)
+      .set("min_neighbors", s.min_neighbors)
+      .set("max_neighbors", s.max_neighbors)
+      .set("widened", s.widened)
+      .set("failures", s.failures);
+}
+
+Report rloc_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
+  const double r = p.radius ? *p.radius : rloc_radius(surface.h());
+  const Rloc_laplacian L(make_dual_triangulation(surface), parameters::radius(r));
+  mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
+  return Report().set("r", r);
+}
+
+Report ii_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
+  if (p.ii_mean_curvature) {
+    for (Face_index f : surface.mesh().faces()) H[f] = (*p.ii_mean_curvature)[f];
+    return {};
+  }
+  // The II pass gives the normals with Ĥ_II; the normals are dropped (the surface keeps its own).
+  std::vector<Vector_3> normals(surface.number_of_surfels());
+  const II_summary s = estimate_ii_normals(surface, CGAL::make_property_map(normals), H,
+                                           p.radius_k ? parameters::radius_k(*p.radius_k) : Named_parameters());
+  return Report().set("ii_radius", s.radius).set("ii_fallbacks", s.fallbacks);
+}
+
+}  // namespace
+
+const std::vector<std::string>& mean_curvature_estimator_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    for (const auto& e : entries()) list.push_back(e.name);
+    return list;
+  }();
+  return names;
+}
+
+std::string mean_curvature_estimator_description(const std::string& name) {
+  for (const auto& e : entries())
+    if (name == e.name) return e.description;
+  return {};
+}
+
+void check_mean_curvature_parameters(const std::string& estimator, const Mean_curvature_parameters& p) {
+  const auto& names = mean_curvature_estimator_names();
+  if (std::find(names.begin(), names.end(), estimator) == names.end())
+    throw Input_error("unknown curvature estimator '" + estimator + "'");
+  check_positive(p.t, "--t");
+  check_positive(p.c, "--c");
+  check_positive(p.alpha, "--alpha");
+  check_positive(p.radius_k, "--radius-k");
+  check_positive(p.radius, "--radius");
+}
+
+Report estimate_mean_curvature(const std::string& estimator, const Digital_surface& surface,
+                               const Mean_curvature_parameters& p, Mean_curvature_map H) {
+  check_mean_curvature_parameters(estimator, p);
+  if (estimator == "lh") return heat_laplacian_estimate(surface, p, H);
+  if (estimator == "jet") return jet_estimate(surface, p, H);
+  if (estimator == "rloc") return rloc_estimate(surface, p, H);
+  if (estimator == "ii") return ii_estimate(surface, p, H);
+  const Corrected_normal_field field =
+      estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated;
+  const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(p));
+  return Report().set("radius", s.radius);
+}
+
+Mean_curvature_error mean_curvature_error(const Digital_surface& surface, const Implicit_shape& shape,
+                                          Mean_curvature_map H, std::optional<Mean_curvature_map> truth,
+                                          std::optional<Mean_curvature_map> error) {
+  const auto centroids = surface.centroid_map();
+  Mean_curvature_error e;
+  for (Face_index f : surface.mesh().faces()) {
+    const Point_3& c = centroids[f];
+    const double true_h = shape.mean_curvature(shape.project(Eigen::Vector3d(c.x(), c.y(), c.z())));
+    const double d = std::abs(H[f] - true_h);
+    e.linf = std::max(e.linf, d);
+    e.mean += d;
+    if (truth) (*truth)[f] = true_h;
+    if (error) (*error)[f] = d;
+  }
+  e.mean /= double(std::max<std::size_t>(1, surface.number_of_surfels()));
+  return e;
+}
+
+}  // namespace dlap
