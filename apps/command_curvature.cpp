@@ -29,9 +29,13 @@ struct Curvature_command {
 
   int run() const {
     check_mean_curvature_parameters(estimator, parameters);
-    if (!output.output.empty() && !ends_with(output.output, ".ply") && !ends_with(output.output, ".off"))
-      throw Input_error("cannot write " + output.output + ": the output must be a .ply file (or .off, geometry only)");
-    const Progress progress(output.quiet || output.json);
+    require_ply_output(output.output, "the mean curvatures");
+    if (estimator != "lh") reject_flags(input, {"--t", "--c", "--alpha"}, "the heat-kernel time of --estimator lh");
+    if (estimator == "lh" || estimator == "ii")
+      reject_flags(input, {"--radius"}, "the neighbourhood radius of jet, cnc, icnc and rloc");
+    if (estimator != "ii" && normals != "ii")
+      reject_flags(input, {"--radius-k"}, "the II radius of --estimator ii and --normals ii");
+    const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
     if (normals == "true" && !in.shape && !in.mesh)
       throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
@@ -97,10 +101,6 @@ struct Curvature_command {
     }
     print_summary(summary, output);
     return 0;
-  }
-
-  static bool ends_with(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
   }
 };
 

@@ -50,6 +50,12 @@ struct Laplace_command {
     if (method == "sparse" || operator_name.rfind("mesh", 0) == 0) heat_kernel_cutoff(1.0, tolerance);
     if (method != "fast" && operator_name != "lh")
       throw Input_error("--method " + method + " applies to --operator lh only");
+    const bool kernel_operator = operator_name == "lh" || operator_name.rfind("mesh", 0) == 0;
+    if (!kernel_operator) reject_flags(input, {"--t", "--c", "--alpha"}, "the heat-kernel time of lh, mesh, mesh-p");
+    if (operator_name.rfind("rloc", 0) != 0) reject_flags(input, {"--r", "--area-weighted"}, "they set R-LOC (rloc, rloc-p)");
+    if (!(operator_name == "lh" && method == "sparse") && operator_name.rfind("mesh", 0) != 0)
+      reject_flags(input, {"--tolerance"}, "the kernel tolerance of lh --method sparse, mesh and mesh-p");
+    if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
     if (radius && !(*radius > 0 && std::isfinite(*radius))) throw Input_error("--r must be a positive finite number");
     std::unique_ptr<Ambient_function> u;
     try {
@@ -58,17 +64,9 @@ struct Laplace_command {
       throw Input_error("--function " + function + ": not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula: " +
                         e.what());
     }
-    if (!output.output.empty()) {
-      const std::string& o = output.output;
-      auto ends_with = [&](const char* s) {
-        const std::string suffix(s);
-        return o.size() >= suffix.size() && o.compare(o.size() - suffix.size(), suffix.size(), suffix) == 0;
-      };
-      if (!ends_with(".ply") && !ends_with(".off"))
-        throw Input_error("cannot write " + o + ": the output must be a .ply file (or .off, geometry only)");
-    }
+    require_ply_output(output.output, "L u, the truth and the error");
 
-    const Progress progress(output.quiet || output.json);
+    const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
     const auto xi = in.projection();
     const std::string ext = extension.empty() ? (xi ? "tube" : "ambient") : extension;

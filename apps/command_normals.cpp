@@ -30,7 +30,12 @@ struct Normals_command {
   }
 
   int run() const {
-    const Progress progress(output.quiet || output.json);
+    require_ply_output(output.output, "the normals");
+    if (estimator != "ii") reject_flags(input, {"--kernel"}, "the ball of --estimator ii");
+    if (estimator != "jet") reject_flags(input, {"--neighbors"}, "the neighbourhood of --estimator jet");
+    if (estimator != "ii" && estimator != "vcm") reject_flags(input, {"--radius-k"}, "the radius rule of ii and vcm");
+    if (estimator == "trivial" || estimator == "true") reject_flags(input, {"--radius"}, "the radius of ii, vcm and jet");
+    const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
     Digital_surface surface(std::move(in.volume), surface_options(input));
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties

@@ -155,7 +155,7 @@ struct Reproduce_command {
 
     std::vector<std::string> page_args = {(dir).string()};
     if (!manual.empty()) page_args.insert(page_args.end(), {"--manual", manual});
-    const std::string skipped = run_script("results_page.py", {}, page_args, quiet || json);
+    const std::string skipped = run_script("results_page.py", {}, page_args, quiet);
     if (!skipped.empty()) {
       std::cerr << "dlap: error: writing the Results page failed: " << skipped << std::endl;
       ++failures;

@@ -68,20 +68,20 @@ struct Spectrum_command {
     } else if (t || c || alpha || evaluation != "exact") {
       throw Input_error("--t, --c, --alpha and --evaluation apply to --operator lh only");
     }
+    if (operator_name != "lh")
+      reject_flags(input, {"--normals", "--radius-k"}, "the normals of μ, which only --operator lh uses");
+    if (!(operator_name == "lh" && evaluation == "sparse"))
+      reject_flags(input, {"--kernel-tolerance"}, "the kernel tolerance of --operator lh --evaluation sparse");
+    if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
     if (!(tolerance > 0 && tolerance < 1)) throw Input_error("--tolerance must lie in (0, 1)");
     if (max_restarts < 1) throw Input_error("--max-restarts must be at least 1");
     if (subspace < 0) throw Input_error("--subspace must be >= 0 (0: automatic)");
-    if (!output.output.empty()) {
-      const std::string& o = output.output;
-      const std::string suffix = ".ply";
-      if (o.size() < suffix.size() || o.compare(o.size() - suffix.size(), suffix.size(), suffix) != 0)
-        throw Input_error("cannot write " + o + ": the eigenfunctions are written as PLY face properties (.ply)");
-    }
+    require_ply_output(output.output, "the eigenfunctions");
   }
 
   int run() const {
     check_flags();  // before any heavy work
-    const Progress progress(output.quiet || output.json);
+    const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
     const auto xi = in.projection();
     if (operator_name == "cot-p" && !xi)

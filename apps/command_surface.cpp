@@ -50,7 +50,7 @@ struct Surface_command {
   bool ascii = false;
 
   int run() const {
-    const Progress progress(output.quiet || output.json);
+    const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
     Digital_surface surface(std::move(in.volume), surface_options(input));
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties

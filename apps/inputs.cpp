@@ -12,7 +12,8 @@
 namespace dlap::cli {
 
 void add_input_options(CLI::App& command, Input_options& o) {
-  auto* shape = command.add_option("--shape", o.shape, "built-in implicit shape (default: sphere)")
+  o.command = &command;
+  auto* shape = command.add_option("--shape", o.shape, "built-in implicit shape")
                     ->check(CLI::IsMember({"sphere", "ellipsoid", "torus", "goursat"}))
                     ->group("Input");
   command.add_option("--center", o.center, "centre of the shape")->expected(3)->delimiter(',')->group("Input")
@@ -62,10 +63,21 @@ Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string
   return estimate_normals(surface, Normal_estimator::trivial);
 }
 
+void require_ply_output(const std::string& output, const std::string& what) {
+  const std::string suffix = ".ply";
+  if (!output.empty() && (output.size() < suffix.size() || output.compare(output.size() - suffix.size(), suffix.size(), suffix) != 0))
+    throw Input_error("cannot write " + output + ": " + what + " are written as PLY properties; give a .ply file");
+}
+
 Digital_surface_options surface_options(const Input_options& options) {
   Digital_surface_options s;
   s.adjacency = options.adjacency == 18 ? Adjacency::interior_18 : Adjacency::interior_6;
   return s;
+}
+
+void reject_flags(const Input_options& o, const std::vector<const char*>& flags, const std::string& why) {
+  for (const char* flag : flags)
+    if (o.command && o.command->count(flag) > 0) throw Input_error(std::string(flag) + " does not apply here: " + why);
 }
 
 namespace {
@@ -99,6 +111,28 @@ std::string shorten(double v) {
   return buffer;
 }
 
+void reject(const Input_options& o, const std::vector<const char*>& flags, const std::string& why) {
+  reject_flags(o, flags, why);
+}
+
+void check_input_kind(const Input_options& o) {
+  if (o.shape.empty() && o.formula.empty() && o.input.empty()) {
+    if (o.command) std::cout << o.command->help();
+    throw Input_error("no input: give --input FILE (a voxel image or a closed mesh), --shape NAME (sphere, "
+                      "ellipsoid, torus, goursat) or --formula F (see the flags above)");
+  }
+  const bool image = !o.input.empty() && !is_mesh_file(o.input);
+  if (!image) reject(o, {"--lower", "--upper"}, "it selects the voxels of an image (--input with an image file)");
+  if (!image || o.raw_dims.empty())
+    reject(o, {"--raw-dims", "--raw-type", "--big-endian"}, "it describes a raw image (--input FILE --raw-dims X,Y,Z)");
+  if (o.formula.empty()) reject(o, {"--bbox"}, "it bounds a --formula shape");
+  if (o.shape != "sphere") reject(o, {"--sphere-radius"}, "it is the radius of --shape sphere");
+  if (o.shape != "ellipsoid") reject(o, {"--semi-axes"}, "they are the semi-axes of --shape ellipsoid");
+  if (o.shape != "torus") reject(o, {"--major-radius", "--minor-radius"}, "it is a radius of --shape torus");
+  if (o.shape != "goursat") reject(o, {"--goursat"}, "they are the coefficients of --shape goursat");
+  if (o.shape.empty() || o.shape == "goursat") reject(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
+}
+
 }  // namespace
 
 std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection() const {
@@ -114,6 +148,7 @@ std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection(
 }
 
 Loaded_input load_input(const Input_options& o, const Progress& progress) {
+  check_input_kind(o);
   Loaded_input in;
   if (o.h) check_step(*o.h);
   if (!o.input.empty()) {
@@ -154,7 +189,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
     in.shape = std::make_shared<const Formula_shape>(o.formula, box);
     in.description = "formula " + o.formula;
   } else {
-    const std::string name = o.shape.empty() ? "sphere" : o.shape;
+    const std::string& name = o.shape;
     std::vector<double> params(o.center.begin(), o.center.end());
     if (name == "sphere") params.push_back(o.radius);
     if (name == "ellipsoid") params.insert(params.end(), o.semi_axes.begin(), o.semi_axes.end());

@@ -36,6 +36,7 @@ struct Input_options {
   bool big_endian = false;
   std::optional<double> h;  // absent: the input's default
   int adjacency = 6;
+  const CLI::App* command = nullptr;  // the subcommand these flags belong to (for --help, flag counts)
 };
 
 void add_input_options(CLI::App& command, Input_options& options);
@@ -50,7 +51,17 @@ struct Loaded_input {
   std::function<Eigen::Vector3d(const Eigen::Vector3d&)> projection() const;
 };
 
-/// Throws Input_error/Resource_error for bad flags or inputs.
+/// Throws Input_error naming the first of `flags` given to `options.command`: "FLAG does not
+/// apply here: WHY". A flag that would be ignored is an error, not a silent no-op.
+void reject_flags(const Input_options& options, const std::vector<const char*>& flags, const std::string& why);
+
+/// Throws Input_error when `output` is not a .ply file: the values of a command (normals, Lu,
+/// Ĥ, eigenfunctions) are PLY properties, and no other format written holds them.
+void require_ply_output(const std::string& output, const std::string& what);
+
+/// Throws Input_error/Resource_error for bad flags or inputs, and Input_error after printing the
+/// command's help when no input is given (no --input, --shape or --formula), or when a flag of
+/// another kind of input is given (e.g. --sphere-radius with --shape torus, --lower with a mesh).
 Loaded_input load_input(const Input_options& options, const Progress& progress);
 
 Digital_surface_options surface_options(const Input_options& options);

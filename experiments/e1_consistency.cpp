@@ -116,7 +116,7 @@ struct Consistency_command : Consistency_study {
     if (radius_k && !(*radius_k > 0)) throw Input_error("--radius-k must be positive");
     const fs::path dir = make_output_directory(out);
 
-    const Progress progress(quiet || json);
+    const Progress progress(quiet);
     const Sphere_shape sphere;
     std::vector<std::unique_ptr<Ambient_function>> us;
     for (const std::string& name : functions) us.push_back(make_ambient_function(name));
@@ -174,7 +174,7 @@ struct Consistency_command : Consistency_study {
     if (no_plot)
       skipped = "--no-plot";
     else
-      skipped = run_plot_script("plot_e1.py", plot_script, dir, quiet || json);
+      skipped = run_plot_script("plot_e1.py", plot_script, dir, quiet);
     if (skipped.empty())
       progress.step("plotted " + (dir / "e1_*.png").string());
     else

@@ -161,11 +161,11 @@ int Comparison_study::run() const {
   check();
   const std::vector<double> hs = steps();
   const fs::path dir = make_output_directory(out);
-  const Progress progress(quiet || json);
+  const Progress progress(quiet);
   // Rewritten after every step, so that an interrupted study keeps what it computed.
   const E2_result result = compute(progress, [&](const E2_result& partial) { write(dir.string(), partial); });
   progress.step("wrote " + (dir / "e2.csv").string() + ", e2.json and gamma.csv");
-  const std::string skipped = no_plot ? "--no-plot" : run_plot_script("plot_e2.py", plot_script, dir, quiet || json);
+  const std::string skipped = no_plot ? "--no-plot" : run_plot_script("plot_e2.py", plot_script, dir, quiet);
   if (skipped.empty())
     progress.step("plotted " + (dir / "e2_*.png").string());
   else

@@ -188,13 +188,13 @@ void Curvature_study::write(const std::string& out_dir, const E3_result& result)
 int Curvature_study::run() const {
   check();
   const fs::path dir = make_output_directory(out);
-  const Progress progress(quiet || json);
+  const Progress progress(quiet);
   // Rewritten after every step, so that an interrupted study keeps what it computed.
   const E3_result result =
       compute(progress, [&](const E3_result& partial) { write(dir.string(), partial); }, dir.string());
   write(dir.string(), result);
   progress.step("wrote " + (dir / "e3.csv").string() + ", e3.json and gamma.csv");
-  std::string skipped = no_plot ? "--no-plot" : run_plot_script("plot_e3.py", plot_script, dir, quiet || json);
+  std::string skipped = no_plot ? "--no-plot" : run_plot_script("plot_e3.py", plot_script, dir, quiet);
   if (skipped.empty())
     progress.step("plotted " + (dir / "e3_*.png").string());
   else

@@ -211,7 +211,7 @@ struct Spectrum_command : Spectrum_study {
     if (count < 2) throw Input_error("--count must be at least 2");
     const fs::path dir = make_output_directory(out);
 
-    const Progress progress(quiet || json);
+    const Progress progress(quiet);
     const Sphere_shape sphere;
     nlohmann::json meta = {{"experiment", "E4"},
                            {"description", "first eigenvalues of L_h (symmetric form, " + normals +
@@ -271,7 +271,7 @@ struct Spectrum_command : Spectrum_study {
     }
     progress.step("wrote " + (dir / "e4.csv").string() + ", clusters.csv, e4.json" + (no_geodesics ? "" : " and geodesics.csv"));
 
-    const std::string skipped = no_plot ? std::string("--no-plot") : run_plot_script("plot_e4.py", plot_script, dir, quiet || json);
+    const std::string skipped = no_plot ? std::string("--no-plot") : run_plot_script("plot_e4.py", plot_script, dir, quiet);
     if (skipped.empty())
       progress.step("plotted " + (dir / "e4_*.png").string());
     else

@@ -26,7 +26,7 @@ fs::path temp_dir() {
 }
 
 TEST(Cli, SurfaceJsonOnTheDefaultSphere) {
-  const Result r = run("surface --json");
+  const Result r = run("surface --shape sphere --json");
   ASSERT_EQ(r.code, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["surfels"], 1902);  // unit ball at h = 0.1
@@ -86,7 +86,7 @@ TEST(Cli, SurfaceOfAVoxelBoxIsKnownExactly) {
 
 TEST(Cli, WritesPlyAndOffAtomically) {
   const fs::path dir = temp_dir();
-  const Result r = run("surface --h 0.2 -q -o " + (dir / "s.ply").string() + " --dual " + (dir / "g.off").string() +
+  const Result r = run("surface --shape sphere --h 0.2 -q -o " + (dir / "s.ply").string() + " --dual " + (dir / "g.off").string() +
                        " --dual-projected " + (dir / "gp.ply").string());
   ASSERT_EQ(r.code, 0);
   std::ifstream ply(dir / "s.ply", std::ios::binary);
@@ -123,20 +123,20 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
     open_mesh << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
   }
   const Case cases[] = {
-      {"surface --h 0", 2, "--h must be a positive finite number"},
-      {"surface --h -0.5", 2, "--h must be a positive finite number"},
-      {"surface --h nan", 2, "--h must be a positive finite number"},
-      {"surface --h 1e-6", 3, "memory"},
+      {"surface --shape sphere --h 0", 2, "--h must be a positive finite number"},
+      {"surface --shape sphere --h -0.5", 2, "--h must be a positive finite number"},
+      {"surface --shape sphere --h nan", 2, "--h must be a positive finite number"},
+      {"surface --shape sphere --h 1e-6", 3, "memory"},
       {"surface --formula 'x+' --bbox -1,-1,-1,1,1,1", 2, "formula 'x+' does not parse"},
       {"surface --formula 'x^2+y^2+z^2+1' --bbox -1,-1,-1,1,1,1", 2, "the shape is empty in the given bounding box"},
       {"surface --input " + (dir / "missing.vol").string(), 2, "missing.vol"},
       {"surface --input " + (dir / "truncated.vol").string(), 2, "truncated.vol"},
       {"surface --input " + (dir / "open.off").string() + " --h 0.1", 2, "not closed"},
       {"surface --shape cube", 2, "--shape: cube not in {sphere,ellipsoid,torus,goursat}"},
-      {"surface --sphere-radius -1", 2, "radius must be > 0"},
-      {"surface --no-such-flag", 2, "not expected: --no-such-flag"},
-      {"surface --h 0.2 -o " + (dir / "no_dir" / "x.ply").string(), 2, "x.ply"},
-      {"surface --h 0.2 -o " + (dir / "x.stl").string(), 2, "x.stl"},
+      {"surface --shape sphere --sphere-radius -1", 2, "radius must be > 0"},
+      {"surface --shape sphere --no-such-flag", 2, "not expected: --no-such-flag"},
+      {"surface --shape sphere --h 0.2 -o " + (dir / "no_dir" / "x.ply").string(), 2, "x.ply"},
+      {"surface --shape sphere --h 0.2 -o " + (dir / "x.stl").string(), 2, "x.stl"},
       {"", 2, "A subcommand is required"},
   };
   for (const Case& c : cases) {
@@ -151,23 +151,97 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, NoInputPrintsTheHelpInsteadOfComputingASphere) {
+  for (const char* command : {"surface", "normals", "laplace", "curvature", "spectrum"}) {
+    std::string err;
+    const Result r = run(std::string(command) + " --h 0.2 --json", &err);
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_NE(r.out.find("--input"), std::string::npos) << command << ": no help on stdout\n" << r.out;
+    EXPECT_EQ(r.out.find("{\""), std::string::npos) << command << ": printed a JSON result\n" << r.out;
+    EXPECT_NE(err.find("no input: give --input FILE"), std::string::npos) << command << "\n" << err;
+  }
+}
+
+TEST(Cli, AFlagThatDoesNotApplyIsAnErrorNamingIt) {
+  const fs::path dir = temp_dir();
+  const std::string bunny = "--input " DLAP_DATA_DIR "/bunny-32.vol";
+  const std::string mesh = "--input " DLAP_DATA_DIR "/tref.off";
+  const std::pair<std::string, std::string> cases[] = {
+      {"curvature --shape sphere --h 0.2 --estimator ii --radius 0.5", "--radius does not apply"},
+      {"curvature --shape sphere --h 0.2 --estimator lh --radius 0.5", "--radius does not apply"},
+      {"curvature --shape sphere --h 0.2 --estimator cnc --c 0.5", "--c does not apply"},
+      {"curvature --shape sphere --h 0.2 --estimator cnc --normals trivial --radius-k 3", "--radius-k does not apply"},
+      {"laplace --shape sphere --h 0.2 --operator lh --r 0.3", "--r does not apply"},
+      {"laplace --shape sphere --h 0.2 --operator cot --t 0.1", "--t does not apply"},
+      {"laplace --shape sphere --h 0.2 --operator lh --area-weighted", "--area-weighted does not apply"},
+      {"laplace --shape sphere --h 0.2 --tolerance 1e-6", "--tolerance does not apply"},
+      {"laplace --shape sphere --h 0.2 --normals trivial --radius-k 3", "--radius-k does not apply"},
+      {"normals --shape sphere --h 0.2 --estimator trivial --radius 0.5", "--radius does not apply"},
+      {"normals --shape sphere --h 0.2 --estimator ii --neighbors 30", "--neighbors does not apply"},
+      {"normals --shape sphere --h 0.2 --estimator jet --kernel dgtal", "--kernel does not apply"},
+      {"spectrum --shape sphere --h 0.2 --operator cot --radius-k 3", "--radius-k does not apply"},
+      {"spectrum --shape sphere --h 0.2 --kernel-tolerance 1e-6", "--kernel-tolerance does not apply"},
+      {"surface --shape torus --h 0.2 --sphere-radius 2", "--sphere-radius does not apply"},
+      {"surface --shape sphere --h 0.2 --minor-radius 0.2", "--minor-radius does not apply"},
+      {"surface --shape goursat --h 0.2 --center 1,0,0", "--center does not apply"},
+      {"surface --shape sphere --h 0.2 --lower 10", "--lower does not apply"},
+      {"surface " + mesh + " --upper 10", "--upper does not apply"},
+      {"surface " + bunny + " --raw-type uint16", "--raw-type does not apply"},
+      {"surface " + bunny + " --bbox -1,-1,-1,1,1,1", "--bbox does not apply"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::string err;
+    const Result r = run(args + " -o " + (dir / "never.ply").string(), &err);
+    EXPECT_EQ(r.code, 2) << args << "\n" << err;
+    EXPECT_NE(err.find(message), std::string::npos) << args << "\n" << err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "never.ply"));  // refused before any output
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ValuesAreNotWrittenToAFormatThatCannotHoldThem) {
+  const fs::path dir = temp_dir();
+  for (const char* command : {"normals", "laplace", "curvature", "spectrum --count 2"}) {
+    std::string err;
+    const fs::path off = dir / "values.off";
+    const Result r = run(std::string(command) + " --shape sphere --h 0.2 -q -o " + off.string(), &err);
+    EXPECT_EQ(r.code, 2) << command << "\n" << err;
+    EXPECT_NE(err.find("give a .ply file"), std::string::npos) << command << "\n" << err;
+    EXPECT_FALSE(fs::exists(off)) << command;
+  }
+  // The surface alone (geometry) may be OFF.
+  EXPECT_EQ(run("surface --shape sphere --h 0.2 -q -o " + (dir / "geometry.off").string()).code, 0);
+  EXPECT_TRUE(fs::exists(dir / "geometry.off"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, JsonKeepsTheProgressLinesOnlyQuietRemovesThem) {
+  std::string err;
+  const Result r = run("normals --shape sphere --h 0.2 --json", &err);
+  ASSERT_EQ(r.code, 0) << err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["surfels"], 486);  // stdout holds the JSON object alone
+  EXPECT_NE(err.find("[dlap "), std::string::npos) << err;
+  EXPECT_EQ(run("normals --shape sphere --h 0.2 --json -q", &err).code, 0);
+  EXPECT_EQ(err, "");
+}
+
 TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
   auto json = [](const std::string& args) {
     const Result r = run(args + " --json");
     EXPECT_EQ(r.code, 0) << args;
     return nlohmann::json::parse(r.out);
   };
-  const auto ii = json("normals --h 0.05");
+  const auto ii = json("normals --shape sphere --h 0.05");
   EXPECT_EQ(ii["surfels"], 7542);
   EXPECT_LT(std::abs(ii["area"].get<double>() / (4 * M_PI) - 1), 0.02);
   EXPECT_LT(ii["mean_angle_error"].get<double>(), 0.01);
   EXPECT_LT(ii["max_angle_error"].get<double>(), 0.03);
   EXPECT_NEAR(ii["radius"].get<double>(), 2 * std::cbrt(0.05), 1e-12);
-  const auto trivial = json("normals --h 0.05 --estimator trivial");
+  const auto trivial = json("normals --shape sphere --h 0.05 --estimator trivial");
   EXPECT_LT(std::abs(trivial["area"].get<double>() / (6 * M_PI) - 1), 0.02);
   EXPECT_GT(trivial["max_angle_error"].get<double>(), 0.5);
-  EXPECT_LT(json("normals --h 0.05 --estimator true")["max_angle_error"].get<double>(), 1e-7);  // acos near 1
-  for (const char* e : {"jet", "vcm"}) EXPECT_LT(json(std::string("normals --h 0.05 --estimator ") + e)["mean_angle_error"].get<double>(), 0.05) << e;
+  EXPECT_LT(json("normals --shape sphere --h 0.05 --estimator true")["max_angle_error"].get<double>(), 1e-7);  // acos near 1
+  for (const char* e : {"jet", "vcm"}) EXPECT_LT(json(std::string("normals --shape sphere --h 0.05 --estimator ") + e)["mean_angle_error"].get<double>(), 0.05) << e;
   const auto bunny = json("normals --input " DLAP_DATA_DIR "/bunny-64.vol --radius 3");
   EXPECT_FALSE(bunny.contains("mean_angle_error"));
   EXPECT_GT(bunny["area"].get<double>(), 0.0);
@@ -176,7 +250,7 @@ TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
 
 TEST(Cli, NormalsPlyAndErrors) {
   const fs::path dir = temp_dir();
-  const Result r = run("normals --h 0.1 -q -o " + (dir / "n.ply").string());
+  const Result r = run("normals --shape sphere --h 0.1 -q -o " + (dir / "n.ply").string());
   ASSERT_EQ(r.code, 0);
   std::ifstream ply(dir / "n.ply", std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(ply)), {});
@@ -184,12 +258,12 @@ TEST(Cli, NormalsPlyAndErrors) {
                                "property double angle_error"})
     EXPECT_NE(all.find(property), std::string::npos) << property;
   std::string err;
-  EXPECT_EQ(run("normals --h 0.1 --radius 0.05", &err).code, 2);
+  EXPECT_EQ(run("normals --shape sphere --h 0.1 --radius 0.05", &err).code, 2);
   EXPECT_NE(err.find("smaller than the grid step"), std::string::npos) << err;
-  EXPECT_EQ(run("normals --h 0.1 --radius 10", &err).code, 2);
+  EXPECT_EQ(run("normals --shape sphere --h 0.1 --radius 10", &err).code, 2);
   EXPECT_NE(err.find("larger than the shape"), std::string::npos) << err;
   EXPECT_EQ(run("normals --input " DLAP_DATA_DIR "/bunny-32.vol --estimator true", &err).code, 2);
-  EXPECT_EQ(run("normals --estimator magic", &err).code, 2);
+  EXPECT_EQ(run("normals --shape sphere --estimator magic", &err).code, 2);
   fs::remove_all(dir);
 }
 

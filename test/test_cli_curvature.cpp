@@ -29,7 +29,7 @@ nlohmann::json json(const std::string& args) {
 TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {
   // H = 0.5 everywhere; h = 0.1 (II normals R = 2 h^(1/3)). Measured l∞ / mean: lh 0.086 / 0.027,
   // ii 0.20 / 0.074, jet 0.40 / 0.063, rloc 0.73 / 0.11, cnc 0.023 / 0.0042, icnc 0.020 / 0.0044.
-  const std::string sphere = "curvature --sphere-radius 2 --h 0.1 --estimator ";
+  const std::string sphere = "curvature --shape sphere --sphere-radius 2 --h 0.1 --estimator ";
   for (const char* e : {"lh", "ii", "jet", "rloc", "cnc", "icnc"}) {
     auto j = json(sphere + e);
     for (const char* key : {"surfels", "seconds", "min", "max", "linf", "mean_error", "estimator", "h"})
@@ -63,7 +63,7 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
   EXPECT_NE(all.find("property double mean_curvature\n"), std::string::npos);
   // An implicit shape also gets the truth and the error.
   const std::string sphere = (dir / "sphere.ply").string();
-  json("curvature --h 0.2 --estimator lh -o " + sphere);
+  json("curvature --shape sphere --h 0.2 --estimator lh -o " + sphere);
   std::ifstream sp(sphere, std::ios::binary);
   const std::string s((std::istreambuf_iterator<char>(sp)), {});
   for (const char* p : {"property double mean_curvature\n", "property double truth\n", "property double error\n"})
@@ -73,14 +73,14 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
 
 TEST(CliCurvature, BadRequestsAreRejected) {
   std::string err;
-  EXPECT_EQ(run("curvature --h 0.2 --estimator nonsense", &err).code, 2);
-  EXPECT_EQ(run("curvature --h 0.2 --estimator jet --radius 0", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator nonsense", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator jet --radius 0", &err).code, 2);
   EXPECT_NE(err.find("--radius must be a positive"), std::string::npos) << err;
-  EXPECT_EQ(run("curvature --h 0.2 --c -1", &err).code, 2);
-  EXPECT_EQ(run("curvature --h 0.2 -o out.txt", &err).code, 2);
-  EXPECT_NE(err.find("must be a .ply file"), std::string::npos) << err;
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --c -1", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 -o out.txt", &err).code, 2);
+  EXPECT_NE(err.find("give a .ply file"), std::string::npos) << err;
   EXPECT_EQ(run("curvature --input " DLAP_DATA_DIR "/bunny-32.vol --normals true", &err).code, 2);
-  EXPECT_EQ(run("curvature --h 0", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0", &err).code, 2);
 }
 
 TEST(CliCurvature, CurvatureStudyWritesTablesAndRates) {

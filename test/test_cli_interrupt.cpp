@@ -78,7 +78,7 @@ std::vector<std::string> listing(const fs::path& dir) {
 void interrupt_while_writing(int signal_number) {
   const fs::path dir = fresh_dir("write_" + std::to_string(signal_number));
   const std::string out = (dir / "sphere.ply").string();
-  const pid_t pid = spawn({"surface", "--h", "0.008", "--ascii", "-q", "-o", out});
+  const pid_t pid = spawn({"surface", "--shape", "sphere", "--h", "0.008", "--ascii", "-q", "-o", out});
   ASSERT_GT(pid, 0);
   // Poll for the temporary "sphere.ply.tmp<pid>" (the output itself appears only at the end).
   const auto give_up = Clock::now() + std::chrono::seconds(120);
@@ -121,7 +121,7 @@ TEST(Cli_interrupt, SigintWhileComputingExits130WithoutOutput) {
   // A grid of about 400^3 voxels: building the surface takes seconds. The signal is sent once the
   // first progress line ("digitized ...") is out, so the tool's handlers are surely installed
   // (a fixed delay was not enough under the sanitizers on a loaded machine).
-  const pid_t pid = spawn({"surface", "--h", "0.005", "-o", out, "--dual", (dir / "dual.off").string()}, err.string());
+  const pid_t pid = spawn({"surface", "--shape", "sphere", "--h", "0.005", "-o", out, "--dual", (dir / "dual.off").string()}, err.string());
   ASSERT_GT(pid, 0);
   const auto give_up = Clock::now() + std::chrono::seconds(120);
   bool started = false;

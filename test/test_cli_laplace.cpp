@@ -97,7 +97,7 @@ Ply_faces read_ascii_ply_faces(const fs::path& path) {
 
 TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
   std::string err;
-  const Result r = run("laplace --h 0.1 --json", &err);
+  const Result r = run("laplace --shape sphere --h 0.1 --json", &err);
   ASSERT_EQ(r.code, 0) << err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"surfels", "t", "seconds", "method", "linf", "mean_error", "alpha", "c", "normals", "function",
@@ -112,8 +112,8 @@ TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
   EXPECT_TRUE(dlap_test::plausible_seconds(j["seconds"].get<double>(), r))
       << j["seconds"] << " s reported, the process took " << r.wall_seconds << " s";
   // --t replaces c h^alpha; --c and --alpha are used as given.
-  EXPECT_EQ(json("laplace --h 0.1 --t 0.05")["t"].get<double>(), 0.05);
-  EXPECT_NEAR(json("laplace --h 0.1 --c 1 --alpha 0.5")["t"].get<double>(), std::sqrt(0.1), 1e-15);
+  EXPECT_EQ(json("laplace --shape sphere --h 0.1 --t 0.05")["t"].get<double>(), 0.05);
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --c 1 --alpha 0.5")["t"].get<double>(), std::sqrt(0.1), 1e-15);
 }
 
 TEST(CliLaplace, PlyColumnsAreTheFunctionTheTruthAndTheErrorOfTheSummary) {
@@ -123,7 +123,7 @@ TEST(CliLaplace, PlyColumnsAreTheFunctionTheTruthAndTheErrorOfTheSummary) {
   const fs::path dir = temp_dir("columns");
   const fs::path out = dir / "z.ply";
   std::string err;
-  const Result r = run("laplace --h 0.1 --normals true --function z --ascii --json -o " + out.string(), &err);
+  const Result r = run("laplace --shape sphere --h 0.1 --normals true --function z --ascii --json -o " + out.string(), &err);
   ASSERT_EQ(r.code, 0) << err;
   const auto j = nlohmann::json::parse(r.out);
   const Ply_faces ply = read_ascii_ply_faces(out);
@@ -154,28 +154,28 @@ TEST(CliLaplace, FunctionAndNormalsFlags) {
   // --function: max |Δ_S u| on the unit sphere is reached at the poles, where a surfel
   // centroid projects exactly: 2 for z, 4 for x^2 (Δ_S x^2 = 2 - 6 x^2), 2e for e^x
   // (Δ_S e^x = e^x (1 - x^2 - 2x)); a formula is the built-in function it spells.
-  EXPECT_NEAR(json("laplace --h 0.1 --function z")["truth_linf"].get<double>(), 2.0, 1e-9);
-  EXPECT_NEAR(json("laplace --h 0.1 --function x2")["truth_linf"].get<double>(), 4.0, 1e-9);
-  const auto ex = json("laplace --h 0.1 --function ex");
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --function z")["truth_linf"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --function x2")["truth_linf"].get<double>(), 4.0, 1e-9);
+  const auto ex = json("laplace --shape sphere --h 0.1 --function ex");
   EXPECT_NEAR(ex["truth_linf"].get<double>(), 2 * std::exp(1.0), 1e-9);
-  EXPECT_NEAR(json("laplace --h 0.1 --function 'exp(x)'")["linf"].get<double>(), ex["linf"].get<double>(), 1e-12);
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --function 'exp(x)'")["linf"].get<double>(), ex["linf"].get<double>(), 1e-12);
   // --normals: trivial normals give μ = h^2 exactly; true ones a Σ μ closer to the area 4π.
-  const auto trivial = json("laplace --h 0.1 --normals trivial");
+  const auto trivial = json("laplace --shape sphere --h 0.1 --normals trivial");
   EXPECT_EQ(trivial["normals"], "trivial");
   EXPECT_NEAR(trivial["area"].get<double>(), trivial["surfels"].get<double>() * 0.01, 1e-9);
-  const auto exact = json("laplace --h 0.1 --normals true");
+  const auto exact = json("laplace --shape sphere --h 0.1 --normals true");
   EXPECT_EQ(exact["normals"], "true");
   EXPECT_LT(std::abs(exact["area"].get<double>() - 4 * M_PI), std::abs(trivial["area"].get<double>() - 4 * M_PI));
   // The operator the flags select converges (theory: α = 1/3 lies in the convergence range of
   // METHOD §2, with true normals): halving h reduces the error. The rates are test_convergence's.
-  EXPECT_LT(json("laplace --h 0.05 --normals true")["linf"].get<double>(), exact["linf"].get<double>());
+  EXPECT_LT(json("laplace --shape sphere --h 0.05 --normals true")["linf"].get<double>(), exact["linf"].get<double>());
 }
 
 TEST(CliLaplace, TheThreeMethodsAgree) {
   const fs::path dir = temp_dir("methods");
   auto lh = [&](const std::string& method) {
     const fs::path out = dir / (method + ".ply");
-    const Result r = run("laplace --h 0.1 --function ex -q --ascii --method " + method + " -o " + out.string());
+    const Result r = run("laplace --shape sphere --h 0.1 --function ex -q --ascii --method " + method + " -o " + out.string());
     EXPECT_EQ(r.code, 0) << method;
     const std::vector<double> values = read_ascii_ply_faces(out).columns["lu"];
     EXPECT_EQ(values.size(), 1902u);
@@ -192,9 +192,9 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
   EXPECT_LT(dense_gap, 1e-10);
   EXPECT_LT(sparse_gap, 1e-8);
   // The JSON errors agree as well.
-  auto jf = json("laplace --h 0.1 --method fast"), jd = json("laplace --h 0.1 --method dense");
+  auto jf = json("laplace --shape sphere --h 0.1 --method fast"), jd = json("laplace --shape sphere --h 0.1 --method dense");
   EXPECT_NEAR(jf["linf"].get<double>(), jd["linf"].get<double>(), 1e-10);
-  auto js = json("laplace --h 0.1 --method sparse --tolerance 1e-6");
+  auto js = json("laplace --shape sphere --h 0.1 --method sparse --tolerance 1e-6");
   EXPECT_GT(js["nonzeros"].get<double>(), 0);
   EXPECT_NEAR(js["cutoff"].get<double>(), std::sqrt(4 * js["t"].get<double>() * std::log(1e6)), 1e-12);
   EXPECT_NEAR(js["linf"].get<double>(), jf["linf"].get<double>(), 1e-4);
@@ -203,7 +203,7 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
 
 TEST(CliLaplace, PlyFaceProperties) {
   const fs::path dir = temp_dir("ply");
-  ASSERT_EQ(run("laplace --h 0.2 -q -o " + (dir / "l.ply").string()).code, 0);
+  ASSERT_EQ(run("laplace --shape sphere --h 0.2 -q -o " + (dir / "l.ply").string()).code, 0);
   std::ifstream ply(dir / "l.ply", std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(ply)), {});
   EXPECT_NE(all.find("element face 486"), std::string::npos);
@@ -228,21 +228,21 @@ TEST(CliLaplace, BadParametersExitWithCode2) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"laplace --t -1", "the heat kernel time t must be a positive finite number"},
-      {"laplace --t 0", "the heat kernel time t must be a positive finite number"},
-      {"laplace --alpha 0", "alpha of t = c h^alpha must be positive"},
-      {"laplace --alpha -0.5", "alpha of t = c h^alpha must be positive"},
-      {"laplace --c 0", "the coefficient c of t = c h^alpha must be positive"},
-      {"laplace --t 0.1 --alpha 0.5", "--alpha excludes --t"},
-      {"laplace --function nosuchfunction", "not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula"},
-      {"laplace --function 'x+'", "formula 'x+' does not parse"},
-      {"laplace --method magic", "--method: magic not in {fast,dense,sparse}"},
-      {"laplace --method sparse --tolerance 2", "tolerance"},
-      {"laplace --normals magic", "--normals: magic not in {ii,true,trivial}"},
+      {"laplace --shape sphere --t -1", "the heat kernel time t must be a positive finite number"},
+      {"laplace --shape sphere --t 0", "the heat kernel time t must be a positive finite number"},
+      {"laplace --shape sphere --alpha 0", "alpha of t = c h^alpha must be positive"},
+      {"laplace --shape sphere --alpha -0.5", "alpha of t = c h^alpha must be positive"},
+      {"laplace --shape sphere --c 0", "the coefficient c of t = c h^alpha must be positive"},
+      {"laplace --shape sphere --t 0.1 --alpha 0.5", "--alpha excludes --t"},
+      {"laplace --shape sphere --function nosuchfunction", "not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula"},
+      {"laplace --shape sphere --function 'x+'", "formula 'x+' does not parse"},
+      {"laplace --shape sphere --method magic", "--method: magic not in {fast,dense,sparse}"},
+      {"laplace --shape sphere --method sparse --tolerance 2", "tolerance"},
+      {"laplace --shape sphere --normals magic", "--normals: magic not in {ii,true,trivial}"},
       {"laplace --input " DLAP_DATA_DIR "/bunny-32.vol --normals true", "--normals true"},
       {"laplace --input " DLAP_DATA_DIR "/bunny-32.vol --extension tube", "--extension tube"},
-      {"laplace --h 0.1 --radius-k 0.1", "is smaller than the grid step h"},
-      {"laplace --h 0.1 -o /tmp/x.stl", "x.stl"},
+      {"laplace --shape sphere --h 0.1 --radius-k 0.1", "is smaller than the grid step h"},
+      {"laplace --shape sphere --h 0.1 -o /tmp/x.stl", "x.stl"},
       {"study", "A subcommand is required"},
       {"study consistency --h-list 0,0.1", "--h-list"},
   };

@@ -27,7 +27,7 @@ nlohmann::json json(const std::string& args) {
 
 TEST(CliOperators, EveryOperatorReportsTheSameKeys) {
   for (const char* op : {"lh", "combi", "cot", "cot-p", "mesh", "mesh-p"}) {
-    auto j = json(std::string("laplace --h 0.2 --operator ") + op);
+    auto j = json(std::string("laplace --shape sphere --h 0.2 --operator ") + op);
     for (const char* key : {"surfels", "seconds", "linf", "mean_error", "truth_linf", "operator", "sites", "h"})
       EXPECT_TRUE(j.contains(key)) << op << ": " << key;
     EXPECT_EQ(j["operator"], op);
@@ -38,10 +38,10 @@ TEST(CliOperators, EveryOperatorReportsTheSameKeys) {
 
 TEST(CliOperators, BadOperatorRequestsAreRejected) {
   std::string err;
-  EXPECT_EQ(run("laplace --h 0.2 --operator nonsense", &err).code, 2);
-  EXPECT_EQ(run("laplace --h 0.2 --operator cot --method dense", &err).code, 2);
+  EXPECT_EQ(run("laplace --shape sphere --h 0.2 --operator nonsense", &err).code, 2);
+  EXPECT_EQ(run("laplace --shape sphere --h 0.2 --operator cot --method dense", &err).code, 2);
   EXPECT_NE(err.find("--method dense applies to --operator lh only"), std::string::npos) << err;
-  EXPECT_EQ(run("laplace --h 0.2 --operator lh --r 0", &err).code, 2);
+  EXPECT_EQ(run("laplace --shape sphere --h 0.2 --operator rloc --r 0", &err).code, 2);
   EXPECT_NE(err.find("--r must be a positive"), std::string::npos) << err;
   // A voxel image has no true surface to project Γ on.
   EXPECT_EQ(run("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot-p", &err).code, 2);

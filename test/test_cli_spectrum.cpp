@@ -47,7 +47,7 @@ void expect_sphere_spectrum(const std::vector<double>& values, double tolerance1
 TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   // L_h at t = h (α = 1, c = 1) on the unit sphere at h = 0.1: 1902 surfels.
   std::string err;
-  const Result lh_run = run("spectrum --h 0.1 --count 9 --alpha 1 --c 1 --json", &err);
+  const Result lh_run = run("spectrum --shape sphere --h 0.1 --count 9 --alpha 1 --c 1 --json", &err);
   ASSERT_EQ(lh_run.code, 0) << err;
   const auto lh = nlohmann::json::parse(lh_run.out);
   for (const char* key : {"surfels", "seconds", "eigenvalues", "operator", "t", "mode", "restarts", "operations", "residual",
@@ -63,17 +63,17 @@ TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   EXPECT_EQ(eigenvalues(lh).size(), 9u);
   expect_sphere_spectrum(eigenvalues(lh), 0.05, 0.25, "lh");
   // The t = c h^alpha spelling of `dlap laplace`, --t-coefficient as a synonym of --c, and --t.
-  EXPECT_DOUBLE_EQ(json("spectrum --h 0.1 --count 2 --t-coefficient 1 --alpha 1")["t"].get<double>(), 0.1);
-  EXPECT_DOUBLE_EQ(json("spectrum --h 0.1 --count 2 --t 0.05")["t"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(json("spectrum --shape sphere --h 0.1 --count 2 --t-coefficient 1 --alpha 1")["t"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(json("spectrum --shape sphere --h 0.1 --count 2 --t 0.05")["t"].get<double>(), 0.05);
   // The truncated matrix gives the same eigenvalues.
-  auto sparse = json("spectrum --h 0.1 --count 9 --alpha 1 --c 1 --evaluation sparse --mode cholesky");
+  auto sparse = json("spectrum --shape sphere --h 0.1 --count 9 --alpha 1 --c 1 --evaluation sparse --mode cholesky");
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(eigenvalues(sparse)[i], eigenvalues(lh)[i], 1e-7);
   // L_COT on Γ^P (shift-invert) is close to exact already at h = 0.1; on Γ the staircase biases it.
-  auto cot_p = json("spectrum --h 0.1 --count 9 --operator cot-p");
+  auto cot_p = json("spectrum --shape sphere --h 0.1 --count 9 --operator cot-p");
   EXPECT_EQ(cot_p["mode"], "shift-invert");
   EXPECT_GT(cot_p["shift"].get<double>(), 0.0);
   expect_sphere_spectrum(eigenvalues(cot_p), 0.01, 0.01, "cot-p");
-  auto cot = json("spectrum --h 0.1 --count 9 --operator cot");
+  auto cot = json("spectrum --shape sphere --h 0.1 --count 9 --operator cot");
   expect_sphere_spectrum(eigenvalues(cot), 0.15, 0.15, "cot");
   EXPECT_NEAR(cot_p["area"].get<double>(), 4 * M_PI, 0.05);
 }
@@ -122,7 +122,7 @@ TEST(CliSpectrum, WritesTheEigenfunctionsAsFaceProperties) {
   for (const std::string op : {"lh", "cot-p"}) {
     const fs::path out = dir / (op + ".ply");
     std::string err;
-    const Result r = run("spectrum --h 0.2 --count 4 -q --ascii --operator " + op + " -o " + out.string(), &err);
+    const Result r = run("spectrum --shape sphere --h 0.2 --count 4 -q --ascii --operator " + op + " -o " + out.string(), &err);
     ASSERT_EQ(r.code, 0) << err;
     std::vector<std::string> names;
     const std::vector<double> phi0 = face_property(out, "phi0", &names);
@@ -139,7 +139,7 @@ TEST(CliSpectrum, WritesTheEigenfunctionsAsFaceProperties) {
     EXPECT_GT(*std::max_element(phi1.begin(), phi1.end()), 0.0);
   }
   // Binary by default.
-  ASSERT_EQ(run("spectrum --h 0.2 --count 2 -q -o " + (dir / "b.ply").string()).code, 0);
+  ASSERT_EQ(run("spectrum --shape sphere --h 0.2 --count 2 -q -o " + (dir / "b.ply").string()).code, 0);
   std::ifstream binary(dir / "b.ply", std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(binary)), {});
   EXPECT_NE(all.find("format binary_little_endian"), std::string::npos);
@@ -152,17 +152,17 @@ TEST(CliSpectrum, Errors) {
     std::string args, message;
   };
   const std::vector<Case> cases = {
-      {"spectrum --h 0.2 --count 0", "--count"},
-      {"spectrum --h 0.2 --count 100000", "at most"},
-      {"spectrum --h 0.2 --operator foo", "operator"},
-      {"spectrum --h 0.2 --operator cot --t 0.1", "--operator lh only"},
-      {"spectrum --h 0.2 --mode shift-invert", "--evaluation sparse"},
-      {"spectrum --h 0.2 --t -1", "t must be"},
-      {"spectrum --h 0.2 --tolerance 0", "--tolerance"},
-      {"spectrum --h 0.2 -o out.off", ".ply"},
+      {"spectrum --shape sphere --h 0.2 --count 0", "--count"},
+      {"spectrum --shape sphere --h 0.2 --count 100000", "at most"},
+      {"spectrum --shape sphere --h 0.2 --operator foo", "operator"},
+      {"spectrum --shape sphere --h 0.2 --operator cot --t 0.1", "--operator lh only"},
+      {"spectrum --shape sphere --h 0.2 --mode shift-invert", "--evaluation sparse"},
+      {"spectrum --shape sphere --h 0.2 --t -1", "t must be"},
+      {"spectrum --shape sphere --h 0.2 --tolerance 0", "--tolerance"},
+      {"spectrum --shape sphere --h 0.2 -o out.off", ".ply"},
       {"spectrum --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot-p", "known surface"},
-      {"spectrum --h 0.2 --count 8 --subspace 10", "must exceed"},  // 8 + 8 eigenpairs are computed
-      {"spectrum --h 0.2 --count 4 --subspace 9 --max-restarts 1 --tolerance 1e-15", "did not converge"},
+      {"spectrum --shape sphere --h 0.2 --count 8 --subspace 10", "must exceed"},  // 8 + 8 eigenpairs are computed
+      {"spectrum --shape sphere --h 0.2 --count 4 --subspace 9 --max-restarts 1 --tolerance 1e-15", "did not converge"},
   };
   for (const Case& c : cases) {
     std::string err;
@@ -173,7 +173,7 @@ TEST(CliSpectrum, Errors) {
   // Too little memory for the Krylov basis (about 0.4 MB here): exit code 3.
   ::setenv("DLAP_MEMORY_LIMIT", "200K", 1);
   std::string err;
-  const Result r = run("spectrum --h 0.2 --count 8", &err);
+  const Result r = run("spectrum --shape sphere --h 0.2 --count 8", &err);
   ::unsetenv("DLAP_MEMORY_LIMIT");
   EXPECT_EQ(r.code, 3) << err;
   EXPECT_NE(err.find("Krylov"), std::string::npos) << err;
