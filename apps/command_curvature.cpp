@@ -12,6 +12,7 @@
 #include "dlap/io/mesh_output.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
+#include "reports.h"
 
 namespace dlap::cli {
 namespace {
@@ -71,6 +72,19 @@ struct Curvature_command {
     if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
       with_ii.ii_mean_curvature = ii_map.first;
     add_report(summary, estimate_mean_curvature(estimator, surface, with_ii, H));
+    report_normals(summary, surface);
+    if (summary.contains("ii_radius")) report_radius(summary, "the II radius R", summary["ii_radius"].get<double>(), surface);
+    if (estimator == "lh") report_heat_kernel(summary, "lh", summary["t"].get<double>(), h);
+    for (const char* key : {"radius", "r"})
+      if (summary.contains(key)) report_radius(summary, "the " + estimator + " radius", summary[key].get<double>(), surface);
+    if (estimator == "jet") {
+      if (summary["widened"].get<std::size_t>() > 0)
+        add_warning(summary, std::to_string(summary["widened"].get<std::size_t>()) +
+                                 " surfels had too few centroids within the jet radius (twice the jet's 6 coefficients): their fit used the nearest ones");
+      if (summary["failures"].get<std::size_t>() > 0)
+        add_warning(summary, std::to_string(summary["failures"].get<std::size_t>()) +
+                                 " surfels: the jet fit failed (Ĥ = 0 there)");
+    }
     const double seconds = progress.seconds() - start;
     summary["seconds"] = seconds;
     progress.step("estimated the mean curvature (" + estimator + ") in " + std::to_string(seconds) + " s");

@@ -16,6 +16,7 @@
 #include "dlap/shapes/ground_truth.h"
 #include "dlap/surface/surface_functions.h"
 #include "inputs.h"
+#include "reports.h"
 
 namespace dlap::cli {
 namespace {
@@ -86,6 +87,8 @@ struct Laplace_command {
     const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, progress);
     if (normals == "ii") summary["radius"] = info.radius;
     summary["area"] = info.area;
+    report_normals(summary, surface);
+    if (normals == "ii") report_radius(summary, "the II radius R", info.radius, surface);
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     // The operator, timed from its construction to its result.
@@ -103,6 +106,8 @@ struct Laplace_command {
       summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
       summary["c"] = c ? *c : 0.1;
     }
+    if (operator_name == "lh" || operator_name.rfind("mesh", 0) == 0) report_heat_kernel(summary, operator_name, op.t, h);
+    if (operator_name.rfind("rloc", 0) == 0) report_radius(summary, "the R-LOC radius r", op.r, surface);
     progress.step("built " + operator_name + (L.on_pointels() ? " (at the pointels)" : ""));
 
     // f = u(ξ(site)) (tube extension, METHOD §4) or u(site), at the operator's sites.

@@ -9,6 +9,7 @@
 #include "dlap/io/mesh_output.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
+#include "reports.h"
 
 namespace dlap::cli {
 namespace {
@@ -47,7 +48,7 @@ struct Normals_command {
     const Named_parameters np = parameters();
     auto ii_curvature = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;
     auto estimated = mesh.add_property_map<Face_index, Vector_3>("f:estimated_normal").first;
-    Normals_info info{estimator, 0.0, 0, 0.0};
+    Normals_info info{estimator, 0.0, 0, 0.0, 0};
     if (estimator == "ii") {
       const II_summary ii = estimate_ii_normals(surface, estimated, ii_curvature, np.callback(progress.percent("II normals")));
       info.radius = ii.radius;
@@ -81,6 +82,8 @@ struct Normals_command {
     const auto normals = surface.normal_map();
     summary["area"] = surface.normals_info().area;
     summary["seconds"] = seconds;
+    report_normals(summary, surface);
+    if (info.radius > 0) report_radius(summary, "the " + estimator + " radius R", info.radius, surface);
 
     // Angle to the true normal at the projection of the centroid, when the surface is known.
     const auto xi = in.projection();

@@ -18,7 +18,9 @@
 #include "dlap/io/mesh_output.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/applications/spectrum.h"
+#include "dlap/operators/classical_laplacians.h"
 #include "inputs.h"
+#include "reports.h"
 
 namespace dlap::cli {
 namespace {
@@ -104,11 +106,14 @@ struct Spectrum_command {
         const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, progress);
         if (normals == "ii") summary["radius"] = info.radius;
         summary["area"] = info.area;
+        report_normals(summary, surface);
+        if (normals == "ii") report_radius(summary, "the II radius R", info.radius, surface);
         summary["normals"] = normals;
         progress.step("estimated " + normals + " normals and the surfel measures");
         const double start = progress.seconds();
         const Heat_laplacian L(surface, kernel_parameters());
         summary["t"] = L.t();
+        report_heat_kernel(summary, "lh", L.t(), h);
         if (!t) {
           summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
           summary["c"] = c ? *c : 0.1;

@@ -13,6 +13,7 @@
 #include "dlap/support/errors.h"
 #include "dlap/io/mesh_output.h"
 #include "inputs.h"
+#include "reports.h"
 
 namespace dlap::cli {
 
@@ -22,7 +23,10 @@ void add_output_options(CLI::App& command, Output_options& o, const std::string&
   command.add_flag("-q,--quiet", o.quiet, "no progress lines on stderr")->group("Output");
 }
 
-void print_summary(const nlohmann::json& summary, const Output_options& options) {
+void print_summary(const nlohmann::json& result, const Output_options& options) {
+  nlohmann::json summary = result;
+  if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();  // every summary has the list
+  for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;
   if (options.json) {
     std::cout << summary.dump() << std::endl;
     return;
@@ -105,6 +109,10 @@ struct Surface_command {
       summary["dual_projected"] = dual_projected;
     }
 
+    summary["warnings"] = nlohmann::json::array();
+    if (components > 1)
+      add_warning(summary, std::to_string(components) + " connected components: several objects, or a step h too coarse for a thin part");
+    for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;
     if (output.json) {
       std::cout << summary.dump() << std::endl;
     } else {

@@ -24,7 +24,8 @@ struct Output_options {
 };
 void add_output_options(CLI::App& command, Output_options& options, const std::string& output_help);
 
-/// Prints a command's summary: one JSON object with --json, else "key  value" lines.
+/// Prints a command's summary: one JSON object with --json, else "key  value" lines. The summary
+/// always has a "warnings" list (reports.h); each warning is also printed on stderr.
 void print_summary(const nlohmann::json& summary, const Output_options& options);
 
 /// Adds each entry of a library Report to `summary` (integers stay integers).

@@ -222,7 +222,36 @@ TEST(Cli, JsonKeepsTheProgressLinesOnlyQuietRemovesThem) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["surfels"], 486);  // stdout holds the JSON object alone
   EXPECT_NE(err.find("[dlap "), std::string::npos) << err;
   EXPECT_EQ(run("normals --shape sphere --h 0.2 --json -q", &err).code, 0);
-  EXPECT_EQ(err, "");
+  EXPECT_EQ(err.find("[dlap "), std::string::npos) << err;
+}
+
+TEST(Cli, EverySummaryHasAWarningsListThatNamesDegenerateChoices) {
+  auto warnings = [](const std::string& args) {
+    std::string err;
+    const Result r = run(args + " --json", &err);
+    EXPECT_EQ(r.code, 0) << args << "\n" << err;
+    std::string all;
+    if (r.code != 0) return all;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.contains("warnings") && j["warnings"].is_array()) << args;
+    for (const auto& w : j["warnings"]) {
+      all += w.get<std::string>() + "\n";
+      EXPECT_NE(err.find("dlap: warning: " + w.get<std::string>()), std::string::npos) << "not on stderr: " << w;
+    }
+    return all;
+  };
+  EXPECT_EQ(warnings("surface --shape sphere --h 0.2"), "");
+  // Two unit balls 4 apart: two components, said.
+  EXPECT_NE(warnings("surface --formula 'min((x-2)^2+y^2+z^2-1,(x+2)^2+y^2+z^2-1)' --bbox -3.5,-1.5,-1.5,3.5,1.5,1.5 --h 0.2")
+                .find("2 connected components"),
+            std::string::npos);
+  // In voxel units (h = 1): σ = √(2t) is 1 voxel at t = 0.5 (below 1.5: warned), 2 voxels at t = 2.
+  const std::string bunny = "--input " DLAP_DATA_DIR "/bunny-32.vol";
+  EXPECT_NE(warnings("laplace " + bunny + " --t 0.5").find("σ = √(2t) = 1 is 1 grid steps"), std::string::npos);
+  EXPECT_EQ(warnings("laplace " + bunny + " --t 2").find("heat kernel"), std::string::npos);
+  // The CNC ball of radius h^(1/3) = 1 voxel is below 2 voxels; radius 3 is not.
+  EXPECT_NE(warnings("curvature " + bunny + " --estimator cnc").find("the cnc radius 1 is 1 grid steps"), std::string::npos);
+  EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc --radius 3").find("cnc radius"), std::string::npos);
 }
 
 TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "dlap/volume/digitization.h"
+#include "dlap/operators/classical_laplacians.h"
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/estimation/normal_estimation.h"

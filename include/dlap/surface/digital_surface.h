@@ -369,6 +369,7 @@ struct Normals_info {
   double radius = 0.0;          ///< the estimator's radius (a length; 0 when it has none)
   std::size_t fallbacks = 0;    ///< surfels given their trivial normal because the estimate was degenerate
   double area = 0.0;            ///< Σ μ(s), the estimated area
+  std::size_t massless = 0;     ///< surfels with μ(s) = 0 (normal orthogonal to the surfel's own)
 };
 
 class Digital_surface;
@@ -474,7 +475,8 @@ class Digital_surface {
   }
 
   /// Sets the normals n̂ from any readable Face_index -> Vector_3 map (unit, outward) and
-  /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` is filled in.
+  /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` and
+  /// `info.massless` are filled in.
   template <class NormalMap>
   void set_normals(const NormalMap& normals, Normals_info info) {
     grid_.step();  // throws for anisotropic voxels before anything changes
@@ -482,6 +484,8 @@ class Digital_surface {
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
     for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
     info.area = compute_surfel_measures(*this, stored, mu);
+    info.massless = 0;
+    for (Face_index f : mesh_.faces()) info.massless += mu[f] == 0.0 ? 1 : 0;
     normals_info_ = std::move(info);
     has_normals_ = true;
   }

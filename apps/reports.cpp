@@ -1,0 +1,73 @@
+#include "reports.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace dlap::cli {
+namespace {
+
+std::string format(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
+}
+
+std::string percent_of(std::size_t count, std::size_t total) {
+  return format(100.0 * double(count) / double(std::max<std::size_t>(1, total))) + " %";
+}
+
+// The largest side of the box of the surface's vertices.
+double largest_extent(const Digital_surface& surface) {
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  for (Vertex_index v : surface.mesh().vertices()) {
+    const Point_3& p = surface.mesh().point(v);
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  }
+  double extent = 0;
+  for (int k = 0; k < 3; ++k) extent = std::max(extent, hi[k] - lo[k]);
+  return extent;
+}
+
+}  // namespace
+
+void add_warning(nlohmann::json& summary, const std::string& message) {
+  if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();
+  summary["warnings"].push_back(message);
+}
+
+void report_normals(nlohmann::json& summary, const Digital_surface& surface) {
+  const Normals_info& info = surface.normals_info();
+  const std::size_t n = surface.number_of_surfels();
+  summary["normal_fallbacks"] = info.fallbacks;
+  summary["massless_surfels"] = info.massless;
+  if (info.fallbacks > 0)
+    add_warning(summary, std::to_string(info.fallbacks) + " surfels (" + percent_of(info.fallbacks, n) + ") got their trivial normal: the " +
+                             info.estimator + " estimate was degenerate there (radius " + format(info.radius) + ")");
+  if (info.massless > 0)
+    add_warning(summary, std::to_string(info.massless) + " surfels (" + percent_of(info.massless, n) +
+                             ") have μ = 0 (estimated normal orthogonal to the surfel): they carry no area");
+}
+
+void report_heat_kernel(nlohmann::json& summary, const std::string& what, double t, double h) {
+  const double sigma = std::sqrt(2.0 * t);
+  if (sigma < 1.5 * h)
+    add_warning(summary, what + ": the heat kernel σ = √(2t) = " + format(sigma) + " is " + format(sigma / h) +
+                             " grid steps (below 1.5): it sees the staircase more than the surface; a larger t (t ≥ " +
+                             format(1.125 * h * h) + ") smooths it");
+}
+
+void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface) {
+  const double h = surface.h();
+  if (radius < 2.0 * h)
+    add_warning(summary, what + " " + format(radius) + " is " + format(radius / h) +
+                             " grid steps (below 2): too few surfels to average the staircase");
+  const double extent = largest_extent(surface);
+  if (radius > 0.5 * extent)
+    add_warning(summary, what + " " + format(radius) + " is more than half the object's largest extent (" +
+                             format(extent) + "): the neighbourhood holds the whole object");
+}
+
+}  // namespace dlap::cli

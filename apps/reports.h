@@ -1,0 +1,31 @@
+// The honest part of every command's summary: a "warnings" list and counts for each fallback
+// or degenerate choice (II fallbacks, massless surfels, kernels narrower than the grid,
+// neighbourhoods below two voxels or beyond the object). Each warning is also printed on
+// stderr, with or without --quiet.
+#ifndef DLAP_APPS_REPORTS_H
+#define DLAP_APPS_REPORTS_H
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dlap/surface/digital_surface.h"
+
+namespace dlap::cli {
+
+/// Appends `message` to summary["warnings"].
+void add_warning(nlohmann::json& summary, const std::string& message);
+
+/// "normal_fallbacks" and "massless_surfels" of the surface's normals, warned when not 0.
+void report_normals(nlohmann::json& summary, const Digital_surface& surface);
+
+/// Warns when the heat kernel of time t (length²) has σ = √(2t) below 1.5 grid steps: the
+/// operator then sees the staircase more than the surface.
+void report_heat_kernel(nlohmann::json& summary, const std::string& what, double t, double h);
+
+/// Warns when a neighbourhood radius (a length) is below 2 grid steps, or above half the
+/// object's largest extent (the ball then holds the whole object).
+void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface);
+
+}  // namespace dlap::cli
+
+#endif
