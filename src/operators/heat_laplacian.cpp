@@ -1,0 +1,177 @@
+// L_h's evaluations (heat_laplacian.h), compiled once: the separable convolution, the
+// pairwise reference and the truncated matrices.
+#include "dlap/operators/heat_laplacian.h"
+
+#include <unordered_map>
+
+#include "dlap/internal/cell_grid.h"
+#include "dlap/support/parallel.h"
+
+namespace dlap {
+
+Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
+  check_values(f);
+  const std::size_t n = size();
+  const Eigen::Index m = f.cols(), signals = m + 1;  // μ f_0, ..., μ f_{m-1}, μ
+  std::array<int, 3> lo = q_[0], hi = q_[0];
+  for (const auto& q : q_)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
+  const int Lx = hi[0] - lo[0] + 1, Ly = hi[1] - lo[1] + 1, Lz = hi[2] - lo[2] + 1;
+  const int Lmax = std::max({Lx, Ly, Lz});
+  std::vector<double> k1(static_cast<std::size_t>(Lmax));
+  for (int d = 0; d < Lmax; ++d) k1[std::size_t(d)] = kernel_1d(d);
+  // Per-thread buffers: the x-pass (rows with sources x (x, signal)) and the y-pass result.
+  check_memory(2.0 * 2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(n) * double(signals) * 8.0 * 3.0,
+               "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
+                   " lattice, " + std::to_string(signals) + " signals)");
+
+  // Sources grouped by plane z.
+  std::vector<std::vector<std::size_t>> planes(static_cast<std::size_t>(Lz));
+  for (std::size_t i = 0; i < n; ++i) planes[std::size_t(q_[i][2] - lo[2])].push_back(i);
+  std::vector<int> nonempty;
+  for (int z = 0; z < Lz; ++z)
+    if (!planes[std::size_t(z)].empty()) nonempty.push_back(z);
+
+  // Row-major passes: a source writes one contiguous row of X, a target reads contiguous signals of Y.
+  using Row_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  struct Workspace {
+    Row_matrix x_pass, y_pass, accumulated;
+    Eigen::MatrixXd kernel_y;
+  };
+  // One block of planes per thread (every blocks-th plane, for balance), each with its own
+  // accumulator, summed in block order: the result does not depend on the scheduling.
+  const std::size_t blocks = std::min<std::size_t>(nonempty.size(), std::size_t(std::max(1, internal::max_concurrency())));
+  std::vector<Workspace> workspaces(blocks);
+  internal::parallel_for_each_index(blocks, [&](std::size_t b) {
+    Workspace& w = workspaces[b];
+    w.accumulated = Row_matrix::Zero(Eigen::Index(n), signals);
+    for (std::size_t p = b; p < nonempty.size(); p += blocks) {
+      const int z = nonempty[p];
+      const auto& sources = planes[std::size_t(z)];
+      // Distinct rows y holding sources in this plane.
+      std::vector<int> rows;
+      for (std::size_t i : sources) rows.push_back(q_[i][1] - lo[1]);
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      const Eigen::Index R = Eigen::Index(rows.size());
+      // x-pass: X(row, x * signals + c) = Σ_sources in row g_c K(x - x_r).
+      w.x_pass.setZero(R, Eigen::Index(Lx) * signals);
+      for (std::size_t i : sources) {
+        const Eigen::Index row = Eigen::Index(std::lower_bound(rows.begin(), rows.end(), q_[i][1] - lo[1]) - rows.begin());
+        const int xr = q_[i][0] - lo[0];
+        const double mu = mu_[Eigen::Index(i)];
+        double g[64];
+        const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
+        double* out = w.x_pass.row(row).data();
+        for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
+          const Eigen::Index c1 = std::min(m, c0 + chunk);
+          for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
+          for (int x = 0; x < Lx; ++x) {
+            const double k = k1[std::size_t(std::abs(x - xr))] * mu;
+            double* cell = out + Eigen::Index(x) * signals;
+            for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k * g[c - c0];
+          }
+        }
+        for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += k1[std::size_t(std::abs(x - xr))] * mu;
+      }
+      // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]).
+      w.kernel_y.resize(Ly, R);
+      for (Eigen::Index j = 0; j < R; ++j)
+        for (int y = 0; y < Ly; ++y) w.kernel_y(y, j) = k1[std::size_t(std::abs(y - rows[std::size_t(j)]))];
+      w.y_pass.noalias() = w.kernel_y * w.x_pass;
+      // z-pass at the targets.
+      for (std::size_t s = 0; s < n; ++s) {
+        const double k = k1[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
+        if (k == 0.0) continue;
+        const double* in = w.y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
+        double* acc = w.accumulated.row(Eigen::Index(s)).data();
+        for (Eigen::Index c = 0; c < signals; ++c) acc[c] += k * in[c];
+      }
+    }
+  });
+  Row_matrix sums = Row_matrix::Zero(Eigen::Index(n), signals);
+  for (const Workspace& w : workspaces) sums += w.accumulated;
+  // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
+  Eigen::MatrixXd result(Eigen::Index(n), m);
+  const double C = normalization();
+  for (Eigen::Index c = 0; c < m; ++c) result.col(c) = C * (sums.col(c) - f.col(c).cwiseProduct(sums.col(m)));
+  return result;
+}
+
+Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
+  check_values(f);
+  const std::size_t n = size();
+  const Eigen::Index m = f.cols();
+  Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(n), m);
+  const double scale = 0.25 * h_ * h_ / (4.0 * t_);  // |ṙ - ṡ|^2 / 4t from half-lattice units
+  const double C = normalization();
+  internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) {
+    Eigen::VectorXd sum(m);
+    for (std::size_t s = range_begin; s != range_end; ++s) {
+      sum.setZero();
+      for (std::size_t r = 0; r < n; ++r) {
+        if (r == s) continue;
+        const double dx = q_[r][0] - q_[s][0], dy = q_[r][1] - q_[s][1], dz = q_[r][2] - q_[s][2];
+        const double w = std::exp(-(dx * dx + dy * dy + dz * dz) * scale) * mu_[Eigen::Index(r)];
+        for (Eigen::Index c = 0; c < m; ++c) sum[c] += w * (f(Eigen::Index(r), c) - f(Eigen::Index(s), c));
+      }
+      result.row(Eigen::Index(s)) = C * sum.transpose();
+    }
+  });
+  return result;
+}
+
+Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmetric) const {
+  const double rho = heat_kernel_cutoff(t_, epsilon);
+  const std::size_t n = size();
+  // Cells of side ρ on the half lattice; pairs are looked for in the 27 neighbouring cells.
+  const double cell = std::max(rho / (0.5 * h_), 1.0);
+  auto cell_of = [&](const std::array<int, 3>& q) {
+    return internal::Cell_grid::Cell{long(std::floor(q[0] / cell)), long(std::floor(q[1] / cell)), long(std::floor(q[2] / cell))};
+  };
+  const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(q_[i]); });
+  const double rho2 = (rho / (0.5 * h_)) * (rho / (0.5 * h_));
+  const double scale = 0.25 * h_ * h_ / (4.0 * t_);
+  auto for_neighbours = [&](std::size_t s, auto&& visit) {
+    grid.for_each_around(cell_of(q_[s]), [&](std::size_t r) {
+      if (r == s) return;
+      const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
+    });
+  };
+  // Count first, so that a matrix too large for memory is refused before it is built.
+  std::vector<std::size_t> counts(n, 0);
+  internal::parallel_for_each_index(n, [&](std::size_t s) { for_neighbours(s, [&](std::size_t, double) { ++counts[s]; }); });
+  double nonzeros = double(n);
+  for (std::size_t c : counts) nonzeros += double(c);
+  check_memory(nonzeros * 2.0 * (sizeof(double) + sizeof(int)),
+               "the truncated L_h matrix (" + std::to_string(std::size_t(nonzeros)) + " nonzeros, cut-off " +
+                   std::to_string(rho) + ")",
+               "use a smaller t or a larger tolerance, or apply L_h without a matrix");
+  const double C = normalization();
+  std::vector<std::vector<Eigen::Triplet<double>>> rows(n);
+  internal::parallel_for_each_index(n, [&](std::size_t s) {
+    auto& row = rows[s];
+    row.reserve(counts[s] + 1);
+    const double scale_s = symmetric ? mu_[Eigen::Index(s)] : 1.0;
+    double diagonal = 0.0;
+    for_neighbours(s, [&](std::size_t r, double w) {
+      const double value = C * scale_s * w * mu_[Eigen::Index(r)];
+      row.emplace_back(int(s), int(r), value);
+      diagonal -= value;
+    });
+    row.emplace_back(int(s), int(s), diagonal);
+  });
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(std::size_t(nonzeros));
+  for (auto& row : rows) {
+    triplets.insert(triplets.end(), row.begin(), row.end());
+    std::vector<Eigen::Triplet<double>>().swap(row);
+  }
+  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  matrix.setFromTriplets(triplets.begin(), triplets.end());
+  return matrix;
+}
+
+}  // namespace dlap
