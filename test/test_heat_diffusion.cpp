@@ -59,6 +59,31 @@ TEST(HeatDiffusion, SparseHeatLaplacianConservesHeatAndDissipatesEnergy) {
   expect_conservative_and_dissipative(diffusion, initial_state(s.surface), 20);
 }
 
+TEST(HeatDiffusion, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
+  // Real images give surfels of μ = 0 (their II normal orthogonal to their own). Zero three
+  // measures: each step must still satisfy the implicit Euler equation u' - τ L_h u' = u at
+  // every surfel, the massless ones included, and conserve the heat of the others.
+  const Sphere_setup s(0.2);
+  const std::vector<std::size_t> zeroed = {3, 100, 250};
+  std::vector<double> measures = s.surface.measures();
+  for (std::size_t i : zeroed) measures[i] = 0;
+  const Heat_laplacian L(s.surface.half_lattice(), measures, s.surface.h(), 0.05);
+  const double tau = 0.02;
+  const Heat_diffusion diffusion(L, tau);
+  EXPECT_EQ(diffusion.massless(), 3);
+  const Eigen::VectorXd u = initial_state(s.surface);
+  const Eigen::VectorXd next = diffusion.step(u);
+  const Eigen::VectorXd residual = next - tau * L.apply(next) - u;
+  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
+  for (std::size_t z : zeroed) EXPECT_NE(next[Eigen::Index(z)], u[Eigen::Index(z)]);  // completed, not left as it was
+  EXPECT_LT(std::abs(diffusion.heat(next) - diffusion.heat(u)), 1e-10 * diffusion.mass().dot(u.cwiseAbs()));
+  // All measures zero but one: nothing to diffuse on.
+  std::vector<double> one(measures.size(), 0.0);
+  one[0] = 1.0;
+  const Heat_laplacian degenerate(s.surface.half_lattice(), one, s.surface.h(), 0.05);
+  EXPECT_THROW(Heat_diffusion(degenerate, tau), Input_error);
+}
+
 TEST(HeatDiffusion, MatrixFreeHeatLaplacianMatchesTheSparseSolver) {
   const Sphere_setup s(0.1);
   const Heat_laplacian L = s.laplacian(0.01);

@@ -153,10 +153,25 @@ class Heat_diffusion {
   /// L_h without a matrix: A = M L_h applied exactly (Heat_laplacian::apply), each step solved
   /// by conjugate gradients preconditioned by M to the relative residual `cg_tolerance`.
   /// `L` must outlive this object.
+  ///
+  /// Surfels of measure μ = 0 (an estimated normal orthogonal to the surfel's: it happens on
+  /// real images) are accepted as in heat_laplacian_eigenpairs: they do not enter the other
+  /// rows of L_h, so each step is solved on the surfels of positive measure and then completed
+  /// at each massless surfel s from its own row of u' - τ L_h u' = u:
+  /// u'(s) = (u(s) + τ a(s)) / (1 + τ b(s)), a(s) = C Σ_r W_sr μ(r) u'(r), b(s) = C Σ_r W_sr μ(r).
+  /// massless() counts them.
   Heat_diffusion(const Heat_laplacian& L, double tau, double cg_tolerance = 1e-13)
-      : mass_(L.measures()), tau_(tau), cg_tolerance_(cg_tolerance) {
-    check(Eigen::Index(L.size()), Eigen::Index(L.size()));
+      : mass_(L.measures()), tau_(tau), cg_tolerance_(cg_tolerance), laplacian_(&L) {
+    if (!(tau_ > 0) || !std::isfinite(tau_)) throw Input_error("heat diffusion: the time step tau must be positive and finite");
     if (!(cg_tolerance > 0 && cg_tolerance < 1)) throw Input_error("heat diffusion: the CG tolerance must lie in (0, 1)");
+    inverse_mass_ = Eigen::VectorXd::Zero(mass_.size());
+    for (Eigen::Index i = 0; i < mass_.size(); ++i) {
+      if (!(mass_[i] >= 0) || !std::isfinite(mass_[i]))
+        throw Input_error("heat diffusion: the surfel measures must be finite and >= 0 (entry " + std::to_string(i) + ")");
+      if (mass_[i] > 0) inverse_mass_[i] = 1.0 / mass_[i];
+      else ++massless_;
+    }
+    if (mass_.size() - massless_ < 2) throw Input_error("heat diffusion: fewer than two surfels have a positive measure μ");
     const Heat_laplacian* op = &L;
     apply_ = [op](const Eigen::MatrixXd& u) { return Eigen::MatrixXd(op->measures().asDiagonal() * op->apply(u)); };
   }
@@ -169,6 +184,8 @@ class Heat_diffusion {
   const Eigen::VectorXd& mass() const { return mass_; }
   /// Conjugate-gradient iterations of the last matrix-free step (0 for the sparse solver).
   int last_iterations() const { return last_iterations_; }
+  /// Surfels of measure 0, completed after each step (matrix-free L_h only; 0 otherwise).
+  Eigen::Index massless() const { return massless_; }
 
   /// One step for each column of `u` (n x m).
   Eigen::MatrixXd step(const Eigen::MatrixXd& u) const {
@@ -177,7 +194,9 @@ class Heat_diffusion {
     if (!u.allFinite()) throw Input_error("heat diffusion: the function has non-finite values");
     const Eigen::MatrixXd rhs = mass_.asDiagonal() * u;
     if (factor_) return factor_->solve(rhs);
-    return conjugate_gradients(rhs, u);
+    Eigen::MatrixXd next = conjugate_gradients(rhs, u);
+    if (massless_ > 0) complete_massless(u, next);
+    return next;
   }
   /// `count` steps.
   Eigen::MatrixXd steps(Eigen::MatrixXd u, int count) const {
@@ -200,6 +219,22 @@ class Heat_diffusion {
     internal::check_mass(mass_, rows, "heat diffusion");
   }
 
+  // u'(s) at the massless surfels from their own rows (see the constructor): one apply of L_h
+  // to u' with those entries set to 0 (gives a) and to the indicator of the others (gives b).
+  void complete_massless(const Eigen::MatrixXd& u, Eigen::MatrixXd& next) const {
+    const Eigen::Index n = size(), m = u.cols();
+    Eigen::MatrixXd probe(n, m + 1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const bool kept = mass_[i] > 0;
+      for (Eigen::Index c = 0; c < m; ++c) probe(i, c) = kept ? next(i, c) : 0.0;
+      probe(i, m) = kept ? 1.0 : 0.0;
+    }
+    const Eigen::MatrixXd lp = laplacian_->apply(probe);
+    for (Eigen::Index s = 0; s < n; ++s)
+      if (!(mass_[s] > 0))
+        for (Eigen::Index c = 0; c < m; ++c) next(s, c) = (u(s, c) + tau_ * lp(s, c)) / (1.0 + tau_ * lp(s, m));
+  }
+
   // CG preconditioned by M on (M - τA) x = b per column, from the initial guess x0 (the previous u).
   Eigen::MatrixXd conjugate_gradients(const Eigen::MatrixXd& b, const Eigen::MatrixXd& x0) const {
     Eigen::MatrixXd x = x0;
@@ -208,7 +243,8 @@ class Heat_diffusion {
     const Eigen::Index m = b.cols();
     Eigen::VectorXd bnorm(m);
     for (Eigen::Index c = 0; c < m; ++c) bnorm[c] = std::max(b.col(c).norm(), 1e-300);
-    Eigen::MatrixXd z = mass_.cwiseInverse().asDiagonal() * r, p = z;
+    // M^-1 as the preconditioner, 0 at massless surfels (their rows and columns are 0).
+    Eigen::MatrixXd z = inverse_mass_.asDiagonal() * r, p = z;
     Eigen::VectorXd rz(m);
     for (Eigen::Index c = 0; c < m; ++c) rz[c] = r.col(c).dot(z.col(c));
     const int max_iterations = int(std::min<Eigen::Index>(size(), 1000));
@@ -225,7 +261,7 @@ class Heat_diffusion {
         x.col(c) += a * p.col(c);
         r.col(c) -= a * q.col(c);
       }
-      z = mass_.cwiseInverse().asDiagonal() * r;
+      z = inverse_mass_.asDiagonal() * r;
       for (Eigen::Index c = 0; c < m; ++c) {
         const double rz_new = r.col(c).dot(z.col(c));
         p.col(c) = z.col(c) + (rz[c] > 0 ? rz_new / rz[c] : 0.0) * p.col(c);
@@ -240,8 +276,11 @@ class Heat_diffusion {
   }
 
   Eigen::VectorXd mass_;
+  Eigen::VectorXd inverse_mass_;  // matrix-free: 1/μ, 0 where μ = 0
   double tau_;
   double cg_tolerance_ = 1e-13;
+  const Heat_laplacian* laplacian_ = nullptr;  // matrix-free
+  Eigen::Index massless_ = 0;
   std::shared_ptr<internal::Spd_factorization> factor_;
   std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)> apply_;
   mutable int last_iterations_ = 0;
