@@ -49,8 +49,16 @@ struct Spectrum_command {
     return np;
   }
 
-  Spectrum_options solver_options() const {
+  // The solver's options; Lanczos reports its products (or solves) on stderr every 2 seconds.
+  Spectrum_options solver_options(const Progress& progress) const {
     Spectrum_options o;
+    auto last = std::make_shared<double>(progress.seconds());
+    o.on_operation = [&progress, last](long operations, const std::string& mode) {
+      if (progress.seconds() - *last < 2.0) return;
+      *last = progress.seconds();
+      progress.step("Lanczos (" + mode + "): " + std::to_string(operations) +
+                    (mode == "cholesky" ? " products with the operator so far" : " solves so far"));
+    };
     o.count = count;
     o.subspace = subspace;
     o.max_restarts = max_restarts;
@@ -122,7 +130,7 @@ struct Spectrum_command {
         if (evaluation == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
         progress.step("L_h: t = " + std::to_string(L.t()) + ", " + evaluation + " evaluation; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
-        e = heat_laplacian_eigenpairs(L, solver_options(),
+        e = heat_laplacian_eigenpairs(L, solver_options(progress),
                                       evaluation == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
                                       kernel_tolerance);
         seconds = progress.seconds() - start;
@@ -140,7 +148,7 @@ struct Spectrum_command {
         progress.step("built " + std::string(operator_name == "cot" ? "Γ" : "Γ^P") + ": " +
                       std::to_string(gamma.number_of_faces()) + " triangles; Lanczos for " + std::to_string(count) +
                       " eigenpairs");
-        e = cotangent_eigenpairs(gamma, solver_options());
+        e = cotangent_eigenpairs(gamma, solver_options(progress));
         seconds = progress.seconds() - start;
         Eigen::SparseMatrix<double> Q;
         Eigen::VectorXd D;
@@ -180,8 +188,16 @@ struct Spectrum_command {
         auto map = mesh.add_property_map<Face_index, double>("f:phi" + std::to_string(k)).first;
         for (Face_index face : mesh.faces()) map[face] = e.vectors(Eigen::Index(std::size_t(face)), k);
       }
+      // The eigenvalues travel with the eigenfunctions, in the PLY comment (17 digits).
+      std::string values;
+      for (Eigen::Index k = 0; k < e.values.size(); ++k) {
+        char text[32];
+        std::snprintf(text, sizeof text, " %.17g", e.values[k]);
+        values += text;
+      }
       write_mesh(output.output, mesh, ascii, "dlap spectrum (" + operator_name + ", " + std::to_string(count) +
-                                                 " eigenfunctions phi0..): " + in.description);
+                                                 " eigenfunctions phi0..): " + in.description +
+                                                 "; eigenvalues lambda0.. (1/length^2):" + values);
       summary["output"] = output.output;
       progress.step("wrote " + output.output);
     }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,23 @@ TEST(CliSpectrum, WritesTheEigenfunctionsAsFaceProperties) {
     const std::vector<double> phi1 = face_property(out, "phi1");
     EXPECT_LT(*std::min_element(phi1.begin(), phi1.end()), 0.0);
     EXPECT_GT(*std::max_element(phi1.begin(), phi1.end()), 0.0);
+  }
+  // The eigenvalues travel in the PLY header, to the last digit of the JSON ones.
+  {
+    std::string err;
+    const Result r = run("spectrum --shape sphere --h 0.2 --count 4 -q --json -o " + (dir / "values.ply").string(), &err);
+    ASSERT_EQ(r.code, 0) << err;
+    const auto values = nlohmann::json::parse(r.out)["eigenvalues"];
+    std::ifstream ply(dir / "values.ply", std::ios::binary);
+    std::string line, comment;
+    while (std::getline(ply, line) && line != "end_header")
+      if (line.rfind("comment", 0) == 0 && line.find("eigenvalues") != std::string::npos) comment = line;
+    const std::string marker = "(1/length^2):";
+    ASSERT_NE(comment.find(marker), std::string::npos) << comment;
+    std::istringstream numbers(comment.substr(comment.find(marker) + marker.size()));
+    std::vector<double> read{std::istream_iterator<double>(numbers), std::istream_iterator<double>()};
+    ASSERT_EQ(read.size(), values.size()) << comment;
+    for (std::size_t i = 0; i < read.size(); ++i) EXPECT_EQ(read[i], values[i].get<double>()) << i;
   }
   // Binary by default.
   ASSERT_EQ(run("spectrum --shape sphere --h 0.2 --count 2 -q -o " + (dir / "b.ply").string()).code, 0);

@@ -24,19 +24,22 @@ template <class Apply>
 class Function_product {
  public:
   using Scalar = double;
-  Function_product(Apply apply, Eigen::Index n) : apply_(std::move(apply)), n_(n) {}
+  Function_product(Apply apply, Eigen::Index n, const Spectrum_options& options)
+      : apply_(std::move(apply)), n_(n), on_operation_(options.on_operation) {}
   Eigen::Index rows() const { return n_; }
   Eigen::Index cols() const { return n_; }
   void perform_op(const double* x, double* y) const {
     const Eigen::MatrixXd in = Eigen::Map<const Eigen::VectorXd>(x, n_);
     Eigen::Map<Eigen::VectorXd>(y, n_) = apply_(in).col(0);
     ++products;
+    if (on_operation_) on_operation_(products, "cholesky");
   }
   mutable long products = 0;
 
  private:
   Apply apply_;
   Eigen::Index n_;
+  std::function<void(long, const std::string&)> on_operation_;
 };
 
 // Spectra "Cholesky" operation of a diagonal M = L Lᵀ, L = M^1/2.
@@ -61,8 +64,9 @@ class Diagonal_cholesky {
 class Shifted_solve {
  public:
   using Scalar = double;
-  Shifted_solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& mass, double sigma)
-      : factor_(shifted(A, mass, sigma)), n_(A.rows()) {}
+  Shifted_solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& mass, double sigma,
+                const Spectrum_options& options)
+      : factor_(shifted(A, mass, sigma)), n_(A.rows()), on_operation_(options.on_operation) {}
   const Spd_factorization& factor() const { return factor_; }
   Spd_factorization& factor() { return factor_; }
   Eigen::Index rows() const { return n_; }
@@ -71,6 +75,7 @@ class Shifted_solve {
   void perform_op(const double* x, double* y) const {
     Eigen::Map<Eigen::VectorXd>(y, n_) = -factor_.solve(Eigen::Map<const Eigen::VectorXd>(x, n_)).col(0);
     ++solves;
+    if (on_operation_) on_operation_(solves, "shift-invert");
   }
   mutable long solves = 0;
 
@@ -82,6 +87,7 @@ class Shifted_solve {
   }
   Spd_factorization factor_;
   Eigen::Index n_;
+  std::function<void(long, const std::string&)> on_operation_;
 };
 
 // Spectra operation: y = M x.
@@ -168,7 +174,7 @@ Eigenpairs smallest_eigenpairs(const Operator_product& apply, const Eigen::Vecto
   const Eigen::Index n = mass.size();
   internal::check_mass(mass, n, "spectrum");
   const internal::Solver_sizes sizes = internal::check_spectrum_request(n, options);
-  internal::Function_product<const Operator_product&> op(apply, n);
+  internal::Function_product<const Operator_product&> op(apply, n, options);
   internal::Diagonal_cholesky cholesky(mass);
   Spectra::SymGEigsSolver<internal::Function_product<const Operator_product&>, internal::Diagonal_cholesky, Spectra::GEigsMode::Cholesky>
       solver(op, cholesky, sizes.wanted, sizes.ncv);
@@ -202,7 +208,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& A, const Eigen
   const double sigma = options.shift > 0 ? options.shift : 1e-3 * 4.0 * M_PI / mass.sum();
   std::unique_ptr<internal::Shifted_solve> solver_of_shift;
   try {
-    solver_of_shift = std::make_unique<internal::Shifted_solve>(A, mass, sigma);  // ordering and symbolic analysis
+    solver_of_shift = std::make_unique<internal::Shifted_solve>(A, mass, sigma, options);  // ordering and symbolic analysis
   } catch (const Resource_error&) {
     if (options.mode != Eigen_solver_mode::automatic) throw;
     return smallest_eigenpairs(product, mass, options);

@@ -76,6 +76,10 @@ struct Spectrum_options {
   int max_restarts = 1000;                            ///< Spectra's maxit
   double shift = 0;                                   ///< σ > 0 of shift-invert; 0: 1e-3 × 4π / Σ M (scale-free)
   double max_factor_flops = 1e10;                     ///< automatic: largest LDLᵀ cost (multiply-adds) for shift-invert [1e10, ~10 s]
+  /// Called after each product with A (Cholesky mode) or solve with σM - A (shift-invert),
+  /// with their count so far and the mode: progress for long runs (Lanczos has no fraction
+  /// done to report). [none]
+  std::function<void(long operations, const std::string& mode)> on_operation;
 };
 
 /// The result: eigenvalues in ascending |λ| and M-orthonormal eigenvectors (columns).
