@@ -26,7 +26,7 @@ void add_output_options(CLI::App& command, Output_options& o, const std::string&
 void print_summary(const nlohmann::json& result, const Output_options& options) {
   nlohmann::json summary = result;
   if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();  // every summary has the list
-  for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;
+  print_warnings(summary);
   if (options.json) {
     std::cout << summary.dump() << std::endl;
     return;
@@ -112,7 +112,7 @@ struct Surface_command {
     summary["warnings"] = nlohmann::json::array();
     if (components > 1)
       add_warning(summary, std::to_string(components) + " connected components: several objects, or a step h too coarse for a thin part");
-    for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;
+    print_warnings(summary);
     if (output.json) {
       std::cout << summary.dump() << std::endl;
     } else {

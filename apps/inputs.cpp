@@ -111,10 +111,6 @@ std::string shorten(double v) {
   return buffer;
 }
 
-void reject(const Input_options& o, const std::vector<const char*>& flags, const std::string& why) {
-  reject_flags(o, flags, why);
-}
-
 void check_input_kind(const Input_options& o) {
   if (o.shape.empty() && o.formula.empty() && o.input.empty()) {
     if (o.command) std::cout << o.command->help();
@@ -122,15 +118,15 @@ void check_input_kind(const Input_options& o) {
                       "ellipsoid, torus, goursat) or --formula F (see the flags above)");
   }
   const bool image = !o.input.empty() && !is_mesh_file(o.input);
-  if (!image) reject(o, {"--lower", "--upper"}, "it selects the voxels of an image (--input with an image file)");
+  if (!image) reject_flags(o, {"--lower", "--upper"}, "it selects the voxels of an image (--input with an image file)");
   if (!image || o.raw_dims.empty())
-    reject(o, {"--raw-dims", "--raw-type", "--big-endian"}, "it describes a raw image (--input FILE --raw-dims X,Y,Z)");
-  if (o.formula.empty()) reject(o, {"--bbox"}, "it bounds a --formula shape");
-  if (o.shape != "sphere") reject(o, {"--sphere-radius"}, "it is the radius of --shape sphere");
-  if (o.shape != "ellipsoid") reject(o, {"--semi-axes"}, "they are the semi-axes of --shape ellipsoid");
-  if (o.shape != "torus") reject(o, {"--major-radius", "--minor-radius"}, "it is a radius of --shape torus");
-  if (o.shape != "goursat") reject(o, {"--goursat"}, "they are the coefficients of --shape goursat");
-  if (o.shape.empty() || o.shape == "goursat") reject(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
+    reject_flags(o, {"--raw-dims", "--raw-type", "--big-endian"}, "it describes a raw image (--input FILE --raw-dims X,Y,Z)");
+  if (o.formula.empty()) reject_flags(o, {"--bbox"}, "it bounds a --formula shape");
+  if (o.shape != "sphere") reject_flags(o, {"--sphere-radius"}, "it is the radius of --shape sphere");
+  if (o.shape != "ellipsoid") reject_flags(o, {"--semi-axes"}, "they are the semi-axes of --shape ellipsoid");
+  if (o.shape != "torus") reject_flags(o, {"--major-radius", "--minor-radius"}, "it is a radius of --shape torus");
+  if (o.shape != "goursat") reject_flags(o, {"--goursat"}, "they are the coefficients of --shape goursat");
+  if (o.shape.empty() || o.shape == "goursat") reject_flags(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
 }
 
 }  // namespace

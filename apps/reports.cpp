@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <limits>
 
 namespace dlap::cli {
@@ -32,6 +33,11 @@ double largest_extent(const Digital_surface& surface) {
 }
 
 }  // namespace
+
+void print_warnings(const nlohmann::json& summary) {
+  if (!summary.contains("warnings")) return;
+  for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;
+}
 
 void add_warning(nlohmann::json& summary, const std::string& message) {
   if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();

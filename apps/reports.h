@@ -12,6 +12,9 @@
 
 namespace dlap::cli {
 
+/// Prints each entry of summary["warnings"] on stderr as "dlap: warning: ...".
+void print_warnings(const nlohmann::json& summary);
+
 /// Appends `message` to summary["warnings"].
 void add_warning(nlohmann::json& summary, const std::string& message);
 
