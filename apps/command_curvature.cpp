@@ -23,13 +23,13 @@ constexpr const char* ii_mean_curvature_property = "f:ii_mean_curvature";
 struct Curvature_command {
   Input_options input;
   Output_options output;
-  Mean_curvature_parameters parameters;
+  Curvature_flags flags;
   std::string estimator = "lh";
   std::string normals = "ii";
   bool ascii = false;
 
   int run() const {
-    check_mean_curvature_parameters(estimator, parameters);
+    flags.check(estimator);
     require_ply_output(output.output, "the mean curvatures");
     if (estimator != "lh") reject_flags(input, {"--t", "--c", "--alpha"}, "the heat-kernel time of --estimator lh");
     if (estimator == "lh" || estimator == "ii")
@@ -47,6 +47,7 @@ struct Curvature_command {
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
+    const Mean_curvature_parameters parameters = flags.resolve(h, report_length_scale(summary, input, surface));
     if (!in.shape && !in.mesh)
       summary["units"] = "1/length, with lengths in units of h = " + std::to_string(h) +
                          " per voxel (--h sets the voxel size; default 1: curvature per voxel)";
@@ -54,7 +55,7 @@ struct Curvature_command {
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II.
     const double start = progress.seconds();
     if (normals == "ii" || estimator == "ii") {
-      Named_parameters ii;
+      Named_parameters ii = parameters::length_scale(*parameters.length_scale);
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
       // Ĥ_II needs the II covariance, also when other normals orient the other estimators.
       auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
@@ -64,7 +65,7 @@ struct Curvature_command {
       if (normals == "ii") surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
       mesh.remove_property_map(ii_normals);
     }
-    if (normals != "ii") estimate_chosen_normals(surface, normals, in, {}, progress);
+    if (normals != "ii") estimate_chosen_normals(surface, normals, in, {}, *parameters.length_scale, progress);
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
@@ -102,6 +103,8 @@ struct Curvature_command {
                                mesh.add_property_map<Face_index, double>("f:error").first);
       summary["linf"] = e.linf;
       summary["mean_error"] = e.mean;
+      summary["mean_abs_truth"] = e.mean_abs_truth;
+      if (e.mean_abs_truth > 0) summary["relative_mean_error"] = e.mean / e.mean_abs_truth;
     }
     // Ĥ_II comes for free with the II normals: kept in the output for comparison, except where
     // it is the estimate itself (then it is mean_curvature).
@@ -131,7 +134,7 @@ Command add_curvature_command(CLI::App& app) {
       ->check(CLI::IsMember(mean_curvature_estimator_names()))->capture_default_str()->group("Estimator");
   sub->add_option("--normals", command->normals, "normals that orient the estimate (and give μ for lh): ii, true, trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Estimator");
-  add_curvature_options(*sub, command->parameters);
+  add_curvature_options(*sub, command->flags);
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -24,21 +24,23 @@ namespace {
 struct Laplace_command {
   Input_options input;
   Output_options output;
-  std::optional<double> alpha, c, t;
+  std::optional<double> alpha, c;
+  Length_flag t{"--t", 2};
   std::string function = "z";
   std::string normals = "ii";
   std::optional<double> radius_k;
   std::string operator_name = "lh";
   std::string method = "fast";
-  std::optional<double> radius;
+  Length_flag radius{"--r", 1};
   bool area_weighted = false;
   double tolerance = 1e-12;
   std::string extension;  // tube | ambient; empty: tube when the surface is known
   bool ascii = false;
 
-  Named_parameters kernel_parameters() const {
-    Named_parameters np;
-    if (t) np = np.t(*t);
+  // At grid step h with the length scale L.
+  Named_parameters kernel_parameters(double h, double L) const {
+    Named_parameters np = parameters::length_scale(L);
+    if (t.text) np = np.t(*t.value(h));
     if (c) np = np.t_coefficient(*c);
     if (alpha) np = np.alpha(*alpha);
     return np;
@@ -46,8 +48,9 @@ struct Laplace_command {
 
   int run() const {
     // Parameters first, so that a bad flag fails before any heavy work.
-    const Named_parameters np = kernel_parameters();
-    heat_kernel_time(1.0, np);  // throws Input_error for t <= 0, c <= 0, alpha <= 0, non-finite values
+    t.check();
+    radius.check();
+    heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // throws Input_error for c <= 0, alpha <= 0, non-finite values
     if (method == "sparse" || operator_name.rfind("mesh", 0) == 0) heat_kernel_cutoff(1.0, tolerance);
     if (method != "fast" && operator_name != "lh")
       throw Input_error("--method " + method + " applies to --operator lh only");
@@ -57,7 +60,6 @@ struct Laplace_command {
     if (!(operator_name == "lh" && method == "sparse") && operator_name.rfind("mesh", 0) != 0)
       reject_flags(input, {"--tolerance"}, "the kernel tolerance of lh --method sparse, mesh and mesh-p");
     if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
-    if (radius && !(*radius > 0 && std::isfinite(*radius))) throw Input_error("--r must be a positive finite number");
     std::unique_ptr<Ambient_function> u;
     try {
       u = make_ambient_function(function);
@@ -84,7 +86,8 @@ struct Laplace_command {
     // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},
                               {"normals", normals}, {"extension", ext}, {"method", method}};
-    const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, progress);
+    const double length_scale = report_length_scale(summary, input, surface);
+    const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, length_scale, progress);
     if (normals == "ii") summary["radius"] = info.radius;
     summary["area"] = info.area;
     report_normals(summary, surface);
@@ -94,17 +97,17 @@ struct Laplace_command {
     // The operator, timed from its construction to its result.
     const double start = progress.seconds();
     Surface_operator_parameters op;
-    op.t = heat_kernel_time(h, np);
-    op.r = radius ? *radius : std::cbrt(h);
+    op.t = heat_kernel_time(h, kernel_parameters(h, length_scale));
+    op.r = radius.text ? *radius.value(h) : scaled_radius(Scale_rule_defaults::radius_k, h, length_scale);  // rloc_radius(h, L)
     op.method = method;
     op.tolerance = tolerance;
     op.area_weighted = area_weighted;
     const Surface_operator L(operator_name, surface, xi, op);
     summary["operator"] = operator_name;
     add_report(summary, L.report());
-    if (!t) {
-      summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
-      summary["c"] = c ? *c : 0.1;
+    if (!t.text && kernel_operator) {
+      summary["alpha"] = alpha ? *alpha : Scale_rule_defaults::alpha;
+      summary["c"] = c ? *c : Scale_rule_defaults::t_coefficient;
     }
     if (operator_name == "lh" || operator_name.rfind("mesh", 0) == 0) report_heat_kernel(summary, operator_name, op.t, h);
     if (operator_name.rfind("rloc", 0) == 0) report_radius(summary, "the R-LOC radius r", op.r, surface);
@@ -169,13 +172,13 @@ Command add_laplace_command(CLI::App& app) {
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output, "write the surface (.ply: properties f lu [truth error] on the faces, or on the vertices for pointel operators)");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
-  auto* alpha = sub->add_option("--alpha", command->alpha, "exponent of t = c h^alpha (default 1/3)")->group("Operator");
-  auto* c = sub->add_option("--c", command->c, "coefficient of t = c h^alpha (default 0.1)")->group("Operator");
-  auto* t = sub->add_option("--t", command->t, "absolute heat kernel time t (instead of c h^alpha)")->group("Operator");
+  auto* alpha = sub->add_option("--alpha", command->alpha, "exponent alpha of t = c L^(2-alpha) h^alpha (default 1/3)")->group("Operator");
+  auto* c = sub->add_option("--c", command->c, "coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group("Operator");
+  auto* t = add_length_option(*sub, command->t, "heat kernel time t, a length squared (instead of c and alpha)", "Operator");
   t->excludes(alpha)->excludes(c);
   sub->add_option("--operator", command->operator_name, "the operator:" + registry_help(surface_operator_names(), surface_operator_description))
       ->check(CLI::IsMember(surface_operator_names()))->capture_default_str()->group("Operator");
-  sub->add_option("--r", command->radius, "hat radius r of rloc, rloc-p (default h^(1/3))")->group("Operator");
+  add_length_option(*sub, command->radius, "hat radius r of rloc, rloc-p (default L^(2/3) h^(1/3))", "Operator");
   sub->add_flag("--area-weighted", command->area_weighted, "rloc: area-weighted normalisation of Φ")->group("Operator");
   sub->add_option("--method", command->method, "lh: fast (exact separable convolution), dense (pairwise sum), sparse (truncated matrix)")
       ->check(CLI::IsMember({"fast", "dense", "sparse"}))->capture_default_str()->group("Operator");
@@ -188,7 +191,7 @@ Command add_laplace_command(CLI::App& app) {
       ->check(CLI::IsMember({"tube", "ambient"}))->group("Function");
   sub->add_option("--normals", command->normals, "normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
-  sub->add_option("--radius-k", command->radius_k, "II radius R = K h^(1/3) (default K = 2)")->group("Normals");
+  sub->add_option("--radius-k", command->radius_k, "II radius R = K L^(2/3) h^(1/3) (default K = 2)")->group("Normals");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

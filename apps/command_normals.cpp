@@ -18,20 +18,23 @@ struct Normals_command {
   Input_options input;
   Output_options output;
   std::string estimator = "ii";
-  std::optional<double> radius_k, radius;
+  std::optional<double> radius_k;
+  Length_flag radius{"--radius", 1};
   std::string kernel = "centroid";
   std::optional<int> neighbors;
 
-  Named_parameters parameters() const {
-    Named_parameters np;
+  // At grid step h with the length scale L.
+  Named_parameters parameters(double h, double L) const {
+    Named_parameters np = parameters::length_scale(L);
     if (radius_k) np = np.radius_k(*radius_k);
-    if (radius) np = np.radius(*radius);
+    if (radius.text) np = np.radius(*radius.value(h));
     if (neighbors) np = np.neighbors(*neighbors);
     return np.ii_kernel(kernel == "dgtal" ? II_kernel::dgtal : II_kernel::centroid);
   }
 
   int run() const {
     require_ply_output(output.output, "the normals");
+    radius.check();
     if (estimator != "ii") reject_flags(input, {"--kernel"}, "the ball of --estimator ii");
     if (estimator != "jet") reject_flags(input, {"--neighbors"}, "the neighbourhood of --estimator jet");
     if (estimator != "ii" && estimator != "vcm") reject_flags(input, {"--radius-k"}, "the radius rule of ii and vcm");
@@ -45,7 +48,7 @@ struct Normals_command {
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", surface.number_of_surfels()},
                               {"estimator", estimator}};
     const double start = progress.seconds();
-    const Named_parameters np = parameters();
+    const Named_parameters np = parameters(h, report_length_scale(summary, input, surface));
     auto ii_curvature = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;
     auto estimated = mesh.add_property_map<Face_index, Vector_3>("f:estimated_normal").first;
     Normals_info info{estimator, 0.0, 0, 0.0, 0};
@@ -129,8 +132,8 @@ Command add_normals_command(CLI::App& app) {
   add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature angle_error])");
   sub->add_option("--estimator", command->estimator, "normal estimator")
       ->check(CLI::IsMember({"ii", "trivial", "true", "jet", "vcm"}))->capture_default_str()->group("Estimator");
-  auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K h^(1/3) (default K = 2)")->group("Estimator");
-  auto* r = sub->add_option("--radius", command->radius, "absolute radius R (II, VCM; jet: neighbourhood radius)")->group("Estimator");
+  auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K L^(2/3) h^(1/3) (default K = 2)")->group("Estimator");
+  auto* r = add_length_option(*sub, command->radius, "absolute radius R (II, VCM; jet: neighbourhood radius)", "Estimator");
   k->excludes(r);
   sub->add_option("--kernel", command->kernel, "II ball: centroid (METHOD §3) or dgtal (DGtal 2.1's)")
       ->check(CLI::IsMember({"centroid", "dgtal"}))->capture_default_str()->group("Estimator");

@@ -30,7 +30,8 @@ struct Spectrum_command {
   Output_options output;
   int count = 16;
   std::string operator_name = "lh";
-  std::optional<double> alpha, c, t;
+  std::optional<double> alpha, c;
+  Length_flag t{"--t", 2};
   std::string normals = "ii";
   std::optional<double> radius_k;
   std::string evaluation = "exact";
@@ -41,9 +42,10 @@ struct Spectrum_command {
   double tolerance = 1e-10;
   bool ascii = false;
 
-  Named_parameters kernel_parameters() const {
-    Named_parameters np;
-    if (t) np = np.t(*t);
+  // At grid step h with the length scale L.
+  Named_parameters kernel_parameters(double h, double L) const {
+    Named_parameters np = parameters::length_scale(L);
+    if (t.text) np = np.t(*t.value(h));
     if (c) np = np.t_coefficient(*c);
     if (alpha) np = np.alpha(*alpha);
     return np;
@@ -71,11 +73,12 @@ struct Spectrum_command {
   void check_flags() const {
     if (count < 1) throw Input_error("--count must be at least 1");
     if (operator_name == "lh") {
-      heat_kernel_time(1.0, kernel_parameters());  // t <= 0, c <= 0, alpha <= 0, non-finite
+      t.check();
+      heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // c <= 0, alpha <= 0, non-finite
       if (evaluation == "sparse") heat_kernel_cutoff(1.0, kernel_tolerance);
       if (evaluation == "exact" && mode == "shift-invert")
         throw Input_error("--mode shift-invert needs the truncated L_h matrix: add --evaluation sparse");
-    } else if (t || c || alpha || evaluation != "exact") {
+    } else if (t.text || c || alpha || evaluation != "exact") {
       throw Input_error("--t, --c, --alpha and --evaluation apply to --operator lh only");
     }
     if (operator_name != "lh")
@@ -106,12 +109,13 @@ struct Spectrum_command {
                         " surfels, so at most " + std::to_string(n - 1) + " eigenpairs");
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"operator", operator_name}, {"count", count}};
+    const double L = report_length_scale(summary, input, surface);
 
     Eigenpairs e;
     double seconds = 0;
     try {
       if (operator_name == "lh") {
-        const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, progress);
+        const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, L, progress);
         if (normals == "ii") summary["radius"] = info.radius;
         summary["area"] = info.area;
         report_normals(summary, surface);
@@ -119,18 +123,18 @@ struct Spectrum_command {
         summary["normals"] = normals;
         progress.step("estimated " + normals + " normals and the surfel measures");
         const double start = progress.seconds();
-        const Heat_laplacian L(surface, kernel_parameters());
-        summary["t"] = L.t();
-        report_heat_kernel(summary, "lh", L.t(), h);
-        if (!t) {
-          summary["alpha"] = alpha ? *alpha : 1.0 / 3.0;
-          summary["c"] = c ? *c : 0.1;
+        const Heat_laplacian Lh(surface, kernel_parameters(h, L));
+        summary["t"] = Lh.t();
+        report_heat_kernel(summary, "lh", Lh.t(), h);
+        if (!t.text) {
+          summary["alpha"] = alpha ? *alpha : Scale_rule_defaults::alpha;
+          summary["c"] = c ? *c : Scale_rule_defaults::t_coefficient;
         }
         summary["evaluation"] = evaluation;
         if (evaluation == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
-        progress.step("L_h: t = " + std::to_string(L.t()) + ", " + evaluation + " evaluation; Lanczos for " +
+        progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + evaluation + " evaluation; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
-        e = heat_laplacian_eigenpairs(L, solver_options(progress),
+        e = heat_laplacian_eigenpairs(Lh, solver_options(progress),
                                       evaluation == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
                                       kernel_tolerance);
         seconds = progress.seconds() - start;
@@ -226,9 +230,9 @@ Command add_spectrum_command(CLI::App& app) {
       ->capture_default_str()->group("Spectrum");
   sub->add_option("--max-restarts", command->max_restarts, "Lanczos restarts before giving up")->capture_default_str()->group("Spectrum");
   sub->add_option("--tolerance", command->tolerance, "relative tolerance of the Ritz values")->capture_default_str()->group("Spectrum");
-  auto* alpha = sub->add_option("--alpha", command->alpha, "lh: exponent of t = c h^alpha (default 1/3)")->group("Operator");
-  auto* c = sub->add_option("--c,--t-coefficient", command->c, "lh: coefficient of t = c h^alpha (default 0.1)")->group("Operator");
-  auto* t = sub->add_option("--t", command->t, "lh: absolute heat kernel time t (instead of c h^alpha)")->group("Operator");
+  auto* alpha = sub->add_option("--alpha", command->alpha, "lh: exponent alpha of t = c L^(2-alpha) h^alpha (default 1/3)")->group("Operator");
+  auto* c = sub->add_option("--c,--t-coefficient", command->c, "lh: coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group("Operator");
+  auto* t = add_length_option(*sub, command->t, "lh: heat kernel time t, a length squared (instead of c and alpha)", "Operator");
   t->excludes(alpha)->excludes(c);
   sub->add_option("--evaluation", command->evaluation,
                   "lh: exact (separable convolution, no truncation, no matrix) or sparse (truncated matrix)")
@@ -237,7 +241,7 @@ Command add_spectrum_command(CLI::App& app) {
       ->capture_default_str()->group("Operator");
   sub->add_option("--normals", command->normals, "lh: normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
-  sub->add_option("--radius-k", command->radius_k, "lh: II radius R = K h^(1/3) (default K = 2)")->group("Normals");
+  sub->add_option("--radius-k", command->radius_k, "lh: II radius R = K L^(2/3) h^(1/3) (default K = 2)")->group("Normals");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

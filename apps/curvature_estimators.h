@@ -6,10 +6,21 @@
 #include <CLI/CLI.hpp>
 
 #include "dlap/estimation/mean_curvature_estimators.h"
+#include "inputs.h"
 
 namespace dlap::cli {
 
-void add_curvature_options(CLI::App& command, Mean_curvature_parameters& parameters);
+/// The estimators' flags as given: lengths stay text until the grid step is known.
+struct Curvature_flags {
+  Mean_curvature_parameters numbers;  // c, alpha, radius_k
+  Length_flag t{"--t", 2}, radius{"--radius", 1};
+  /// Throws Input_error for a bad value, before any heavy work.
+  void check(const std::string& estimator) const;
+  /// The parameters at grid step h with the length scale L.
+  Mean_curvature_parameters resolve(double h, double L) const;
+};
+
+void add_curvature_options(CLI::App& command, Curvature_flags& flags);
 
 }  // namespace dlap::cli
 

@@ -46,12 +46,49 @@ void add_input_options(CLI::App& command, Input_options& o) {
       ->group("Input");
   command.add_option("--adjacency", o.adjacency, "digital topology of the inside: 6 (default) or 18")
       ->check(CLI::IsMember({6, 18}))->group("Input");
+  command.add_option("--length-scale", o.length_scale,
+                     "L of the default radii R = k L^(2/3) h^(1/3) and times t = c L^(2-alpha) h^alpha: auto (3V/A of the "
+                     "voxel set, the radius for a ball), article (1: the article's rules in the input's units) or a "
+                     "length (NUMBER in the input's units, NUMBERvox in voxels)")
+      ->capture_default_str()->group("Parameters");
+}
+
+std::optional<double> Length_flag::value(double h) const {
+  if (!text) return std::nullopt;
+  const std::string& s = *text;
+  const std::string unit = power == 1 ? "vox" : "vox2";
+  const bool voxels = s.size() > unit.size() && s.compare(s.size() - unit.size(), unit.size(), unit) == 0;
+  const std::string number = voxels ? s.substr(0, s.size() - unit.size()) : s;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const char* kind = power == 1 ? "a length" : "a length squared";
+  if (used == 0 || used != number.size() || !(v > 0) || !std::isfinite(v))
+    throw Input_error(std::string(flag) + " " + s + ": expected " + kind + ", a positive number in the input's units or NUMBER" +
+                      unit + " in voxels (e.g. 6" + unit + ")");
+  return voxels ? v * std::pow(h, power) : v;
+}
+
+CLI::Option* add_length_option(CLI::App& command, Length_flag& flag, const std::string& help, const std::string& group) {
+  const std::string unit = flag.power == 1 ? "vox" : "vox2";
+  return command.add_option(flag.flag, flag.text, help + " (in the input's units, or NUMBER" + unit + " in voxels)")
+      ->group(group);
+}
+
+double chosen_length_scale(const Input_options& o, const Digital_surface& surface) {
+  if (o.length_scale == "auto") return surface.length_scale();
+  if (o.length_scale == "article") return 1.0;
+  return *Length_flag{"--length-scale", 1, o.length_scale}.value(surface.h());
 }
 
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
-                                     const std::optional<double>& radius_k, const Progress& progress) {
+                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress) {
   if (normals == "ii") {
-    Named_parameters ii;
+    Named_parameters ii = parameters::length_scale(length_scale);
     if (radius_k) ii = ii.radius_k(*radius_k);
     return estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals")));
   }
@@ -145,6 +182,7 @@ std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection(
 
 Loaded_input load_input(const Input_options& o, const Progress& progress) {
   check_input_kind(o);
+  if (o.length_scale != "auto" && o.length_scale != "article") Length_flag{"--length-scale", 1, o.length_scale}.check();
   Loaded_input in;
   if (o.h) check_step(*o.h);
   if (!o.input.empty()) {

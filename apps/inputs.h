@@ -36,10 +36,33 @@ struct Input_options {
   bool big_endian = false;
   std::optional<double> h;  // absent: the input's default
   int adjacency = 6;
+  std::string length_scale = "auto";  // L of the default radii and times: auto, article or a length
   const CLI::App* command = nullptr;  // the subcommand these flags belong to (for --help, flag counts)
 };
 
 void add_input_options(CLI::App& command, Input_options& options);
+
+/// A length (power 1) or an area, such as t (power 2), given on the command line as NUMBER (in
+/// the input's units) or NUMBERvox (power 1) / NUMBERvox2 (power 2): in voxels of side h.
+struct Length_flag {
+  Length_flag(const char* name, int exponent, std::optional<std::string> given = {})
+      : flag(name), power(exponent), text(std::move(given)) {}
+  const char* flag;
+  int power = 1;
+  std::optional<std::string> text;
+  /// The value in the input's units; empty when the flag is absent. Throws Input_error naming
+  /// the flag for anything but a positive finite number with an optional unit.
+  std::optional<double> value(double h) const;
+  /// Throws as value(), before the grid step is known.
+  void check() const { value(1.0); }
+};
+/// Adds `flag.flag` to `command` in `group`; the help gets the unit syntax appended.
+CLI::Option* add_length_option(CLI::App& command, Length_flag& flag, const std::string& help, const std::string& group);
+
+/// The L of the default radii and times (support/scale_rules.h) chosen by --length-scale:
+/// auto (the default): surface.length_scale() (3V/A, measured); article: 1 (the article's
+/// rules R = k h^(1/3), t = c h^alpha in the input's units); else a length (NUMBER or NUMBERvox).
+double chosen_length_scale(const Input_options& options, const Digital_surface& surface);
 
 /// The loaded input: the voxel set and, when known, the true surface.
 struct Loaded_input {
@@ -66,11 +89,11 @@ Loaded_input load_input(const Input_options& options, const Progress& progress);
 
 Digital_surface_options surface_options(const Input_options& options);
 
-/// The normals of --normals ii|true|trivial (ii with R = K h^(1/3), K = `radius_k` or 2, with
-/// progress), stored in `surface` with the measures μ. Throws Input_error for true normals of
-/// an input without a known surface.
+/// The normals of --normals ii|true|trivial (ii with R = K L^(2/3) h^(1/3), K = `radius_k` or
+/// 2, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws
+/// Input_error for true normals of an input without a known surface.
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
-                                     const std::optional<double>& radius_k, const Progress& progress);
+                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress);
 
 }  // namespace dlap::cli
 

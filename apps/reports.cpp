@@ -7,6 +7,13 @@
 #include <limits>
 
 namespace dlap::cli {
+
+double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface) {
+  const double L = chosen_length_scale(options, surface);
+  summary["length_scale"] = L;
+  summary["length_scale_rule"] = options.length_scale == "auto" || options.length_scale == "article" ? options.length_scale : "given";
+  return L;
+}
 namespace {
 
 std::string format(double v) {

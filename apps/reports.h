@@ -9,11 +9,16 @@
 #include <string>
 
 #include "dlap/surface/digital_surface.h"
+#include "inputs.h"
 
 namespace dlap::cli {
 
 /// Prints each entry of summary["warnings"] on stderr as "dlap: warning: ...".
 void print_warnings(const nlohmann::json& summary);
+
+/// The L of --length-scale (chosen_length_scale), recorded as "length_scale" (a length) and
+/// "length_scale_rule" (auto, article or given). Returns L.
+double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface);
 
 /// Appends `message` to summary["warnings"].
 void add_warning(nlohmann::json& summary, const std::string& message);

@@ -29,8 +29,8 @@ int main() {
     const double h = k == 0 ? 0.1 : 0.05;
     dlap::Digital_surface surface(dlap::gauss_digitize(shape, h));
     dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
-    // t = 0.1 h: the kernel's bias, which grows with t and with the bumps' curvature, shrinks with h.
-    const dlap::Heat_laplacian L(surface, dlap::parameters::alpha(1.0));
+    // t = 0.1 L h (L = 3V/A, about 1 here): the kernel's bias, which grows with t and with the bumps' curvature, shrinks with h.
+    const dlap::Heat_laplacian L(surface, dlap::parameters::t_coefficient(0.1).alpha(1.0));
 
     //! [truth]
     // ũ(s) = u(ξ(ṡ)) on the surfels; the truth Δ_S u = Δu - nᵀ(Hess u) n - 2H ∇u·n at ξ(ṡ).

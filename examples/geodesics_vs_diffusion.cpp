@@ -45,9 +45,9 @@ int main() {
   //! [geodesics]
 
   //! [diffusion]
-  // L_h with a narrow kernel, t = 0.1 h; a unit heat at the source diffused to T = 0.2 by 40
+  // L_h with a narrow kernel, t = 0.1 L h (L = 3V/A = 1 for the unit sphere); a unit heat at the source diffused to T = 0.2 by 40
   // implicit Euler steps (matrix-free CG). T ≫ t: L_h damps the source's spike only as exp(-T/t).
-  const dlap::Heat_laplacian L(surface, dlap::parameters::alpha(1.0));
+  const dlap::Heat_laplacian L(surface, dlap::parameters::t_coefficient(0.1).alpha(1.0));
   const double T = 0.2;
   const int steps = 40;
   const dlap::Heat_diffusion diffusion(L, T / steps, 1e-8);

@@ -20,13 +20,13 @@ int main() {
   dlap::Digital_surface surface(dlap::gauss_digitize(sphere, h));
 
   //! [normals]
-  // 2. II normals (R = 2 h^(1/3)) and μ(s) = h^2 |n̂ · n_s|, kept in the surface.
+  // 2. II normals (R = 2 L^(2/3) h^(1/3)) and μ(s) = h^2 |n̂ · n_s|, kept in the surface.
   const dlap::Normals_info normals = dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
   const double area = normals.area;
   //! [normals]
 
   //! [heat_laplacian]
-  // 3. L_h with t = c h^alpha (the defaults c = 0.1, alpha = 1/3, written out here).
+  // 3. L_h with t = c L^(2-alpha) h^alpha, L = 3V/A (about 1 here); c = 0.1 (default 0.3), alpha = 1/3.
   const dlap::Heat_laplacian L(surface, dlap::parameters::t_coefficient(0.1).alpha(1.0 / 3.0));
 
   // 4. f = z(ξ(ṡ)) (tube extension), L_h f (exact fast evaluation), truth Δ_S z = -2z at ξ(ṡ).

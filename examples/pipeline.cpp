@@ -41,9 +41,10 @@ int main(int argc, char** argv) {
     dlap::Digital_surface surface(dlap::read_voxel_image(std::string(argv[1]) + "/bunny-32.vol"));
     dlap::Surface_mesh& mesh = surface.mesh();  // the results become its face properties
 
-    // 2. II normals (R = 3 h^(1/3) = 3 voxels) and the measures μ, kept in the surface.
+    // 2. II normals with R = 3 voxels, given (the default, 2 L^(2/3) h^(1/3), follows the shape's
+    // length L = 3V/A) and the measures μ, kept in the surface.
     const dlap::Normals_info normals =
-        dlap::estimate_normals(surface, dlap::Normal_estimator::ii, dlap::parameters::radius_k(3));
+        dlap::estimate_normals(surface, dlap::Normal_estimator::ii, dlap::parameters::radius(3.0));
     //! [pipeline_surface]
     std::printf("bunny-32: %zu surfels, area %.1f voxels² (II radius %.1f, %zu fallbacks)\n",
                 surface.number_of_surfels(), normals.area, normals.radius, normals.fallbacks);

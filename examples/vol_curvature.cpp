@@ -29,22 +29,23 @@ int main(int argc, char** argv) {
     dlap::Surface_mesh& mesh = surface.mesh();  // to add the estimates as face properties
     //! [load_volume]
 
-    // 2. II normals with R = 3 h^(1/3) and Ĥ_II from the same balls; the surface keeps the
-    // normals with the measures μ(s) for the estimators below.
+    // 2. II normals and Ĥ_II from the same balls, at the default R = 2 L^(2/3) h^(1/3): L is the
+    // bunny's length 3V/A (surface.length_scale(), in voxels here), so R follows its size in
+    // voxels. The surface keeps the normals with the measures μ(s) for the estimators below.
     auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:ii_normal").first;
     auto h_ii = mesh.add_property_map<dlap::Face_index, double>("f:ii_mean_curvature").first;
-    const dlap::II_summary ii = dlap::estimate_ii_normals(surface, normals, h_ii, dlap::parameters::radius_k(3));
+    const dlap::II_summary ii = dlap::estimate_ii_normals(surface, normals, h_ii);
     surface.set_normals(normals, {"ii", ii.radius, ii.fallbacks});
 
     //! [curvature]
-    // 3. The corrected normal current (the most accurate estimator in doc/curvature.md), R = 3.
+    // 3. The corrected normal current (the most accurate estimator in doc/curvature.md), at the
+    // default R = L^(2/3) h^(1/3).
     auto h_cnc = mesh.add_property_map<dlap::Face_index, double>("f:cnc_mean_curvature").first;
-    dlap::estimate_corrected_mean_curvatures(surface, h_cnc, dlap::Corrected_normal_field::constant,
-                                             dlap::parameters::radius(3.0));
+    const dlap::Corrected_curvature_summary cnc = dlap::estimate_corrected_mean_curvatures(surface, h_cnc);
 
-    // 4. Ĥ_{L_h} = -1/2 n̂ · L_h x; t in voxel units², wide enough for the bunny's features.
+    // 4. Ĥ_{L_h} = -1/2 n̂ · L_h x at the default t = 0.3 L^(5/3) h^(1/3) (voxels²).
     auto h_lh = mesh.add_property_map<dlap::Face_index, double>("f:lh_mean_curvature").first;
-    const double t = dlap::estimate_heat_laplacian_mean_curvature(surface, h_lh, dlap::parameters::t(4.0));
+    const double t = dlap::estimate_heat_laplacian_mean_curvature(surface, h_lh);
     //! [curvature]
 
     // 5. Summary and the PLY.
@@ -54,8 +55,8 @@ int main(int argc, char** argv) {
       return std::make_pair(lo, hi);
     };
     const auto [lo, hi] = range(h_cnc);
-    std::cout << "bunny-64: " << mesh.number_of_faces() << " surfels\n"
-              << "H (CNC, R = 3): [" << lo << ", " << hi << "] per voxel\n"
+    std::cout << "bunny-64: " << mesh.number_of_faces() << " surfels, L = " << surface.length_scale() << " voxels\n"
+              << "II radius " << ii.radius << "; H (CNC, R = " << cnc.radius << "): [" << lo << ", " << hi << "] per voxel\n"
               << "H (L_h, t = " << t << "): [" << range(h_lh).first << ", " << range(h_lh).second << "]\n";
     //! [write_ply]
     // Binary PLY; every numeric "f:" property (μ and the three H estimates) becomes a face property.

@@ -140,7 +140,7 @@ struct Consistency_command : Consistency_study {
       }
       progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels");
       for (const std::string& estimator : estimators()) {
-        Named_parameters ii;
+        Named_parameters ii = parameters::length_scale(1.0);  // the article's rules (L = 1)
         if (radius_k) ii = ii.radius_k(*radius_k);
         const double area = (estimator == "ii" ? estimate_normals(surface, Normal_estimator::ii, ii)
                                                : set_true_normals(surface, sphere)).area;
@@ -148,7 +148,7 @@ struct Consistency_command : Consistency_study {
         for (double c : coefficients)
           for (double a : alphas) {
             const double start = progress.seconds();
-            const Heat_laplacian L(surface, parameters::t_coefficient(c).alpha(a));
+            const Heat_laplacian L(surface, parameters::length_scale(1.0).t_coefficient(c).alpha(a));
             const Eigen::MatrixXd lh = L.apply(f);
             const double seconds = progress.seconds() - start;
             std::string line = "    alpha " + fraction_label(a) + ", c " + number(c) + ": t = " + number(L.t(), "%.4g") +

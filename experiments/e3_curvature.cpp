@@ -107,6 +107,7 @@ E3_result Curvature_study::compute(const Progress& progress, const std::function
   E3_result result;
   for (const Shape_plan& plan : plans(*this)) {
     Mean_curvature_parameters parameters;
+    parameters.length_scale = 1.0;  // the article's rules R = k h^(1/3), t = c h^(1/3)
     parameters.radius_k = plan.name == "goursat" ? goursat_radius_k : radius_k;
     parameters.c = plan.name == "goursat" ? goursat_c : c;
     for (double h : plan.steps) {
@@ -117,7 +118,7 @@ E3_result Curvature_study::compute(const Progress& progress, const std::function
       auto ii_map = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;
       parameters.ii_mean_curvature = ii_map;
       const double ii_start = progress.seconds();
-      const II_summary ii = estimate_ii_normals(surface, normal_map, ii_map, parameters::radius_k(*parameters.radius_k));
+      const II_summary ii = estimate_ii_normals(surface, normal_map, ii_map, parameters::length_scale(1.0).radius_k(*parameters.radius_k));
       const double ii_seconds = progress.seconds() - ii_start;
       surface.set_normals(normal_map, {"ii", ii.radius, ii.fallbacks});
       progress.step(plan.name + ", h = " + number(h) + ": " + std::to_string(n) + " surfels, II normals in " +

@@ -237,7 +237,7 @@ struct Spectrum_command : Spectrum_study {
                           std::to_string(n) + " surfels)");
       progress.step("h = " + e4_number(h) + ": " + std::to_string(n) + " surfels");
       if (normals == "ii")
-        estimate_normals(surface, Normal_estimator::ii);
+        estimate_normals(surface, Normal_estimator::ii, parameters::length_scale(1.0));  // the article's R
       else
         set_true_normals(surface, sphere);
 
@@ -250,7 +250,7 @@ struct Spectrum_command : Spectrum_study {
       };
       for (const Schedule& s : schedules) {
         const double start = progress.seconds();
-        const Heat_laplacian L(surface, parameters::t_coefficient(s.c).alpha(s.alpha));
+        const Heat_laplacian L(surface, parameters::length_scale(1.0).t_coefficient(s.c).alpha(s.alpha));
         const Eigenpairs e = heat_laplacian_eigenpairs(L, options);
         report("lh", s.label, L.t(), e, progress.seconds() - start);
       }

@@ -249,9 +249,53 @@ TEST(Cli, EverySummaryHasAWarningsListThatNamesDegenerateChoices) {
   const std::string bunny = "--input " DLAP_DATA_DIR "/bunny-32.vol";
   EXPECT_NE(warnings("laplace " + bunny + " --t 0.5").find("σ = √(2t) = 1 is 1 grid steps"), std::string::npos);
   EXPECT_EQ(warnings("laplace " + bunny + " --t 2").find("heat kernel"), std::string::npos);
-  // The CNC ball of radius h^(1/3) = 1 voxel is below 2 voxels; radius 3 is not.
-  EXPECT_NE(warnings("curvature " + bunny + " --estimator cnc").find("the cnc radius 1 is 1 grid steps"), std::string::npos);
+  // The article's CNC ball of radius h^(1/3) = 1 voxel is below 2 voxels; radius 3 is not, nor
+  // the default L^(2/3) h^(1/3) (L = 3V/A = 8.8 voxels: R = 4.3 voxels).
+  EXPECT_NE(warnings("curvature " + bunny + " --estimator cnc --length-scale article").find("the cnc radius 1 is 1 grid steps"),
+            std::string::npos);
+  EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc").find("cnc radius"), std::string::npos);
   EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc --radius 3").find("cnc radius"), std::string::npos);
+}
+
+// One parameter model (scale_rules.h): L measured (auto), the article's (L = 1) or given, and
+// lengths in the input's units or in voxels.
+TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
+  auto json = [](const std::string& args) {
+    const Result r = run(args + " --json -q");
+    EXPECT_EQ(r.code, 0) << args;
+    return nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
+  };
+  const std::string sphere = "curvature --shape sphere --h 0.1 ";
+  // auto: L = 3V/A of the unit ball, about 1; t = 0.3 L^(5/3) h^(1/3).
+  const auto automatic = json(sphere);
+  const double L = automatic["length_scale"].get<double>();
+  EXPECT_NEAR(L, 1.0, 0.05);
+  EXPECT_EQ(automatic["length_scale_rule"], "auto");
+  EXPECT_NEAR(automatic["t"].get<double>(), 0.3 * std::pow(L, 5.0 / 3) * std::cbrt(0.1), 1e-12);
+  EXPECT_NEAR(automatic["ii_radius"].get<double>(), 2 * std::cbrt(L * L * 0.1), 1e-12);
+  // article: L = 1, the article's t = c h^(1/3) and R = 2 h^(1/3).
+  const auto article = json(sphere + "--length-scale article");
+  EXPECT_EQ(article["length_scale"], 1.0);
+  EXPECT_NEAR(article["t"].get<double>(), 0.3 * std::cbrt(0.1), 1e-15);
+  EXPECT_NEAR(article["ii_radius"].get<double>(), 2 * std::cbrt(0.1), 1e-15);
+  // Given, in voxels: L = 20 voxels = 2.
+  EXPECT_NEAR(json(sphere + "--length-scale 20vox")["ii_radius"].get<double>(), 2 * std::cbrt(4 * 0.1), 1e-12);
+  // Radii and times in voxels (h = 0.1): 3vox = 0.3, 16vox2 = 0.16.
+  EXPECT_NEAR(json(sphere + "--estimator cnc --radius 3vox")["radius"].get<double>(), 0.3, 1e-15);
+  EXPECT_NEAR(json(sphere + "--t 16vox2")["t"].get<double>(), 0.16, 1e-15);
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --operator rloc --r 4vox")["r"].get<double>(), 0.4, 1e-15);
+  EXPECT_NEAR(json("normals --shape sphere --h 0.1 --radius 5vox")["radius"].get<double>(), 0.5, 1e-15);
+  // An image at voxel size 1 and 0.01: the same radii in voxels, H × 100.
+  const std::string bunny = "curvature --input " DLAP_DATA_DIR "/bunny-32.vol --estimator cnc ";
+  const auto voxels = json(bunny), scaled = json(bunny + "--h 0.01");
+  EXPECT_NEAR(scaled["radius"].get<double>(), voxels["radius"].get<double>() / 100, 1e-12);
+  EXPECT_NEAR(scaled["max"].get<double>(), voxels["max"].get<double>() * 100, 1e-9 * scaled["max"].get<double>());
+  // Bad lengths: exit 2, naming the flag.
+  for (const std::string bad : {"--radius 3voxels", "--radius -2", "--t 4vox", "--length-scale big", "--length-scale 0"}) {
+    std::string err;
+    EXPECT_EQ(run(sphere + "--estimator cnc " + bad, &err).code, 2) << bad;
+    EXPECT_NE(err.find(bad.substr(0, bad.find(' '))), std::string::npos) << bad << ": " << err;
+  }
 }
 
 TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
@@ -265,7 +309,9 @@ TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
   EXPECT_LT(std::abs(ii["area"].get<double>() / (4 * M_PI) - 1), 0.02);
   EXPECT_LT(ii["mean_angle_error"].get<double>(), 0.01);
   EXPECT_LT(ii["max_angle_error"].get<double>(), 0.03);
-  EXPECT_NEAR(ii["radius"].get<double>(), 2 * std::cbrt(0.05), 1e-12);
+  const double L = ii["length_scale"].get<double>();  // 3V/A of the unit ball
+  EXPECT_NEAR(L, 1.0, 0.02);
+  EXPECT_NEAR(ii["radius"].get<double>(), 2 * std::cbrt(L * L * 0.05), 1e-12);
   const auto trivial = json("normals --shape sphere --h 0.05 --estimator trivial");
   EXPECT_LT(std::abs(trivial["area"].get<double>() / (6 * M_PI) - 1), 0.02);
   EXPECT_GT(trivial["max_angle_error"].get<double>(), 0.5);

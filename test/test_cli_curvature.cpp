@@ -44,9 +44,12 @@ TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {
   EXPECT_LT(json(sphere + "cnc")["mean_error"].get<double>(), 0.01);
   EXPECT_LT(json(sphere + "icnc")["mean_error"].get<double>(), 0.01);
   EXPECT_LT(json(sphere + "lh")["mean_error"].get<double>(), json(sphere + "ii")["mean_error"].get<double>());
-  // --t replaces c h^alpha; a larger radius smooths the jet.
+  // --t replaces c L^(5/3) h^alpha. The default jet radius L^(2/3) h^(1/3) follows the radius
+  // L = 2 (3V/A); the article's h^(1/3) (--length-scale article), for a unit sphere, is noisier.
   EXPECT_EQ(json(sphere + "lh --t 0.2")["t"].get<double>(), 0.2);
-  EXPECT_LT(json(sphere + "jet --radius 1")["mean_error"].get<double>(), json(sphere + "jet")["mean_error"].get<double>());
+  const auto jet = json(sphere + "jet");
+  EXPECT_NEAR(jet["length_scale"].get<double>(), 2.0, 0.04);
+  EXPECT_LT(jet["mean_error"].get<double>(), json(sphere + "jet --length-scale article")["mean_error"].get<double>());
 }
 
 TEST(CliCurvature, VoxelImagesAndPlyOutput) {
@@ -75,7 +78,7 @@ TEST(CliCurvature, BadRequestsAreRejected) {
   std::string err;
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator nonsense", &err).code, 2);
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator jet --radius 0", &err).code, 2);
-  EXPECT_NE(err.find("--radius must be a positive"), std::string::npos) << err;
+  EXPECT_NE(err.find("--radius 0: expected a length"), std::string::npos) << err;
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --c -1", &err).code, 2);
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 -o out.txt", &err).code, 2);
   EXPECT_NE(err.find("give a .ply file"), std::string::npos) << err;

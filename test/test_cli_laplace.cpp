@@ -108,12 +108,15 @@ TEST(CliLaplace, JsonSummaryOnTheDefaultSphere) {
   EXPECT_EQ(j["normals"], "ii");
   EXPECT_EQ(j["function"], "z");
   EXPECT_EQ(j["extension"], "tube");
-  EXPECT_NEAR(j["t"].get<double>(), 0.1 * std::cbrt(0.1), 1e-15);
+  // t = 0.3 L^(5/3) h^(1/3), L = 3V/A of the unit ball (about 1).
+  const double L = j["length_scale"].get<double>();
+  EXPECT_NEAR(L, 1.0, 0.02);
+  EXPECT_NEAR(j["t"].get<double>(), 0.3 * std::pow(L, 5.0 / 3.0) * std::cbrt(0.1), 1e-15);
   EXPECT_TRUE(dlap_test::plausible_seconds(j["seconds"].get<double>(), r))
       << j["seconds"] << " s reported, the process took " << r.wall_seconds << " s";
   // --t replaces c h^alpha; --c and --alpha are used as given.
   EXPECT_EQ(json("laplace --shape sphere --h 0.1 --t 0.05")["t"].get<double>(), 0.05);
-  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --c 1 --alpha 0.5")["t"].get<double>(), std::sqrt(0.1), 1e-15);
+  EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --c 1 --alpha 0.5")["t"].get<double>(), std::pow(L, 1.5) * std::sqrt(0.1), 1e-15);
 }
 
 TEST(CliLaplace, PlyColumnsAreTheFunctionTheTruthAndTheErrorOfTheSummary) {
@@ -228,11 +231,13 @@ TEST(CliLaplace, BadParametersExitWithCode2) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"laplace --shape sphere --t -1", "the heat kernel time t must be a positive finite number"},
-      {"laplace --shape sphere --t 0", "the heat kernel time t must be a positive finite number"},
-      {"laplace --shape sphere --alpha 0", "alpha of t = c h^alpha must be positive"},
-      {"laplace --shape sphere --alpha -0.5", "alpha of t = c h^alpha must be positive"},
-      {"laplace --shape sphere --c 0", "the coefficient c of t = c h^alpha must be positive"},
+      {"laplace --shape sphere --t -1", "--t -1: expected a length squared"},
+      {"laplace --shape sphere --t 0", "--t 0: expected a length squared"},
+      {"laplace --shape sphere --t 2vox", "--t 2vox: expected a length squared"},
+      {"laplace --shape sphere --alpha 0", "alpha of t = c L^(2-alpha) h^alpha must be a positive finite number"},
+      {"laplace --shape sphere --alpha -0.5", "alpha of t = c L^(2-alpha) h^alpha must be a positive finite number"},
+      {"laplace --shape sphere --c 0", "the coefficient c of t = c L^(2-alpha) h^alpha must be a positive finite number"},
+      {"laplace --shape sphere --length-scale -1", "--length-scale -1: expected a length"},
       {"laplace --shape sphere --t 0.1 --alpha 0.5", "--alpha excludes --t"},
       {"laplace --shape sphere --function nosuchfunction", "not a built-in function (x y z x2 y2 z2 ex ey ez) nor a formula"},
       {"laplace --shape sphere --function 'x+'", "formula 'x+' does not parse"},

@@ -42,7 +42,7 @@ TEST(CliOperators, BadOperatorRequestsAreRejected) {
   EXPECT_EQ(run("laplace --shape sphere --h 0.2 --operator cot --method dense", &err).code, 2);
   EXPECT_NE(err.find("--method dense applies to --operator lh only"), std::string::npos) << err;
   EXPECT_EQ(run("laplace --shape sphere --h 0.2 --operator rloc --r 0", &err).code, 2);
-  EXPECT_NE(err.find("--r must be a positive"), std::string::npos) << err;
+  EXPECT_NE(err.find("--r 0: expected a length"), std::string::npos) << err;
   // A voxel image has no true surface to project Γ on.
   EXPECT_EQ(run("laplace --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot-p", &err).code, 2);
   EXPECT_NE(err.find("needs the true surface"), std::string::npos) << err;

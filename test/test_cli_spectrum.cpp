@@ -57,14 +57,14 @@ TEST(CliSpectrum, JsonSummaryForTheThreeOperators) {
   EXPECT_EQ(lh["surfels"], 1902);
   EXPECT_EQ(lh["operator"], "lh");
   EXPECT_EQ(lh["mode"], "cholesky");
-  EXPECT_DOUBLE_EQ(lh["t"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(lh["t"].get<double>(), 0.1 * lh["length_scale"].get<double>());  // t = c L^(2-alpha) h^alpha
   EXPECT_TRUE(dlap_test::plausible_seconds(lh["seconds"].get<double>(), lh_run))
       << lh["seconds"] << " s reported, the process took " << lh_run.wall_seconds << " s";
   EXPECT_EQ(lh["sphere_eigenvalues"], (std::vector<double>{0, -2, -2, -2, -6, -6, -6, -6, -6}));
   EXPECT_EQ(eigenvalues(lh).size(), 9u);
   expect_sphere_spectrum(eigenvalues(lh), 0.05, 0.25, "lh");
-  // The t = c h^alpha spelling of `dlap laplace`, --t-coefficient as a synonym of --c, and --t.
-  EXPECT_DOUBLE_EQ(json("spectrum --shape sphere --h 0.1 --count 2 --t-coefficient 1 --alpha 1")["t"].get<double>(), 0.1);
+  // The spelling of `dlap laplace`, --t-coefficient as a synonym of --c, and --t.
+  EXPECT_DOUBLE_EQ(json("spectrum --shape sphere --h 0.1 --count 2 --t-coefficient 1 --alpha 1 --length-scale article")["t"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(json("spectrum --shape sphere --h 0.1 --count 2 --t 0.05")["t"].get<double>(), 0.05);
   // The truncated matrix gives the same eigenvalues.
   auto sparse = json("spectrum --shape sphere --h 0.1 --count 9 --alpha 1 --c 1 --evaluation sparse --mode cholesky");
@@ -175,7 +175,7 @@ TEST(CliSpectrum, Errors) {
       {"spectrum --shape sphere --h 0.2 --operator foo", "operator"},
       {"spectrum --shape sphere --h 0.2 --operator cot --t 0.1", "--operator lh only"},
       {"spectrum --shape sphere --h 0.2 --mode shift-invert", "--evaluation sparse"},
-      {"spectrum --shape sphere --h 0.2 --t -1", "t must be"},
+      {"spectrum --shape sphere --h 0.2 --t -1", "--t -1: expected a length squared"},
       {"spectrum --shape sphere --h 0.2 --tolerance 0", "--tolerance"},
       {"spectrum --shape sphere --h 0.2 -o out.off", ".ply"},
       {"spectrum --input " DLAP_DATA_DIR "/bunny-32.vol --operator cot-p", "known surface"},

@@ -57,9 +57,11 @@ struct Errors {
 // Errors of Ĥ (CNC or ICNC) against H(ξ(ṡ)), with II normals of radius 3 h^(1/3) (DGtal's
 // comparison setting: the smoother normals suit the corrected measures).
 Errors corrected_errors(const Implicit_shape& shape, double h, Corrected_normal_field field, const Named_parameters& np = {}) {
-  Digital_surface s = test::shape_surface(shape, h, Normal_estimator::ii, parameters::radius_k(3.0));
+  // The article's rules (L = 1), as DGtal's reference values use them.
+  Digital_surface s = test::shape_surface(shape, h, Normal_estimator::ii, parameters::length_scale(1.0).radius_k(3.0));
   const Scalar_map H = test::add_scalar_map(s, "f:corrected_mean_curvature");
-  const Corrected_curvature_summary summary = estimate_corrected_mean_curvatures(s, H, field, np);
+  const Corrected_curvature_summary summary =
+      estimate_corrected_mean_curvatures(s, H, field, np.length_scale_value() ? np : np.length_scale(1.0));
   EXPECT_EQ(summary.degenerate, 0u);
   const auto centroids = s.centroid_map();
   Errors e;
@@ -210,7 +212,7 @@ TEST(CorrectedCurvature, ParallelEqualsSequentialAndSummaryIsFilled) {
   const Corrected_curvature_summary sa = estimate_corrected_mean_curvatures(s, a, Corrected_normal_field::interpolated);
   estimate_corrected_mean_curvatures(s, b, Corrected_normal_field::interpolated, parameters::parallel(false));
   for (auto f : s.mesh().faces()) ASSERT_EQ(a[f], b[f]);
-  EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(0.1));
+  EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(s.length_scale() * s.length_scale() * 0.1));  // L^(2/3) h^(1/3)
   EXPECT_GE(sa.min_faces, 50u);  // π (R/h)^2 ≈ 68 surfels of area h^2 in a flat ball
   EXPECT_GE(sa.max_faces, sa.min_faces);
   // The measures μ0, μ1 stay inside the estimator: the surface gains no property.

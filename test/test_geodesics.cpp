@@ -55,6 +55,13 @@ struct Sphere_meshes {
   }
 };
 
+// The mean edge length of a mesh: the heat method's distances are within about one edge.
+double mean_edge_length(const Surface_mesh& mesh) {
+  double sum = 0;
+  for (auto e : mesh.edges()) sum += (position(mesh, mesh.vertex(e, 0)) - position(mesh, mesh.vertex(e, 1))).norm();
+  return sum / double(mesh.number_of_edges());
+}
+
 TEST(Geodesics, TriangulatedCopyKeepsTheVertices) {
   const Sphere_meshes s(0.2);
   EXPECT_TRUE(CGAL::is_triangle_mesh(s.digital));
@@ -127,10 +134,7 @@ TEST(Geodesics, ExactPolyhedralDistances) {
   // Bound from the method, not from a measurement (5.7%): the heat step of time t = ē^2 (ē the
   // mean edge length, CGAL's choice) smooths distances over about sqrt(t) = ē (Crane et al.
   // 2013, §3.2), an absolute error of about ē at every distance, so relative error <= ē / 0.5.
-  double mean_edge = 0;
-  for (auto e : s.gamma_p.edges())
-    mean_edge += (position(s.gamma_p, s.gamma_p.vertex(e, 0)) - position(s.gamma_p, s.gamma_p.vertex(e, 1))).norm();
-  mean_edge /= double(s.gamma_p.number_of_edges());
+  const double mean_edge = mean_edge_length(s.gamma_p);
   EXPECT_LT(heat.max_absolute, mean_edge);
   EXPECT_LT(heat.max_relative, mean_edge / 0.5);
   const Vertex_index corner = nearest_vertex(s.digital, Point_3(0, 0, 1));
@@ -151,7 +155,8 @@ TEST(Geodesics, SeveralSourcesGiveTheNearest) {
   const std::vector<double> n = great_circle_distances(s.gamma_p, north), m = great_circle_distances(s.gamma_p, south);
   std::vector<double> nearest(n.size());
   for (std::size_t i = 0; i < n.size(); ++i) nearest[i] = std::min(n[i], m[i]);
-  EXPECT_LT(compare_distances(both, nearest, 0.5).max_relative, 0.06);
+  // Within one edge at distance 0.5, as for one source (ExactAndHeatMethodOnTheSphere).
+  EXPECT_LT(compare_distances(both, nearest, 0.5).max_relative, mean_edge_length(s.gamma_p) / 0.5);
   // The precomputation is reused: one source again gives the first answer.
   heat.distances(north, CGAL::make_property_map(again));
   EXPECT_EQ(again, heat_distances(s.gamma_p, north));

@@ -160,8 +160,8 @@ TEST(HeatLaplacian, BadInputIsRejected) {
   EXPECT_THROW(L.apply(nan), Input_error);
   EXPECT_THROW(L.sparse_matrix(0.0), Input_error);
   EXPECT_THROW(L.sparse_matrix(1.5), Input_error);
-  // The default t is 0.1 h^(1/3).
-  EXPECT_NEAR(L.t(), 0.1 * std::cbrt(0.2), 1e-15);
+  // The default t is 0.3 L^(5/3) h^(1/3), L = 3V/A of the voxels.
+  EXPECT_NEAR(L.t(), 0.3 * std::pow(ball.length_scale(), 5.0 / 3.0) * std::cbrt(0.2), 1e-15);
 }
 
 }  // namespace

@@ -157,7 +157,7 @@ TEST(JetCurvature, GoursatConvergesAndWiderBallsGetTheConcaveSigns) {
   }
   EXPECT_GT(fitted_rate(steps, means), 0.3);
   EXPECT_GT(fitted_rate(steps, maxima), 0.1);
-  const Errors wide = jet_errors(goursat, 0.4, parameters::radius_k(2.5));
+  const Errors wide = jet_errors(goursat, 0.4, parameters::length_scale(1.0).radius_k(2.5));  // the article's rule
   std::cout << "jet, Goursat h = 0.4, R = 2.5 h^(1/3): mean " << wide.mean << ", max " << wide.max << ", concave right "
             << wide.concave_right_sign << " / " << wide.concave << "\n";
   EXPECT_GT(wide.concave, 500u);
@@ -185,7 +185,7 @@ TEST(JetCurvature, ParallelEqualsSequentialAndSummary) {
   const Jet_curvature_summary sa = estimate_jet_mean_curvatures(s, a);
   const Jet_curvature_summary sb = estimate_jet_mean_curvatures(s, b, parameters::parallel(false));
   for (auto f : s.mesh().faces()) ASSERT_EQ(a[f], b[f]);
-  EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(0.1));
+  EXPECT_DOUBLE_EQ(sa.radius, std::cbrt(s.length_scale() * s.length_scale() * 0.1));  // L^(2/3) h^(1/3)
   EXPECT_EQ(sa.min_neighbors, sb.min_neighbors);
   EXPECT_GE(sa.min_neighbors, 12u);
   EXPECT_EQ(sa.failures, 0u);

@@ -99,7 +99,8 @@ struct Errors {
   std::size_t concave = 0, concave_right_sign = 0;  // surfels with true H < -0.05, and those with Ĥ < 0
 };
 
-// Ĥ_{L_h} (one call, t = c h^(1/3)) and Ĥ_II (R = ii_k h^(1/3)) of one digitization.
+// Ĥ_{L_h} (one call, t = c h^(1/3)) and Ĥ_II (R = ii_k h^(1/3)) of one digitization: the
+// article's rules (length_scale 1), whose c and k these tests study.
 struct Both {
   Errors heat, ii;
   std::size_t surfels = 0;
@@ -110,10 +111,10 @@ Both heat_and_ii_errors(const Implicit_shape& shape, double h, double c, double 
   // The II normals with Ĥ_II from the same balls, then kept as the surface's normals.
   const Normal_map normals = test::add_vector_map(s, "f:ii_normal");
   const Scalar_map H_ii = test::add_scalar_map(s, "f:ii_mean_curvature");
-  const II_summary ii = estimate_ii_normals(s, normals, H_ii, parameters::radius_k(ii_k));
+  const II_summary ii = estimate_ii_normals(s, normals, H_ii, parameters::length_scale(1.0).radius_k(ii_k));
   s.set_normals(normals, {"ii", ii.radius, ii.fallbacks, 0.0});
   const Scalar_map H = test::add_scalar_map(s, "f:mean_curvature");
-  const double t = estimate_heat_laplacian_mean_curvature(s, H, parameters::t_coefficient(c));
+  const double t = estimate_heat_laplacian_mean_curvature(s, H, parameters::length_scale(1.0).t_coefficient(c));
   EXPECT_DOUBLE_EQ(t, c * std::cbrt(h));
   const auto centroids = s.centroid_map();
   Both b;
@@ -137,10 +138,9 @@ Both heat_and_ii_errors(const Implicit_shape& shape, double h, double c, double 
   return b;
 }
 
-// Both Ĥ_{L_h} (with the curvature time's default c = 0.5) and Ĥ_II (R = 3 h^(1/3); with
+// Both Ĥ_{L_h} (with c = 0.5) and Ĥ_II (R = 3 h^(1/3); with
 // R = 2 h^(1/3) its l∞ error stalls, 0.204 then 0.206 at h = 0.1, 0.05) tend to 1/2, errors decreasing.
 TEST(MeanCurvature, HeatAndIntegralInvariantOnSphereOfRadiusTwo) {
-  EXPECT_DOUBLE_EQ(heat_mean_curvature_time(0.125), 0.25);
   const Sphere_shape sphere(Eigen::Vector3d::Zero(), 2.0);
   Both previous;
   previous.heat.mean = previous.heat.max = previous.ii.mean = previous.ii.max = 1e9;
@@ -254,7 +254,7 @@ TEST(IntegralInvariantCurvatures, SphereAndTorusPrincipalCurvatures) {
       const Normal_map d1 = test::add_vector_map(s, "f:d1"), d2 = test::add_vector_map(s, "f:d2");
       const II_summary summary = estimate_ii_principal_curvatures(s, k1, k2, d1, d2);
       EXPECT_EQ(summary.fallbacks, 0u);
-      EXPECT_DOUBLE_EQ(summary.radius, 2.0 * std::cbrt(h));
+      EXPECT_DOUBLE_EQ(summary.radius, 2.0 * std::cbrt(s.length_scale() * s.length_scale() * h));  // 2 L^(2/3) h^(1/3)
       double error = 0;
       for (auto f : s.mesh().faces()) {
         ASSERT_LE(k1[f], k2[f]);

@@ -152,7 +152,7 @@ TEST(IntegralInvariants, MatchesDGtalOnUnitBall) {
   }
   const Sphere_shape sphere;
   for (II_kernel kernel : {II_kernel::dgtal, II_kernel::centroid}) {
-    Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel));
+    Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel).length_scale(1.0));  // DGtal's R = 2 h^(1/3)
     const Scalar_map mu = test::add_scalar_map(e.surface, "f:ii_mu");
     compute_surfel_measures(e.surface, e.normals(), mu);
     const Normal_map normals = e.normals();
@@ -238,7 +238,7 @@ TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
     Digital_surface copy = s;
     const Normals_info info = estimate_normals(copy, estimator);
     EXPECT_EQ(info.estimator, is_jet ? "jet" : "vcm");
-    EXPECT_DOUBLE_EQ(info.radius, is_jet ? 0.0 : 2.0 * std::cbrt(h));
+    EXPECT_DOUBLE_EQ(info.radius, is_jet ? 0.0 : 2.0 * std::cbrt(s.length_scale() * s.length_scale() * h));
     const Normal_map stored = copy.normal_map();
     if (is_jet) {
       for (auto f : copy.mesh().faces()) ASSERT_EQ(stored[f], expected[f]);

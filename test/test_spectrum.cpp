@@ -95,7 +95,7 @@ TEST(Spectrum, UnitSphereHeatLaplacianAtTEqualsH) {
   // h = 0.05, t = h (α = 1, c = 1), II normals: 7542 surfels.
   const double h = 0.05;
   const Sphere_setup s(h);
-  const Heat_laplacian L(s.surface, parameters::alpha(1.0).t_coefficient(1.0));
+  const Heat_laplacian L(s.surface, parameters::length_scale(1.0).alpha(1.0).t_coefficient(1.0));
   ASSERT_DOUBLE_EQ(L.t(), h);
   Spectrum_options o;
   o.count = 16;

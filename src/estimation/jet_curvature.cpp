@@ -19,10 +19,10 @@ namespace dlap {
 
 double jet_radius(double h, const Named_parameters& np) {
   if (!(h > 0) || !std::isfinite(h)) throw Input_error("jet fitting: the grid step h must be a positive finite number");
-  const double k = np.radius_k_or(1.0);
+  const double k = np.radius_k_or(Scale_rule_defaults::radius_k);
   if (!np.radius_value() && (!(k > 0) || !std::isfinite(k)))
     throw Input_error("jet fitting: radius_k must be a positive finite number");
-  const double R = np.radius_value() ? *np.radius_value() : k * std::cbrt(h);
+  const double R = np.radius_value() ? *np.radius_value() : scaled_radius(k, h, np.length_scale_or(1.0));
   if (!(R > 0) || !std::isfinite(R)) throw Input_error("jet fitting: the radius must be a positive finite number");
   return R;
 }
@@ -45,7 +45,7 @@ Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parame
   const double h = surface.h();
   if (options.degree < 1 || options.degree > 4 || options.monge_degree < 2 || options.monge_degree > options.degree)
     throw Input_error("jet fitting: the degrees must satisfy 2 <= monge_degree <= degree <= 4");
-  const double R = jet_radius(h, np);
+  const double R = jet_radius(h, with_length_scale_of(surface, np));
   const int cap = np.neighbors_or(0);
   const std::size_t coefficients = std::size_t((options.degree + 1) * (options.degree + 2) / 2);
   if (cap != 0 && std::size_t(cap) < coefficients)

@@ -27,16 +27,22 @@ const std::vector<Estimator_entry>& entries() {
   static const std::vector<Estimator_entry> list = {
       {"lh", "-1/2 n̂ · L_h x, L_h applied to the centroid coordinates (METHOD §7)"},
       {"ii", "Integral Invariants, from the volume of the ball of radius R (METHOD §3)"},
-      {"jet", "jet fitting (CGAL Monge_via_jet_fitting, degree 2) on the centroids within R = h^(1/3)"},
-      {"rloc", "-1/2 n̂ · L_R-LOC x on Γ (hat radius r = h^(1/3))"},
-      {"cnc", "corrected normal current, constant II normals per surfel, ball R = h^(1/3)"},
-      {"icnc", "corrected normal current, II normals interpolated from the pointels, ball R = h^(1/3)"},
+      {"jet", "jet fitting (CGAL Monge_via_jet_fitting, degree 2) on the centroids within R = L^(2/3) h^(1/3)"},
+      {"rloc", "-1/2 n̂ · L_R-LOC x on Γ (hat radius r = L^(2/3) h^(1/3))"},
+      {"cnc", "corrected normal current, constant II normals per surfel, ball R = L^(2/3) h^(1/3)"},
+      {"icnc", "corrected normal current, II normals interpolated from the pointels, ball R = L^(2/3) h^(1/3)"},
   };
   return list;
 }
 
-Named_parameters radius_parameters(const Mean_curvature_parameters& p) {
-  return p.radius ? parameters::radius(*p.radius) : Named_parameters();
+// L: the given one, else the surface's own.
+Named_parameters scale_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
+  return parameters::length_scale(p.length_scale ? *p.length_scale : surface.length_scale());
+}
+
+Named_parameters radius_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
+  const Named_parameters np = scale_parameters(surface, p);
+  return p.radius ? np.radius(*p.radius) : np;
 }
 
 void check_positive(const std::optional<double>& v, const std::string& name) {
@@ -45,8 +51,7 @@ void check_positive(const std::optional<double>& v, const std::string& name) {
 
 Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p,
                                Mean_curvature_map H) {
-  // Curvature needs a wider kernel than Δ_S u (heat_mean_curvature_time: c = 0.5 by default).
-  Named_parameters np;
+  Named_parameters np = scale_parameters(surface, p);
   if (p.t) np = np.t(*p.t);
   if (p.c) np = np.t_coefficient(*p.c);
   if (p.alpha) np = np.alpha(*p.alpha);
@@ -54,7 +59,7 @@ Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvat
 }
 
 Report jet_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
-  const Jet_curvature_summary s = estimate_jet_mean_curvatures(surface, H, radius_parameters(p));
+  const Jet_curvature_summary s = estimate_jet_mean_curvatures(surface, H, radius_parameters(surface, p));
   return Report()
       .set("radius", s.radius)
       .set("min_neighbors", s.min_neighbors)
@@ -64,7 +69,7 @@ Report jet_estimate(const Digital_surface& surface, const Mean_curvature_paramet
 }
 
 Report rloc_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
-  const double r = p.radius ? *p.radius : rloc_radius(surface.h());
+  const double r = p.radius ? *p.radius : rloc_radius(surface.h(), *scale_parameters(surface, p).length_scale_value());
   const Rloc_laplacian L(make_dual_triangulation(surface), parameters::radius(r));
   mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
   return Report().set("r", r);
@@ -78,7 +83,8 @@ Report ii_estimate(const Digital_surface& surface, const Mean_curvature_paramete
   // The II pass gives the normals with Ĥ_II; the normals are dropped (the surface keeps its own).
   std::vector<Vector_3> normals(surface.number_of_surfels());
   const II_summary s = estimate_ii_normals(surface, CGAL::make_property_map(normals), H,
-                                           p.radius_k ? parameters::radius_k(*p.radius_k) : Named_parameters());
+                                           p.radius_k ? scale_parameters(surface, p).radius_k(*p.radius_k)
+                                                      : scale_parameters(surface, p));
   return Report().set("ii_radius", s.radius).set("ii_fallbacks", s.fallbacks);
 }
 
@@ -103,6 +109,7 @@ void check_mean_curvature_parameters(const std::string& estimator, const Mean_cu
   const auto& names = mean_curvature_estimator_names();
   if (std::find(names.begin(), names.end(), estimator) == names.end())
     throw Input_error("unknown curvature estimator '" + estimator + "'");
+  check_positive(p.length_scale, "the length scale L");
   check_positive(p.t, "--t");
   check_positive(p.c, "--c");
   check_positive(p.alpha, "--alpha");
@@ -119,7 +126,7 @@ Report estimate_mean_curvature(const std::string& estimator, const Digital_surfa
   if (estimator == "ii") return ii_estimate(surface, p, H);
   const Corrected_normal_field field =
       estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated;
-  const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(p));
+  const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(surface, p));
   return Report().set("radius", s.radius);
 }
 
@@ -134,10 +141,12 @@ Mean_curvature_error mean_curvature_error(const Digital_surface& surface, const 
     const double d = std::abs(H[f] - true_h);
     e.linf = std::max(e.linf, d);
     e.mean += d;
+    e.mean_abs_truth += std::abs(true_h);
     if (truth) (*truth)[f] = true_h;
     if (error) (*error)[f] = d;
   }
   e.mean /= double(std::max<std::size_t>(1, surface.number_of_surfels()));
+  e.mean_abs_truth /= double(std::max<std::size_t>(1, surface.number_of_surfels()));
   return e;
 }
 

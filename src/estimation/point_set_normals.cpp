@@ -83,7 +83,7 @@ void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Norma
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
-  const double R = ii_radius(surface.h(), np);
+  const double R = ii_radius(surface.h(), with_length_scale_of(surface, np));
   const double r = R / 2;  // convolution radius
   std::vector<std::array<double, 6>> covariances;
   CGAL::compute_vcm(points, covariances, R, 0.0, CGAL::parameters::point_map(Point_map()));

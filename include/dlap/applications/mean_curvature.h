@@ -51,25 +51,18 @@ void estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, cons
   mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), mean_curvatures);
 }
 
-/// The heat-kernel time for Ĥ_{L_h}: `t`, or t_coefficient h^alpha with c = 0.5 and α = 1/3 by
-/// default (not L_h's c = 0.1). Two errors compete: x is sampled at the centroids, up to about
-/// h/2 off the surface along the normal, and L_h turns an offset δ into an error δ / (2t) of Ĥ;
-/// the kernel's bias grows like t / ρ^2 (ρ the smallest radius of curvature, relative error),
-/// so the best c grows like ρ^(3/2): t has the units of a length squared. Measured l∞ errors
-/// (II normals): unit sphere, h = 0.04 and 0.02: 0.28, 0.17 with c = 0.1; 0.037, 0.022 with
-/// c = 0.5 (II: 0.149, 0.131). Goursat surface (ρ ≈ 2.5), h = 0.3, 0.2, 0.1: 0.98, 0.90, 0.59
-/// with c = 0.1; 0.28, 0.20, 0.11 with c = 0.5; 0.082, 0.069, 0.062 with c = 1.5 (II: 0.47, 0.35, 0.32).
-/// Throws as heat_kernel_time().
-inline double heat_mean_curvature_time(double h, const Named_parameters& np = {}) {
-  return heat_kernel_time(h, np.t_coefficient_value() ? np : np.t_coefficient(0.5));
-}
-
-/// One call: L_h with t = heat_mean_curvature_time(h, np) on the surface's measures μ, then
-/// Ĥ_{L_h} with its normals into `mean_curvatures`. Returns t. Needs estimated normals.
+/// One call: L_h with t = heat_kernel_time(h, np) on the surface's measures μ (L: the
+/// surface's length_scale() unless given), then Ĥ_{L_h} with its normals into
+/// `mean_curvatures`. Returns t. Needs estimated normals.
+///
+/// Two errors compete in Ĥ_{L_h}: x is sampled at the centroids, up to about h/2 off the
+/// surface, and L_h turns an offset δ into an error δ / (2t) of Ĥ; the kernel's bias grows like
+/// t / ρ² (ρ the smallest radius of curvature). doc/manual.md ("Choosing parameters") has the
+/// measurements behind the default c.
 template <class CurvatureMap>
 double estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, CurvatureMap mean_curvatures,
                                               const Named_parameters& np = {}) {
-  const double t = heat_mean_curvature_time(surface.h(), np);
+  const double t = heat_kernel_time(surface.h(), with_length_scale_of(surface, np));
   const Heat_laplacian L(surface, parameters::t(t));
   estimate_heat_laplacian_mean_curvature(surface, L, mean_curvatures);
   return t;

@@ -81,14 +81,15 @@ struct Corrected_curvature_summary {
   std::size_t degenerate = 0;   ///< balls with μ0 <= 0 (normals opposite to the faces): Ĥ = 0
 };
 
-/// The measuring radius for step h: `radius` (absolute) or radius_k h^(1/3) (radius_k = 1).
-/// Throws Input_error if h or R is not a positive finite number.
+/// The measuring radius for step h: `radius` (absolute) or radius_k L^(2/3) h^(1/3)
+/// (radius_k = 1; L = length_scale, default 1: the article's rule; the estimators pass the
+/// surface's L). Throws Input_error if h, L or R is not a positive finite number.
 inline double corrected_curvature_radius(double h, const Named_parameters& np = {}) {
   if (!(h > 0) || !std::isfinite(h)) throw Input_error("corrected curvature: the grid step h must be a positive finite number");
-  const double k = np.radius_k_or(1.0);
+  const double k = np.radius_k_or(Scale_rule_defaults::radius_k);
   if (!np.radius_value() && (!(k > 0) || !std::isfinite(k)))
     throw Input_error("corrected curvature: radius_k must be a positive finite number");
-  const double R = np.radius_value() ? *np.radius_value() : k * std::cbrt(h);
+  const double R = np.radius_value() ? *np.radius_value() : scaled_radius(k, h, np.length_scale_or(1.0));
   if (!(R > 0) || !std::isfinite(R)) throw Input_error("corrected curvature: the radius must be a positive finite number");
   return R;
 }
@@ -231,7 +232,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   const Surface_mesh& mesh = surface.mesh();
   internal::check_measure_input(mesh, "corrected curvature");
   Corrected_curvature_summary summary;
-  const double R = corrected_curvature_radius(surface.h(), np);
+  const double R = corrected_curvature_radius(surface.h(), with_length_scale_of(surface, np));
   summary.radius = R;
   const std::size_t n = mesh.number_of_faces();
   // Flat copies: the walk below touches each face many times.

@@ -59,7 +59,7 @@ template <class K1Map, class K2Map, class D1Map, class D2Map>
 II_summary estimate_ii_principal_curvatures(const Digital_surface& surface, K1Map k1, K2Map k2, D1Map d1, D2Map d2,
                                             const Named_parameters& np = {}) {
   const double h = surface.h();
-  const double R = ii_radius(h, np);
+  const double R = ii_radius(h, with_length_scale_of(surface, np));
   std::vector<internal::II_principal> estimates(surface.number_of_surfels());
   II_summary summary;
   summary.radius = R;

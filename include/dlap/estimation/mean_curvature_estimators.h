@@ -25,12 +25,15 @@ std::string mean_curvature_estimator_description(const std::string& name);
 using Mean_curvature_map = Surface_mesh::Property_map<Face_index, double>;
 
 /// Absent values take each estimator's default.
+/// The rules (support/scale_rules.h) use L = `length_scale`, by default the surface's own
+/// (Digital_surface::length_scale()); 1 gives the article's rules in the input's units.
 struct Mean_curvature_parameters {
-  std::optional<double> t;            ///< lh: the heat-kernel time t (length²), else t = c h^alpha
-  std::optional<double> c;            ///< lh: the coefficient c of t = c h^alpha (default 0.5)
-  std::optional<double> alpha;        ///< lh: the exponent alpha of t = c h^alpha (default 1/3)
-  std::optional<double> radius_k;     ///< ii: R = K h^(1/3) (default K = 2)
-  std::optional<double> radius;       ///< jet, cnc, icnc and rloc radius (defaults h^(1/3))
+  std::optional<double> length_scale;  ///< L of the rules below (length)
+  std::optional<double> t;             ///< lh: the heat-kernel time t (length²), else t = c L^(2-alpha) h^alpha
+  std::optional<double> c;             ///< lh: the coefficient c of t (default 0.3)
+  std::optional<double> alpha;         ///< lh: the exponent alpha of t (default 1/3)
+  std::optional<double> radius_k;      ///< ii: R = K L^(2/3) h^(1/3) (default K = 2)
+  std::optional<double> radius;        ///< jet, cnc, icnc and rloc radius (default L^(2/3) h^(1/3))
   /// ii: Ĥ_II already computed with the II normals (estimate_ii_normals); without it, the
   /// estimator runs the II pass itself.
   std::optional<Mean_curvature_map> ii_mean_curvature;
@@ -49,6 +52,7 @@ Report estimate_mean_curvature(const std::string& estimator, const Digital_surfa
 struct Mean_curvature_error {
   double linf = 0;  ///< max over the surfels of |Ĥ - H(ξ(ṡ))|
   double mean = 0;  ///< mean over the surfels of |Ĥ - H(ξ(ṡ))|
+  double mean_abs_truth = 0;  ///< mean over the surfels of |H(ξ(ṡ))| (mean / mean_abs_truth: the relative error)
 };
 /// |Ĥ - H(ξ(ṡ))| over the surfels, against the true surface `shape`; writes H(ξ(ṡ)) and the
 /// error to `truth` and `error` when given.

@@ -47,15 +47,17 @@ struct II_summary {
   double max_ball_volume_fraction = 0.0;  ///< max over surfels of the same
 };
 
-/// The II radius for step h: parameters radius (absolute) or radius_k (R = k h^(1/3), k = 2).
-/// Throws Input_error if R is not finite or R < h (the ball would hold a handful of voxels).
+/// The II radius for step h: parameters radius (absolute) or R = k L^(2/3) h^(1/3) (k =
+/// radius_k, default 2; L = length_scale, default 1: the article's rule; the estimators pass
+/// the surface's L, with_length_scale_of). Throws Input_error if R is not finite or R < h (the
+/// ball would hold a handful of voxels).
 inline double ii_radius(double h, const Named_parameters& np = {}) {
-  const double k = np.radius_k_or(2.0);
-  const double R = np.radius_value() ? *np.radius_value() : k * std::cbrt(h);
+  const double R = np.radius_value() ? *np.radius_value()
+                                     : scaled_radius(np.radius_k_or(Scale_rule_defaults::ii_radius_k), h, np.length_scale_or(1.0));
   if (!(R > 0.0) || !std::isfinite(R)) throw Input_error("the II radius must be a positive finite number");
   if (R < h)
     throw Input_error("the II radius R = " + std::to_string(R) + " is smaller than the grid step h = " + std::to_string(h) +
-                      "; use R >= h (R = k h^(1/3) with k >= h^(2/3))");
+                      "; use R >= h (for instance --radius-k with R = k L^(2/3) h^(1/3) >= h)");
   return R;
 }
 
@@ -301,7 +303,7 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
 template <bool brute_force, class NormalMap, class CurvatureMap>
 II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
   const double h = surface.h();
-  const double R = ii_radius(h, np);
+  const double R = ii_radius(h, with_length_scale_of(surface, np));
   std::vector<II_estimate> estimates(surface.number_of_surfels());
   II_summary summary;
   summary.radius = R;
@@ -438,7 +440,7 @@ inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator 
         return {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
       case Normal_estimator::vcm:
         estimate_vcm_normals(surface, normals, np);
-        return {"vcm", ii_radius(surface.h(), np), 0, 0.0};
+        return {"vcm", ii_radius(surface.h(), with_length_scale_of(surface, np)), 0, 0.0};
     }
     throw Input_error("estimate_normals: unknown estimator");
   });

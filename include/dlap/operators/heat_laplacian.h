@@ -34,13 +34,16 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/named_parameters.h"
+#include "dlap/support/scale_rules.h"
 #include "dlap/operators/point_heat_laplacian.h"
 #include "dlap/support/resources.h"
 
 namespace dlap {
 
-/// t = t_coefficient * h^alpha (defaults c = 0.1, α = 1/3), or the absolute `t`.
-/// Throws Input_error for h <= 0, α <= 0, c <= 0, t <= 0 or non-finite values.
+/// The absolute `t`, or t = c L^(2-α) h^α (c = t_coefficient, default 0.3; α = alpha, default
+/// 1/3; L = length_scale, default 1: the article's t = c h^α; built from a surface, L_h passes
+/// the surface's L). Throws Input_error for h <= 0, L <= 0, α <= 0, c <= 0, t <= 0 or
+/// non-finite values.
 inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
   if (!(h > 0) || !std::isfinite(h)) throw Input_error("the grid step h must be a positive finite number");
   if (np.t_value()) {
@@ -48,10 +51,9 @@ inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
     if (!(t > 0) || !std::isfinite(t)) throw Input_error("the heat kernel time t must be a positive finite number");
     return t;
   }
-  const double c = np.t_coefficient_or(0.1), alpha = np.alpha_or(1.0 / 3.0);
-  if (!(c > 0) || !std::isfinite(c)) throw Input_error("the coefficient c of t = c h^alpha must be positive and finite");
-  if (!(alpha > 0) || !std::isfinite(alpha)) throw Input_error("alpha of t = c h^alpha must be positive and finite");
-  return c * std::pow(h, alpha);
+  const double c = np.t_coefficient_or(Scale_rule_defaults::t_coefficient);
+  const double alpha = np.alpha_or(Scale_rule_defaults::alpha);
+  return scaled_time(c, alpha, h, np.length_scale_or(1.0));
 }
 
 /// L_h on surfel centroids (points of (h/2) Z^3).
@@ -73,12 +75,12 @@ class Heat_laplacian {
   /// L_h of a digital surface with its measures μ (estimate_normals() first); t from the
   /// named parameters t, or t_coefficient and alpha (heat_kernel_time).
   explicit Heat_laplacian(const Digital_surface& surface, const Named_parameters& np = {})
-      : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.h(), heat_kernel_time(surface.h(), np)) {}
+      : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.h(), heat_kernel_time(surface.h(), with_length_scale_of(surface, np))) {}
   /// The same with other measures: a readable Face_index -> double map of μ.
   template <class MeasureMap>
   Heat_laplacian(const Digital_surface& surface, const MeasureMap& measures, const Named_parameters& np = {})
       : Heat_laplacian(surface.half_lattice(), measures_of(surface, measures), surface.h(),
-                       heat_kernel_time(surface.h(), np)) {}
+                       heat_kernel_time(surface.h(), with_length_scale_of(surface, np))) {}
 
   /// Number of surfels n.
   std::size_t size() const { return q_.size(); }

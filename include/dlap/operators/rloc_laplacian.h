@@ -24,6 +24,7 @@
 #define DLAP_RLOC_LAPLACIAN_H
 
 #include "dlap/support/parallel.h"
+#include "dlap/support/scale_rules.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -43,10 +44,11 @@
 
 namespace dlap {
 
-/// The radius of the §6 comparisons, r = h^(1/3). Throws Input_error unless h > 0 is finite.
-inline double rloc_radius(double h) {
+/// The radius of the §6 comparisons, r = L^(2/3) h^(1/3) (L = 1: the article's h^(1/3)).
+/// Throws Input_error unless h > 0 and L > 0 are finite.
+inline double rloc_radius(double h, double L = 1.0) {
   if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_R-LOC: the grid step h must be a positive finite number");
-  return std::cbrt(h);
+  return scaled_radius(Scale_rule_defaults::radius_k, h, L);
 }
 
 /// L_R-LOC = Φ L_COT on a triangle mesh, applied without storing Φ (see the top of the file).

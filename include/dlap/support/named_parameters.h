@@ -50,7 +50,7 @@ enum class Heat_method_mode {
 namespace internal {
 // dlap's numerical options, apart from the CGAL pack so that adding a property map copies them as one.
 struct Option_values {
-  std::optional<double> radius_k, radius, t, t_coefficient, alpha, tolerance, lambda;
+  std::optional<double> length_scale, radius_k, radius, t, t_coefficient, alpha, tolerance, lambda;
   std::optional<II_kernel> ii_kernel;
   std::optional<Rloc_weights> rloc_weights;
   std::optional<Heat_method_mode> heat_method_mode;
@@ -84,7 +84,11 @@ class Named_parameters_t {
   const std::optional<type>& name##_value() const { return values_.name; } \
   type name##_or(type fallback) const { return values_.name ? *values_.name : fallback; }
 
-  /// Integral-invariant radius R = radius_k * h^(1/3) (METHOD §3).
+  /// The shape's length L of the default rules (scale_rules.h: R = k L^(2/3) h^(1/3),
+  /// t = c L^(2-alpha) h^alpha). Default: Digital_surface::length_scale(), measured on the
+  /// data; 1 gives the article's rules in the input's units.
+  DLAP_NAMED_PARAMETER(double, length_scale)
+  /// Integral-invariant radius R = radius_k L^(2/3) h^(1/3) (METHOD §3).
   DLAP_NAMED_PARAMETER(double, radius_k)
   /// Absolute radius: of the Integral Invariants (overrides radius_k), of L_R-LOC's average.
   DLAP_NAMED_PARAMETER(double, radius)
@@ -92,9 +96,9 @@ class Named_parameters_t {
   DLAP_NAMED_PARAMETER(II_kernel, ii_kernel)
   /// Heat-kernel time t (absolute; overrides t_coefficient and alpha) (METHOD §5).
   DLAP_NAMED_PARAMETER(double, t)
-  /// c of t = c h^alpha (default 0.1).
+  /// c of t = c L^(2-alpha) h^alpha.
   DLAP_NAMED_PARAMETER(double, t_coefficient)
-  /// alpha of t = c h^alpha (default 1/3).
+  /// alpha of t = c L^(2-alpha) h^alpha (default 1/3).
   DLAP_NAMED_PARAMETER(double, alpha)
   /// Relative tolerance of truncated kernels: pairs farther than sqrt(4 t ln(1/epsilon)) are dropped.
   DLAP_NAMED_PARAMETER(double, tolerance)
@@ -183,6 +187,8 @@ Named_parameters dlap_options(const Named_parameters_t<CGAL_NP>& np) {
 namespace parameters {
 /// No option set: every function uses its defaults.
 inline Named_parameters default_values() { return {}; }
+/// Only Named_parameters::length_scale set.
+inline Named_parameters length_scale(double L) { return Named_parameters().length_scale(L); }
 /// Only Named_parameters::radius_k set.
 inline Named_parameters radius_k(double k) { return Named_parameters().radius_k(k); }
 /// Only Named_parameters::radius set.

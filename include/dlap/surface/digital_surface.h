@@ -33,6 +33,7 @@
 #include "dlap/volume/binary_volume.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/kernel.h"
+#include "dlap/support/scale_rules.h"
 
 #include <CGAL/boost/graph/graph_traits_Surface_mesh.h>
 
@@ -412,6 +413,7 @@ class Digital_surface {
     index_ = make_digital_surface_mesh(volume_, mesh_, options);
     grid_.origin = volume_.origin();
     grid_.spacing = {volume_.h(), volume_.h(), volume_.h()};
+    length_scale_ = volume_to_area_length(volume_.count(), number_of_surfels(), volume_.h());
   }
 
   /// The voxel set.
@@ -426,6 +428,9 @@ class Digital_surface {
   const Grid_geometry& grid() const { return grid_; }
   /// The grid step h (isotropic voxels; Input_error otherwise).
   double h() const { return grid_.step(); }
+  /// The shape's length L = 3V/A (volume_to_area_length(): the radius for a ball), in the
+  /// units of h: the L of the default radii and times (scale_rules.h).
+  double length_scale() const { return length_scale_; }
   /// Number of surfels n (= faces of mesh()).
   std::size_t number_of_surfels() const { return std::size_t(mesh_.number_of_faces()); }
   /// The face of surfel i.
@@ -506,9 +511,17 @@ class Digital_surface {
   Surface_mesh mesh_;
   Surfel_index index_;
   Grid_geometry grid_;
+  double length_scale_ = 0.0;
   Normals_info normals_info_;
   bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
+
+/// `np` with length_scale set to surface.length_scale() when it is not set: the default L of
+/// every algorithm that runs on a digital surface.
+template <class NP>
+NP with_length_scale_of(const Digital_surface& surface, const NP& np) {
+  return np.length_scale_value() ? np : np.length_scale(surface.length_scale());
+}
 
 template <class NormalMap, class MeasureMap>
 double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures) {

@@ -106,10 +106,12 @@ void make_dual_triangulation(const Digital_surface& surface, VertexPosition vert
   for (std::size_t i = 0; i < n; ++i) points[i] = vertex_position(i);
   std::vector<std::array<std::size_t, 3>> triangles;
   triangles.reserve(2 * n);
-  // The triangulation is chosen on the unprojected centroids so that Γ and Γ^P share it.
-  const auto centroids = surface.centroid_map();
+  // The triangulation is chosen on the unprojected centroids so that Γ and Γ^P share it, in
+  // half-lattice coordinates (integers): the many equal diagonals of a digital surface then tie
+  // exactly, whatever the grid step and origin, so that Γ does not depend on them.
+  const auto half_lattice = surface.half_lattice();
   std::vector<Point_3> centres(n);
-  for (std::size_t i = 0; i < n; ++i) centres[i] = centroids[Face_index(Surface_mesh::size_type(i))];
+  for (std::size_t i = 0; i < n; ++i) centres[i] = Point_3(half_lattice[i][0], half_lattice[i][1], half_lattice[i][2]);
   const auto umbrellas = pointel_umbrellas(quad_mesh);
   std::unordered_set<std::uint64_t> edges;  // linels first: they are edges of Γ whatever the diagonals
   for (const auto& ring : umbrellas)
