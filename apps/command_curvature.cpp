@@ -78,6 +78,13 @@ struct Curvature_command {
     if (estimator == "lh") report_heat_kernel(summary, "lh", summary["t"].get<double>(), h);
     for (const char* key : {"radius", "r"})
       if (summary.contains(key)) report_radius(summary, "the " + estimator + " radius", summary[key].get<double>(), surface);
+    if (estimator == "cnc" || estimator == "icnc") {
+      const auto degenerate = summary["degenerate_balls"].get<std::size_t>(), small = summary["small_area_balls"].get<std::size_t>();
+      if (degenerate > 0)
+        add_warning(summary, std::to_string(degenerate) + " surfels: μ0 of the ball ≤ 0 (normals opposite to the faces): Ĥ = 0 there");
+      if (small > 0)
+        add_warning(summary, std::to_string(small) + " surfels: the ball holds too little surface (μ0 < 5 % of π R²) to trust Ĥ: Ĥ = 0 there");
+    }
     if (estimator == "jet") {
       if (summary["widened"].get<std::size_t>() > 0)
         add_warning(summary, std::to_string(summary["widened"].get<std::size_t>()) +

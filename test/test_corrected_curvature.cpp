@@ -245,4 +245,30 @@ TEST(CorrectedCurvature, BadInputIsRejected) {
   EXPECT_THROW(estimate_mean_curvatures_from_measures(s, mu0, mu1, H), Input_error);
 }
 
+// A ball whose μ0 is a sliver of π R² gives Ĥ = 0 and is counted, not μ1 / (2 μ0) (which
+// would be 10^4 here); μ0 <= 0 is counted apart. Synthetic face measures: μ1 = h² / R per face.
+TEST(CorrectedCurvature, BallsWithTooLittleAreaAreCountedNotDivided) {
+  Digital_surface s = test::sphere_surface(0.1);
+  const double h = 0.1, R = 0.3;
+  const Scalar_map H = test::add_scalar_map(s, "f:H");
+  const Scalar_map mu1 = test::add_scalar_map(s, "f:m1", h * h / R);
+  // Surfel areas: every ball holds about π R² / h² faces, well above 5 % of π R².
+  const Scalar_map full = test::add_scalar_map(s, "f:full", h * h);
+  Corrected_curvature_summary summary = estimate_mean_curvatures_from_measures(s, full, mu1, H, parameters::radius(R));
+  EXPECT_EQ(summary.small_area, 0u);
+  EXPECT_EQ(summary.degenerate, 0u);
+  EXPECT_NEAR(H[Face_index(0)], 1.0 / (2.0 * R), 0.1 / R);  // Σ w h²/R / (2 Σ w h²)
+  // 10^-4 of that area: every ball below 5 % of π R².
+  const Scalar_map sliver = test::add_scalar_map(s, "f:sliver", 1e-4 * h * h);
+  summary = estimate_mean_curvatures_from_measures(s, sliver, mu1, H, parameters::radius(R));
+  EXPECT_EQ(summary.small_area, s.number_of_surfels());
+  EXPECT_EQ(summary.degenerate, 0u);
+  for (Face_index f : s.mesh().faces()) ASSERT_EQ(H[f], 0.0);
+  // Negative areas (normals opposite to the faces): degenerate, not small.
+  const Scalar_map flipped = test::add_scalar_map(s, "f:flipped", -h * h);
+  summary = estimate_mean_curvatures_from_measures(s, flipped, mu1, H, parameters::radius(R));
+  EXPECT_EQ(summary.degenerate, s.number_of_surfels());
+  EXPECT_EQ(summary.small_area, 0u);
+}
+
 }  // namespace

@@ -79,7 +79,14 @@ struct Corrected_curvature_summary {
   std::size_t min_faces = 0;    ///< fewest faces with w_f > 0 in a ball
   std::size_t max_faces = 0;    ///< most faces with w_f > 0 in a ball
   std::size_t degenerate = 0;   ///< balls with μ0 <= 0 (normals opposite to the faces): Ĥ = 0
+  /// Balls with 0 < μ0 < corrected_curvature_small_area π R²: too little surface for the ratio
+  /// μ1 / (2 μ0) to mean anything (a smooth surface through the centre has μ0 ≈ π R², exactly
+  /// on a sphere): Ĥ = 0 there, not a huge value.
+  std::size_t small_area = 0;
 };
+
+/// The fraction of π R² below which a ball's μ0 is too small to trust (see small_area).
+constexpr double corrected_curvature_small_area = 0.05;
 
 /// The measuring radius for step h: `radius` (absolute) or radius_k L^(2/3) h^(1/3)
 /// (radius_k = 1; L = length_scale, default 1: the article's rule; the estimators pass the
@@ -282,6 +289,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   std::vector<double> result(n, 0.0);
   std::vector<std::uint32_t> faces_in(n, 0);
   std::vector<char> degenerate(n, 0);
+  const double small_area = corrected_curvature_small_area * M_PI * R * R;
   // Per thread: a visit stamp per face (no clearing between balls) and the walk's queue.
   struct Scratch {
     std::vector<std::uint32_t> stamp;
@@ -315,10 +323,10 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
         }
       }
       faces_in[s] = count;
-      if (a > 0.0)
+      if (a >= small_area)
         result[s] = b / (2.0 * a);
       else
-        degenerate[s] = 1;
+        degenerate[s] = a > 0.0 ? 2 : 1;
     }
   };
   if (np.parallel_or(true))
@@ -330,7 +338,8 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
     put(mean_curvatures, Face_index(Surface_mesh::size_type(i)), result[i]);
     summary.min_faces = std::min<std::size_t>(summary.min_faces, faces_in[i]);
     summary.max_faces = std::max<std::size_t>(summary.max_faces, faces_in[i]);
-    summary.degenerate += std::size_t(degenerate[i]);
+    summary.degenerate += degenerate[i] == 1 ? 1 : 0;
+    summary.small_area += degenerate[i] == 2 ? 1 : 0;
   }
   return summary;
 }
