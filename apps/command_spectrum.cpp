@@ -34,7 +34,7 @@ struct Spectrum_command {
   Length_flag t{"--t", 2};
   std::string normals = "ii";
   std::optional<double> radius_k;
-  std::string evaluation = "exact";
+  std::string evaluation = "auto";
   double kernel_tolerance = 1e-12;
   std::string mode = "auto";
   int subspace = 0;
@@ -75,16 +75,16 @@ struct Spectrum_command {
     if (operator_name == "lh") {
       t.check();
       heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // c <= 0, alpha <= 0, non-finite
-      if (evaluation == "sparse") heat_kernel_cutoff(1.0, kernel_tolerance);
+      if (evaluation != "exact") heat_kernel_cutoff(1.0, kernel_tolerance);
       if (evaluation == "exact" && mode == "shift-invert")
         throw Input_error("--mode shift-invert needs the truncated L_h matrix: add --evaluation sparse");
-    } else if (t.text || c || alpha || evaluation != "exact") {
+    } else if (t.text || c || alpha || evaluation != "auto") {
       throw Input_error("--t, --c, --alpha and --evaluation apply to --operator lh only");
     }
     if (operator_name != "lh")
       reject_flags(input, {"--normals", "--radius-k"}, "the normals of μ, which only --operator lh uses");
-    if (!(operator_name == "lh" && evaluation == "sparse"))
-      reject_flags(input, {"--kernel-tolerance"}, "the kernel tolerance of --operator lh --evaluation sparse");
+    if (!(operator_name == "lh" && evaluation != "exact"))
+      reject_flags(input, {"--kernel-tolerance"}, "the kernel tolerance of --operator lh --evaluation sparse or auto");
     if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
     if (!(tolerance > 0 && tolerance < 1)) throw Input_error("--tolerance must lie in (0, 1)");
     if (max_restarts < 1) throw Input_error("--max-restarts must be at least 1");
@@ -130,12 +130,31 @@ struct Spectrum_command {
           summary["alpha"] = alpha ? *alpha : Scale_rule_defaults::alpha;
           summary["c"] = c ? *c : Scale_rule_defaults::t_coefficient;
         }
-        summary["evaluation"] = evaluation;
-        if (evaluation == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
-        progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + evaluation + " evaluation; Lanczos for " +
+        // auto: the cheaper by the cost model (shift-invert needs the matrix).
+        const Heat_laplacian_evaluation_choice choice = choose_heat_laplacian_evaluation(Lh, count, kernel_tolerance);
+        const std::string used = evaluation != "auto" ? evaluation
+                                 : mode == "shift-invert" || choice.evaluation == Heat_laplacian_evaluation::sparse ? "sparse"
+                                                                                                                   : "exact";
+        summary["evaluation"] = used;
+        if (evaluation == "auto") {
+          summary["evaluation_rule"] = "auto";
+          summary["estimated_exact_seconds"] = choice.exact_seconds;
+          if (std::isfinite(choice.sparse_seconds)) summary["estimated_sparse_seconds"] = choice.sparse_seconds;
+          summary["estimated_nonzeros"] = choice.nonzeros;
+        }
+        if (used == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
+        progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + used + " evaluation" +
+                      (evaluation == "auto" ? " (estimated: exact " + std::to_string(int(std::ceil(choice.exact_seconds))) +
+                                                  " s, sparse " +
+                                                  (std::isfinite(choice.sparse_seconds)
+                                                       ? std::to_string(int(std::ceil(choice.sparse_seconds))) + " s"
+                                                       : std::string("does not fit in memory")) +
+                                                  ")"
+                                            : std::string()) +
+                      "; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
         e = heat_laplacian_eigenpairs(Lh, solver_options(progress),
-                                      evaluation == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
+                                      used == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
                                       kernel_tolerance);
         seconds = progress.seconds() - start;
         summary["massless_surfels"] = e.massless;
@@ -235,8 +254,9 @@ Command add_spectrum_command(CLI::App& app) {
   auto* t = add_length_option(*sub, command->t, "lh: heat kernel time t, a length squared (instead of c and alpha)", "Operator");
   t->excludes(alpha)->excludes(c);
   sub->add_option("--evaluation", command->evaluation,
-                  "lh: exact (separable convolution, no truncation, no matrix) or sparse (truncated matrix)")
-      ->check(CLI::IsMember({"exact", "sparse"}))->capture_default_str()->group("Operator");
+                  "lh: auto (the cheaper by a cost model, doc/benchmarks.md), exact (separable convolution, no "
+                  "truncation, no matrix) or sparse (truncated matrix)")
+      ->check(CLI::IsMember({"auto", "exact", "sparse"}))->capture_default_str()->group("Operator");
   sub->add_option("--kernel-tolerance", command->kernel_tolerance, "lh sparse: relative kernel tolerance ε, cut-off sqrt(4 t ln(1/ε))")
       ->capture_default_str()->group("Operator");
   sub->add_option("--normals", command->normals, "lh: normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")

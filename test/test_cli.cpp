@@ -180,7 +180,7 @@ TEST(Cli, AFlagThatDoesNotApplyIsAnErrorNamingIt) {
       {"normals --shape sphere --h 0.2 --estimator ii --neighbors 30", "--neighbors does not apply"},
       {"normals --shape sphere --h 0.2 --estimator jet --kernel dgtal", "--kernel does not apply"},
       {"spectrum --shape sphere --h 0.2 --operator cot --radius-k 3", "--radius-k does not apply"},
-      {"spectrum --shape sphere --h 0.2 --kernel-tolerance 1e-6", "--kernel-tolerance does not apply"},
+      {"spectrum --shape sphere --h 0.2 --evaluation exact --kernel-tolerance 1e-6", "--kernel-tolerance does not apply"},
       {"surface --shape torus --h 0.2 --sphere-radius 2", "--sphere-radius does not apply"},
       {"surface --shape sphere --h 0.2 --minor-radius 0.2", "--minor-radius does not apply"},
       {"surface --shape goursat --h 0.2 --center 1,0,0", "--center does not apply"},

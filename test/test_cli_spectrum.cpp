@@ -174,7 +174,7 @@ TEST(CliSpectrum, Errors) {
       {"spectrum --shape sphere --h 0.2 --count 100000", "at most"},
       {"spectrum --shape sphere --h 0.2 --operator foo", "operator"},
       {"spectrum --shape sphere --h 0.2 --operator cot --t 0.1", "--operator lh only"},
-      {"spectrum --shape sphere --h 0.2 --mode shift-invert", "--evaluation sparse"},
+      {"spectrum --shape sphere --h 0.2 --evaluation exact --mode shift-invert", "--evaluation sparse"},
       {"spectrum --shape sphere --h 0.2 --t -1", "--t -1: expected a length squared"},
       {"spectrum --shape sphere --h 0.2 --tolerance 0", "--tolerance"},
       {"spectrum --shape sphere --h 0.2 -o out.off", ".ply"},

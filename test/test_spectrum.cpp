@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "dlap/support/resources.h"
 #include "dlap/volume/digitization.h"
 #include "dlap/operators/classical_laplacians.h"
 #include "dlap/surface/dual_triangulation.h"
@@ -238,6 +239,30 @@ TEST(Spectrum, Errors) {
   set_memory_limit_bytes(1000);
   EXPECT_THROW(heat_laplacian_eigenpairs(L, ok), Resource_error);
   set_memory_limit_bytes(0);
+}
+
+// The evaluation cost model: a kernel a few voxels wide gives a sparse matrix cheaper than the
+// exact convolution over the whole lattice box; a kernel as wide as the sphere does not (every
+// row full), nor does a matrix that would not fit in the memory limit.
+TEST(Spectrum, EvaluationCostModelPicksTheCheaperForm) {
+  const Sphere_setup s(0.05);  // 7542 surfels, a box of 81^3 half-lattice points
+  // t = 0.002: cut-off ρ = sqrt(4 t ln 10^12) = 0.47 = 9.4 voxels, 1.5 π ρ² = 416 per row.
+  const Heat_laplacian narrow = s.laplacian(0.002);
+  const Heat_laplacian_evaluation_choice a = choose_heat_laplacian_evaluation(narrow, 8);
+  EXPECT_NEAR(a.nonzeros, 7542 * 1.5 * M_PI * (4 * 0.002 * std::log(1e12)) / (0.05 * 0.05), 1.0);
+  EXPECT_EQ(a.evaluation, Heat_laplacian_evaluation::sparse);
+  // t = 0.11 (the default at this h): ρ = 3.5, every row holds every surfel.
+  const Heat_laplacian wide = s.laplacian(0.11);
+  const Heat_laplacian_evaluation_choice b = choose_heat_laplacian_evaluation(wide, 8);
+  EXPECT_DOUBLE_EQ(b.nonzeros, 7542.0 * 7542.0);
+  EXPECT_EQ(b.evaluation, Heat_laplacian_evaluation::exact);
+  EXPECT_DOUBLE_EQ(b.exact_seconds, a.exact_seconds);  // the convolution does not depend on t
+  // 1 MiB of memory: the narrow matrix (3.1e6 nonzeros, 75 MB) no longer fits.
+  set_memory_limit_bytes(1 << 20);
+  const Heat_laplacian_evaluation_choice c = choose_heat_laplacian_evaluation(narrow, 8);
+  set_memory_limit_bytes(0);
+  EXPECT_EQ(c.evaluation, Heat_laplacian_evaluation::exact);
+  EXPECT_TRUE(std::isinf(c.sparse_seconds));
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #include <Spectra/SymGEigsSolver.h>
 
 #include <algorithm>
+#include <array>
+#include <climits>
+#include <limits>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -238,6 +241,24 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& A, const Eigen
   e.factor_nonzeros = predicted.nonzeros;
   internal::finish(e, solver.eigenvalues(), solver.eigenvectors(), options.count, product, mass);
   return e;
+}
+
+Heat_laplacian_evaluation_choice choose_heat_laplacian_evaluation(const Heat_laplacian& L, int count, double epsilon) {
+  std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+  for (const auto& q : L.half_lattice())
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
+  double box = 1;
+  for (int a = 0; a < 3; ++a) box *= double(hi[a] - lo[a] + 1);
+  const double n = double(L.size()), rho = heat_kernel_cutoff(L.t(), epsilon) / L.h();
+  Heat_laplacian_evaluation_choice c;
+  c.nonzeros = n * std::min(n, 1.5 * M_PI * rho * rho);
+  const double products = 50.0 * std::max(count, 1);
+  c.exact_seconds = products * 3e-8 * box;
+  c.sparse_seconds = 24.0 * c.nonzeros > 0.5 * double(memory_limit_bytes())
+                         ? std::numeric_limits<double>::infinity()
+                         : products * 5.3e-10 * c.nonzeros + 1.2e-6 * c.nonzeros;
+  c.evaluation = c.sparse_seconds < c.exact_seconds ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact;
+  return c;
 }
 
 Eigenpairs heat_laplacian_eigenpairs(const Heat_laplacian& L, const Spectrum_options& options,

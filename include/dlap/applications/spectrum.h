@@ -115,6 +115,24 @@ enum class Heat_laplacian_evaluation {
   sparse  ///< the truncated symmetric_matrix(epsilon), any mode
 };
 
+/// The cheaper evaluation of L_h for `count` eigenpairs, by a cost model fitted on the
+/// project's 2-core machine (doc/benchmarks.md, "Spectrum: exact or sparse"):
+///   exact:  3e-8 s per point of the half-lattice box of the surfels, per product;
+///   sparse: nonzeros ≈ n min(n, 1.5 π ρ² / h²) (ρ = heat_kernel_cutoff(t, epsilon): the
+///           surfels of a flat disc of radius ρ), 5.3e-10 s per nonzero per product and
+///           1.2e-6 s per nonzero to assemble, and only if its 24 bytes per nonzero fit in
+///           half the memory limit;
+/// with 50 products per eigenpair (measured: 9 to 71).
+struct Heat_laplacian_evaluation_choice {
+  Heat_laplacian_evaluation evaluation = Heat_laplacian_evaluation::exact;  ///< the cheaper
+  double exact_seconds = 0;   ///< the model's estimate for exact
+  double sparse_seconds = 0;  ///< the model's estimate for sparse (infinite when it does not fit)
+  double nonzeros = 0;        ///< the estimated nonzeros of the truncated matrix
+};
+/// The choice for `count` eigenpairs of `L`, the truncated matrix dropping pairs beyond
+/// heat_kernel_cutoff(t, epsilon).
+Heat_laplacian_evaluation_choice choose_heat_laplacian_evaluation(const Heat_laplacian& L, int count, double epsilon = 1e-12);
+
 /// Eigenpairs of L_h: A = M L_h (symmetric form), M = diag(μ). `exact` (default) runs the
 /// Cholesky mode on the exact product; `sparse` assembles the truncated matrix (memory
 /// checked by symmetric_matrix) and runs the mode of `options`.
