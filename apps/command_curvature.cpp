@@ -52,25 +52,28 @@ struct Curvature_command {
       summary["units"] = "1/length, with lengths in units of h = " + std::to_string(h) +
                          " per voxel (--h sets the voxel size; default 1: curvature per voxel)";
 
-    // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II.
+    // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II at
+    // their radius (K = 1.5 by default; the ii estimator's own default is K = 2).
     const double start = progress.seconds();
-    if (normals == "ii" || estimator == "ii") {
+    if (normals == "ii") {
       Named_parameters ii = parameters::length_scale(*parameters.length_scale);
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
-      // Ĥ_II needs the II covariance, also when other normals orient the other estimators.
       auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
       auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
       const II_summary s = estimate_ii_normals(surface, ii_normals, ii_map, ii.callback(progress.percent("II normals")));
       summary["ii_radius"] = s.radius;
-      if (normals == "ii") surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
+      surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
       mesh.remove_property_map(ii_normals);
+    } else {
+      estimate_chosen_normals(surface, normals, in, {}, *parameters.length_scale, progress);
     }
-    if (normals != "ii") estimate_chosen_normals(surface, normals, in, {}, *parameters.length_scale, progress);
     progress.step("estimated " + normals + " normals and the surfel measures");
 
     auto H = mesh.add_property_map<Face_index, double>("f:mean_curvature").first;
+    // Ĥ_II of the normals' pass serves --estimator ii when it is at ii's radius (--radius-k
+    // given: both use it); otherwise ii runs its own pass at K = 2.
     Mean_curvature_parameters with_ii = parameters;
-    if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
+    if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second && parameters.radius_k)
       with_ii.ii_mean_curvature = ii_map.first;
     add_report(summary, estimate_mean_curvature(estimator, surface, with_ii, H));
     report_normals(summary, surface);

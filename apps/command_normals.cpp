@@ -132,7 +132,7 @@ Command add_normals_command(CLI::App& app) {
   add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature angle_error])");
   sub->add_option("--estimator", command->estimator, "normal estimator")
       ->check(CLI::IsMember({"ii", "trivial", "true", "jet", "vcm"}))->capture_default_str()->group("Estimator");
-  auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K L^(2/3) h^(1/3) (default K = 2)")->group("Estimator");
+  auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K L^(2/3) h^(1/3) (default K = 1.5 for II, 2 for VCM)")->group("Estimator");
   auto* r = add_length_option(*sub, command->radius, "absolute radius R (II, VCM; jet: neighbourhood radius)", "Estimator");
   k->excludes(r);
   sub->add_option("--kernel", command->kernel, "II ball: centroid (METHOD §3) or dgtal (DGtal 2.1's)")

@@ -261,7 +261,7 @@ Command add_spectrum_command(CLI::App& app) {
       ->capture_default_str()->group("Operator");
   sub->add_option("--normals", command->normals, "lh: normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
-  sub->add_option("--radius-k", command->radius_k, "lh: II radius R = K L^(2/3) h^(1/3) (default K = 2)")->group("Normals");
+  sub->add_option("--radius-k", command->radius_k, "lh: II normals' radius R = K L^(2/3) h^(1/3) (default K = 1.5)")->group("Normals");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -10,7 +10,7 @@ void add_curvature_options(CLI::App& command, Curvature_flags& f) {
   auto* c = command.add_option("--c", p.c, "lh: coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group("Estimator");
   add_length_option(command, f.t, "lh: heat kernel time t, a length squared (instead of c and alpha)", "Estimator")
       ->excludes(alpha)->excludes(c);
-  command.add_option("--radius-k", p.radius_k, "II radius R = K L^(2/3) h^(1/3) of the normals and of ii (default K = 2)")
+  command.add_option("--radius-k", p.radius_k, "II radius R = K L^(2/3) h^(1/3) of the normals and of ii (default K = 1.5 for the normals, 2 for ii)")
       ->group("Estimator");
   add_length_option(command, f.radius, "jet, cnc, icnc, rloc: neighbourhood radius (default L^(2/3) h^(1/3))", "Estimator");
 }

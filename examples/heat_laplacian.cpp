@@ -20,7 +20,7 @@ int main() {
   dlap::Digital_surface surface(dlap::gauss_digitize(sphere, h));
 
   //! [normals]
-  // 2. II normals (R = 2 L^(2/3) h^(1/3)) and μ(s) = h^2 |n̂ · n_s|, kept in the surface.
+  // 2. II normals (R = 1.5 L^(2/3) h^(1/3)) and μ(s) = h^2 |n̂ · n_s|, kept in the surface.
   const dlap::Normals_info normals = dlap::estimate_normals(surface, dlap::Normal_estimator::ii);
   const double area = normals.area;
   //! [normals]

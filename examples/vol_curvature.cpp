@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     dlap::Surface_mesh& mesh = surface.mesh();  // to add the estimates as face properties
     //! [load_volume]
 
-    // 2. II normals and Ĥ_II from the same balls, at the default R = 2 L^(2/3) h^(1/3): L is the
+    // 2. II normals and Ĥ_II from the same balls, at the default R = 1.5 L^(2/3) h^(1/3): L is the
     // bunny's length 3V/A (surface.length_scale(), in voxels here), so R follows its size in
     // voxels. The surface keeps the normals with the measures μ(s) for the estimators below.
     auto normals = mesh.add_property_map<dlap::Face_index, dlap::Vector_3>("f:ii_normal").first;

@@ -140,7 +140,7 @@ struct Consistency_command : Consistency_study {
       }
       progress.step("h = " + number(h) + ": " + std::to_string(n) + " surfels");
       for (const std::string& estimator : estimators()) {
-        Named_parameters ii = parameters::length_scale(1.0);  // the article's rules (L = 1)
+        Named_parameters ii = parameters::length_scale(1.0).radius_k(2.0);  // the article's R = 2 h^(1/3)
         if (radius_k) ii = ii.radius_k(*radius_k);
         const double area = (estimator == "ii" ? estimate_normals(surface, Normal_estimator::ii, ii)
                                                : set_true_normals(surface, sphere)).area;

@@ -104,7 +104,7 @@ E2_result Comparison_study::compute(const Progress& progress,
   E2_result result;
   for (double h : steps()) {
     Digital_surface surface(gauss_digitize(Sphere_shape(), h));
-    estimate_normals(surface, Normal_estimator::ii, parameters::length_scale(1.0));  // the article's R = 2 h^(1/3)
+    estimate_normals(surface, Normal_estimator::ii, parameters::length_scale(1.0).radius_k(2.0));  // the article's R = 2 h^(1/3)
     progress.step("h = " + number(h) + ": " + std::to_string(surface.number_of_surfels()) + " surfels, II normals");
     Surface_operator_parameters parameters;
     parameters.t = c * std::cbrt(h);

@@ -237,7 +237,7 @@ struct Spectrum_command : Spectrum_study {
                           std::to_string(n) + " surfels)");
       progress.step("h = " + e4_number(h) + ": " + std::to_string(n) + " surfels");
       if (normals == "ii")
-        estimate_normals(surface, Normal_estimator::ii, parameters::length_scale(1.0));  // the article's R
+        estimate_normals(surface, Normal_estimator::ii, parameters::length_scale(1.0).radius_k(2.0));  // the article's R
       else
         set_true_normals(surface, sphere);
 

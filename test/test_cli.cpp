@@ -266,20 +266,22 @@ TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
     return nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
   };
   const std::string sphere = "curvature --shape sphere --h 0.1 ";
-  // auto: L = 3V/A of the unit ball, about 1; t = 0.3 L^(5/3) h^(1/3).
+  // auto: L = 3V/A of the unit ball, about 1; t = 0.3 L^(5/3) h^(1/3); II normals' R = 1.5 L^(2/3) h^(1/3).
   const auto automatic = json(sphere);
   const double L = automatic["length_scale"].get<double>();
   EXPECT_NEAR(L, 1.0, 0.05);
   EXPECT_EQ(automatic["length_scale_rule"], "auto");
   EXPECT_NEAR(automatic["t"].get<double>(), 0.3 * std::pow(L, 5.0 / 3) * std::cbrt(0.1), 1e-12);
-  EXPECT_NEAR(automatic["ii_radius"].get<double>(), 2 * std::cbrt(L * L * 0.1), 1e-12);
-  // article: L = 1, the article's t = c h^(1/3) and R = 2 h^(1/3).
+  EXPECT_NEAR(automatic["ii_radius"].get<double>(), 1.5 * std::cbrt(L * L * 0.1), 1e-12);
+  // article: L = 1, the article's t = c h^(1/3) and R = K h^(1/3).
   const auto article = json(sphere + "--length-scale article");
   EXPECT_EQ(article["length_scale"], 1.0);
   EXPECT_NEAR(article["t"].get<double>(), 0.3 * std::cbrt(0.1), 1e-15);
-  EXPECT_NEAR(article["ii_radius"].get<double>(), 2 * std::cbrt(0.1), 1e-15);
+  EXPECT_NEAR(article["ii_radius"].get<double>(), 1.5 * std::cbrt(0.1), 1e-15);
+  // The ii estimator's own ball: K = 2.
+  EXPECT_NEAR(json(sphere + "--estimator ii --length-scale article")["radius"].get<double>(), 2 * std::cbrt(0.1), 1e-15);
   // Given, in voxels: L = 20 voxels = 2.
-  EXPECT_NEAR(json(sphere + "--length-scale 20vox")["ii_radius"].get<double>(), 2 * std::cbrt(4 * 0.1), 1e-12);
+  EXPECT_NEAR(json(sphere + "--length-scale 20vox")["ii_radius"].get<double>(), 1.5 * std::cbrt(4 * 0.1), 1e-12);
   // Radii and times in voxels (h = 0.1): 3vox = 0.3, 16vox2 = 0.16.
   EXPECT_NEAR(json(sphere + "--estimator cnc --radius 3vox")["radius"].get<double>(), 0.3, 1e-15);
   EXPECT_NEAR(json(sphere + "--t 16vox2")["t"].get<double>(), 0.16, 1e-15);
@@ -311,7 +313,7 @@ TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
   EXPECT_LT(ii["max_angle_error"].get<double>(), 0.03);
   const double L = ii["length_scale"].get<double>();  // 3V/A of the unit ball
   EXPECT_NEAR(L, 1.0, 0.02);
-  EXPECT_NEAR(ii["radius"].get<double>(), 2 * std::cbrt(L * L * 0.05), 1e-12);
+  EXPECT_NEAR(ii["radius"].get<double>(), 1.5 * std::cbrt(L * L * 0.05), 1e-12);  // the II normals' K = 1.5
   const auto trivial = json("normals --shape sphere --h 0.05 --estimator trivial");
   EXPECT_LT(std::abs(trivial["area"].get<double>() / (6 * M_PI) - 1), 0.02);
   EXPECT_GT(trivial["max_angle_error"].get<double>(), 0.5);

@@ -409,8 +409,8 @@ TEST(DigitalSurfaceClass, NormalsInfoAfterEstimateNormals) {
   const Normals_info& info = surface.normals_info();
   EXPECT_EQ(info.estimator, "ii");
   EXPECT_EQ(returned.estimator, "ii");
-  // R = 2 L^(2/3) h^(1/3), L = 3V/A of the voxels.
-  EXPECT_DOUBLE_EQ(info.radius, 2.0 * std::cbrt(surface.length_scale() * surface.length_scale() * h));
+  // The II normals' R = 1.5 L^(2/3) h^(1/3), L = 3V/A of the voxels.
+  EXPECT_DOUBLE_EQ(info.radius, 1.5 * std::cbrt(surface.length_scale() * surface.length_scale() * h));
   EXPECT_EQ(info.fallbacks, 0u);
   EXPECT_EQ(returned.area, info.area);
   double sum = 0.0;

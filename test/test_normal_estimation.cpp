@@ -152,7 +152,7 @@ TEST(IntegralInvariants, MatchesDGtalOnUnitBall) {
   }
   const Sphere_shape sphere;
   for (II_kernel kernel : {II_kernel::dgtal, II_kernel::centroid}) {
-    Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel).length_scale(1.0));  // DGtal's R = 2 h^(1/3)
+    Estimated e = ii_on(sphere, 0.2, parameters::ii_kernel(kernel).length_scale(1.0).radius_k(2.0));  // DGtal's R = 2 h^(1/3)
     const Scalar_map mu = test::add_scalar_map(e.surface, "f:ii_mu");
     compute_surfel_measures(e.surface, e.normals(), mu);
     const Normal_map normals = e.normals();

@@ -82,10 +82,10 @@ Report ii_estimate(const Digital_surface& surface, const Mean_curvature_paramete
   }
   // The II pass gives the normals with Ĥ_II; the normals are dropped (the surface keeps its own).
   std::vector<Vector_3> normals(surface.number_of_surfels());
+  // Ĥ_II's own ball, K = 2 by default (the normals' pass uses 1.5).
   const II_summary s = estimate_ii_normals(surface, CGAL::make_property_map(normals), H,
-                                           p.radius_k ? scale_parameters(surface, p).radius_k(*p.radius_k)
-                                                      : scale_parameters(surface, p));
-  return Report().set("ii_radius", s.radius).set("ii_fallbacks", s.fallbacks);
+                                           scale_parameters(surface, p).radius_k(p.radius_k ? *p.radius_k : Scale_rule_defaults::ii_radius_k));
+  return Report().set("radius", s.radius).set("fallbacks", s.fallbacks);
 }
 
 }  // namespace

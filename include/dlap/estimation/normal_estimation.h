@@ -48,12 +48,12 @@ struct II_summary {
 };
 
 /// The II radius for step h: parameters radius (absolute) or R = k L^(2/3) h^(1/3) (k =
-/// radius_k, default 2; L = length_scale, default 1: the article's rule; the estimators pass
-/// the surface's L, with_length_scale_of). Throws Input_error if R is not finite or R < h (the
-/// ball would hold a handful of voxels).
-inline double ii_radius(double h, const Named_parameters& np = {}) {
+/// radius_k, default `default_k`: 2 for Ĥ_II and VCM, 1.5 for the II normals; L = length_scale,
+/// default 1: the article's rule; the estimators pass the surface's L, with_length_scale_of).
+/// Throws Input_error if R is not finite or R < h (the ball would hold a handful of voxels).
+inline double ii_radius(double h, const Named_parameters& np = {}, double default_k = Scale_rule_defaults::ii_radius_k) {
   const double R = np.radius_value() ? *np.radius_value()
-                                     : scaled_radius(np.radius_k_or(Scale_rule_defaults::ii_radius_k), h, np.length_scale_or(1.0));
+                                     : scaled_radius(np.radius_k_or(default_k), h, np.length_scale_or(1.0));
   if (!(R > 0.0) || !std::isfinite(R)) throw Input_error("the II radius must be a positive finite number");
   if (R < h)
     throw Input_error("the II radius R = " + std::to_string(R) + " is smaller than the grid step h = " + std::to_string(h) +
@@ -303,7 +303,8 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
 template <bool brute_force, class NormalMap, class CurvatureMap>
 II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
   const double h = surface.h();
-  const double R = ii_radius(h, with_length_scale_of(surface, np));
+  // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius.
+  const double R = ii_radius(h, with_length_scale_of(surface, np), Scale_rule_defaults::ii_normal_radius_k);
   std::vector<II_estimate> estimates(surface.number_of_surfels());
   II_summary summary;
   summary.radius = R;

@@ -25,7 +25,8 @@ namespace dlap {
 
 /// The default constants of the rules (doc/manual.md, "Choosing parameters for your data").
 struct Scale_rule_defaults {
-  static constexpr double ii_radius_k = 2.0;      ///< II normals and Ĥ_II: R = 2 L^(2/3) h^(1/3)
+  static constexpr double ii_normal_radius_k = 1.5;  ///< II normals: R = 1.5 L^(2/3) h^(1/3)
+  static constexpr double ii_radius_k = 2.0;      ///< Ĥ_II, II principal curvatures, VCM: R = 2 L^(2/3) h^(1/3)
   static constexpr double radius_k = 1.0;         ///< CNC, ICNC, jet, R-LOC: R = L^(2/3) h^(1/3)
   static constexpr double t_coefficient = 0.3;    ///< L_h: t = 0.3 L^(5/3) h^(1/3)
   static constexpr double alpha = 1.0 / 3.0;      ///< L_h: the exponent of h in t
