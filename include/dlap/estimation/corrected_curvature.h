@@ -37,7 +37,8 @@
 /// walk across edges from s (the part of the ball's surface connected to s: thin parts of the
 /// shape across the ball are left out).
 ///
-/// Radius: R = radius, or radius_k h^(1/3), radius_k = 1 (the scale of METHOD §3). The ratio's
+/// Radius: R = radius, or radius_k L^(2/3) h^(1/3), radius_k = 1 (the scale of METHOD §3 with h
+/// in units of the surface's length L = 3V/A; L = 1 gives h^(1/3)). The ratio's
 /// error is about O(R) (curvature varying over the ball) + O(ε_n / R) (normal error ε_n, O(h^(2/3))
 /// for II), balanced at R ~ h^(1/3). DGtal 2.1's examples comparing II and CNC
 /// (curvature-comparator-ii-cnc-3d: `cnc_mr = 1.0 * sqrt(h)`; the CNC polyscope demo: "r-radius" 1,

@@ -51,7 +51,7 @@ inline II_principal ii_principal_from_covariance(const Eigen::Matrix3d& J_voxels
 
 /// II principal curvatures k1 <= k2 into `k1`, `k2` (Face_index -> double) and their unit
 /// directions into `d1`, `d2` (Face_index -> Vector_3), on a digital surface. Same ball, radius
-/// (radius or radius_k h^(1/3), radius_k = 2), kernel (ii_kernel), parallelism and errors as
+/// (radius or radius_k L^(2/3) h^(1/3), radius_k = 2, L the surface's length_scale()), kernel (ii_kernel), parallelism and errors as
 /// estimate_ii_normals() (one driver, internal::for_each_ii_covariance); the returned summary
 /// gives R and counts failed eigen-decompositions in `fallbacks` (then k1 = k2 = 0); its ball
 /// volume fractions are not filled.

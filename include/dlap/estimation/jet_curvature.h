@@ -48,8 +48,9 @@ struct Jet_curvature_summary {
   std::size_t failures = 0;       ///< fits impossible (too few centroids at all, or not finite): H = k = 0
 };
 
-/// The jet-fitting radius for step h: `radius` (absolute) or radius_k h^(1/3), radius_k = 1
-/// (METHOD §7: R = h^(1/3)). Throws Input_error if h or R is not a positive finite number.
+/// The jet-fitting radius for step h: `radius` (absolute) or radius_k L^(2/3) h^(1/3),
+/// radius_k = 1, L = length_scale (default 1 here; the estimators pass the surface's L;
+/// METHOD §7: R = h^(1/3) at L = 1). Throws Input_error if h or R is not a positive finite number.
 double jet_radius(double h, const Named_parameters& np = {});
 
 /// Ĥ_jet into `mean_curvatures` for every surfel. For surfel s, the fit uses ṡ first (the Monge

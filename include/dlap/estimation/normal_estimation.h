@@ -15,7 +15,7 @@
 /// operators and curvature estimators then read from it:
 ///
 ///     dlap::Digital_surface surface(dlap::gauss_digitize(shape, h));
-///     dlap::estimate_normals(surface);          // II, R = 2 h^(1/3)
+///     dlap::estimate_normals(surface);          // II, R = 1.5 L^(2/3) h^(1/3)
 ///     const dlap::Heat_laplacian L(surface);    // reads surface.measure_map()
 #ifndef DLAP_NORMAL_ESTIMATION_H
 #define DLAP_NORMAL_ESTIMATION_H
@@ -358,8 +358,9 @@ void estimate_true_normals(const Digital_surface& surface, const Shape& shape, N
 
 /// Integral Invariant normals (METHOD §3) of a digital surface, and Ĥ_II in `mean_curvatures`
 /// (a writable Face_index -> double map). X_R(s) is the set of inside voxels whose centre
-/// lies in the ball of radius R around the centroid ṡ, R = radius or radius_k h^(1/3)
-/// (radius_k = 2). The ball is summed row by row from the runs of inside voxels along x, in
+/// lies in the ball of radius R around the centroid ṡ, R = radius or radius_k L^(2/3) h^(1/3)
+/// (radius_k = 1.5, the normals' default; Ĥ_II is then at that radius, while the ii curvature
+/// estimator of mean_curvature_estimators.h uses 2; L the surface's length_scale()). The ball is summed row by row from the runs of inside voxels along x, in
 /// exact integer arithmetic: O((R/h)^2) per surfel, parallel (parallel = true).
 /// Fallback: a surfel whose covariance has a double smallest eigenvalue gets its trivial
 /// normal (counted in II_summary::fallbacks). Throws Input_error for R < h or R larger than the shape.
@@ -390,7 +391,7 @@ II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, Norma
 void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
 /// CGAL's vcm_estimate_normals on the surfel centroids, offset radius R = radius or
-/// radius_k h^(1/3) (k = 2), Voronoi covariances (CGAL::compute_vcm) averaged over the
+/// radius_k L^(2/3) h^(1/3) (k = 2), Voronoi covariances (CGAL::compute_vcm) averaged over the
 /// centroids within R / 2; oriented outward (towards the trivial normal).
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
