@@ -4,7 +4,8 @@
 For each shape at a size of ρ voxels (ρ: its smallest radius of curvature in voxels: the unit
 sphere's radius, the torus's tube radius 0.4, about 2.5 for the Goursat surface), runs
 `dlap curvature` with every estimator at the default parameters (--length-scale auto) and with
-the article's rules (--length-scale article; lh with c = 0.5, the former curvature default),
+the article's rules (--length-scale article --radius-k 2; lh with c = 0.5, the former curvature
+default),
 and prints the mean |Ĥ - H| / mean |H| of each. With --spectrum, also λ1 of the sphere (L_h,
 default t) against -2. Results go to doc/manual.md ("Choosing parameters") and
 doc/benchmarks.md.
@@ -43,7 +44,7 @@ def main():
             for e in ESTIMATORS:
                 base = ["curvature", "--shape", shape, "--h", repr(h), "--estimator", e]
                 d = run(a.dlap, base)
-                article = run(a.dlap, base + ["--length-scale", "article"] + (["--c", "0.5"] if e == "lh" else []))
+                article = run(a.dlap, base + ["--length-scale", "article", "--radius-k", "2"] + (["--c", "0.5"] if e == "lh" else []))
                 cells.append(f"{100 * d['relative_mean_error']:.2f} / {100 * article['relative_mean_error']:.2f} %")
                 seconds += d["seconds"]
                 surfels, scale = d["surfels"], d["length_scale"] / h
