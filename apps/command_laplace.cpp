@@ -24,8 +24,7 @@ namespace {
 struct Laplace_command {
   Input_options input;
   Output_options output;
-  std::optional<double> alpha, c;
-  Length_flag t{"--t", 2};
+  Heat_kernel_flags kernel;
   std::string function = "z";
   std::string normals = "ii";
   std::optional<double> radius_k;
@@ -37,20 +36,10 @@ struct Laplace_command {
   std::string extension;  // tube | ambient; empty: tube when the surface is known
   bool ascii = false;
 
-  // At grid step h with the length scale L.
-  Named_parameters kernel_parameters(double h, double L) const {
-    Named_parameters np = parameters::length_scale(L);
-    if (t.text) np = np.t(*t.value(h));
-    if (c) np = np.t_coefficient(*c);
-    if (alpha) np = np.alpha(*alpha);
-    return np;
-  }
-
   int run() const {
     // Parameters first, so that a bad flag fails before any heavy work.
-    t.check();
+    kernel.check();
     radius.check();
-    heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // throws Input_error for c <= 0, alpha <= 0, non-finite values
     if (method == "sparse" || operator_name.rfind("mesh", 0) == 0) heat_kernel_cutoff(1.0, tolerance);
     if (method != "fast" && operator_name != "lh")
       throw Input_error("--method " + method + " applies to --operator lh only");
@@ -97,18 +86,15 @@ struct Laplace_command {
     // The operator, timed from its construction to its result.
     const double start = progress.seconds();
     Surface_operator_parameters op;
-    op.t = heat_kernel_time(h, kernel_parameters(h, length_scale));
-    op.r = radius.text ? *radius.value(h) : scaled_radius(Scale_rule_defaults::radius_k, h, length_scale);  // rloc_radius(h, L)
+    op.t = heat_kernel_time(h, kernel.kernel_parameters(h, length_scale));
+    op.r = radius.text ? *radius.value(h) : rloc_radius(h, length_scale);
     op.method = method;
     op.tolerance = tolerance;
     op.area_weighted = area_weighted;
     const Surface_operator L(operator_name, surface, xi, op);
     summary["operator"] = operator_name;
     add_report(summary, L.report());
-    if (!t.text && kernel_operator) {
-      summary["alpha"] = alpha ? *alpha : Scale_rule_defaults::alpha;
-      summary["c"] = c ? *c : Scale_rule_defaults::t_coefficient;
-    }
+    if (kernel_operator) report_heat_kernel_rule(summary, kernel);
     if (operator_name == "lh" || operator_name.rfind("mesh", 0) == 0) report_heat_kernel(summary, operator_name, op.t, h);
     if (operator_name.rfind("rloc", 0) == 0) report_radius(summary, "the R-LOC radius r", op.r, surface);
     progress.step("built " + operator_name + (L.on_pointels() ? " (at the pointels)" : ""));
@@ -172,10 +158,7 @@ Command add_laplace_command(CLI::App& app) {
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output, "write the surface (.ply: properties f lu [truth error] on the faces, or on the vertices for pointel operators)");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
-  auto* alpha = sub->add_option("--alpha", command->alpha, "exponent alpha of t = c L^(2-alpha) h^alpha (default 1/3)")->group("Operator");
-  auto* c = sub->add_option("--c", command->c, "coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group("Operator");
-  auto* t = add_length_option(*sub, command->t, "heat kernel time t, a length squared (instead of c and alpha)", "Operator");
-  t->excludes(alpha)->excludes(c);
+  add_heat_kernel_options(*sub, command->kernel, "--c", "", "Operator");
   sub->add_option("--operator", command->operator_name, "the operator:" + registry_help(surface_operator_names(), surface_operator_description))
       ->check(CLI::IsMember(surface_operator_names()))->capture_default_str()->group("Operator");
   add_length_option(*sub, command->radius, "hat radius r of rloc, rloc-p (default L^(2/3) h^(1/3))", "Operator");

@@ -30,8 +30,7 @@ struct Spectrum_command {
   Output_options output;
   int count = 16;
   std::string operator_name = "lh";
-  std::optional<double> alpha, c;
-  Length_flag t{"--t", 2};
+  Heat_kernel_flags kernel;
   std::string normals = "ii";
   std::optional<double> radius_k;
   std::string evaluation = "auto";
@@ -41,15 +40,6 @@ struct Spectrum_command {
   int max_restarts = 1000;
   double tolerance = 1e-10;
   bool ascii = false;
-
-  // At grid step h with the length scale L.
-  Named_parameters kernel_parameters(double h, double L) const {
-    Named_parameters np = parameters::length_scale(L);
-    if (t.text) np = np.t(*t.value(h));
-    if (c) np = np.t_coefficient(*c);
-    if (alpha) np = np.alpha(*alpha);
-    return np;
-  }
 
   // The solver's options; Lanczos reports its products (or solves) on stderr every 2 seconds.
   Spectrum_options solver_options(const Progress& progress) const {
@@ -73,12 +63,11 @@ struct Spectrum_command {
   void check_flags() const {
     if (count < 1) throw Input_error("--count must be at least 1");
     if (operator_name == "lh") {
-      t.check();
-      heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // c <= 0, alpha <= 0, non-finite
+      kernel.check();
       if (evaluation != "exact") heat_kernel_cutoff(1.0, kernel_tolerance);
       if (evaluation == "exact" && mode == "shift-invert")
         throw Input_error("--mode shift-invert needs the truncated L_h matrix: add --evaluation sparse");
-    } else if (t.text || c || alpha || evaluation != "auto") {
+    } else if (kernel.given() || evaluation != "auto") {
       throw Input_error("--t, --c, --alpha and --evaluation apply to --operator lh only");
     }
     if (operator_name != "lh")
@@ -123,35 +112,28 @@ struct Spectrum_command {
         summary["normals"] = normals;
         progress.step("estimated " + normals + " normals and the surfel measures");
         const double start = progress.seconds();
-        const Heat_laplacian Lh(surface, kernel_parameters(h, L));
+        const Heat_laplacian Lh(surface, kernel.kernel_parameters(h, L));
         summary["t"] = Lh.t();
         report_heat_kernel(summary, "lh", Lh.t(), h);
-        if (!t.text) {
-          summary["alpha"] = alpha ? *alpha : Scale_rule_defaults::alpha;
-          summary["c"] = c ? *c : Scale_rule_defaults::t_coefficient;
-        }
-        // auto: the cheaper by the cost model (shift-invert needs the matrix).
-        const Heat_laplacian_evaluation_choice choice = choose_heat_laplacian_evaluation(Lh, count, kernel_tolerance);
-        const std::string used = evaluation != "auto" ? evaluation
-                                 : mode == "shift-invert" || choice.evaluation == Heat_laplacian_evaluation::sparse ? "sparse"
-                                                                                                                   : "exact";
-        summary["evaluation"] = used;
+        report_heat_kernel_rule(summary, kernel);
+        std::string used = evaluation, estimates;
         if (evaluation == "auto") {
+          // The cheaper by the cost model; shift-invert needs the matrix.
+          const Heat_laplacian_evaluation_choice choice = choose_heat_laplacian_evaluation(Lh, count, kernel_tolerance);
+          const bool sparse = mode == "shift-invert" || choice.evaluation == Heat_laplacian_evaluation::sparse;
+          used = sparse ? "sparse" : "exact";
           summary["evaluation_rule"] = "auto";
           summary["estimated_exact_seconds"] = choice.exact_seconds;
           if (std::isfinite(choice.sparse_seconds)) summary["estimated_sparse_seconds"] = choice.sparse_seconds;
           summary["estimated_nonzeros"] = choice.nonzeros;
+          estimates = " (estimated: exact " + std::to_string(int(std::ceil(choice.exact_seconds))) + " s, sparse " +
+                      (std::isfinite(choice.sparse_seconds) ? std::to_string(int(std::ceil(choice.sparse_seconds))) + " s"
+                                                            : std::string("does not fit in memory")) +
+                      ")";
         }
+        summary["evaluation"] = used;
         if (used == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
-        progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + used + " evaluation" +
-                      (evaluation == "auto" ? " (estimated: exact " + std::to_string(int(std::ceil(choice.exact_seconds))) +
-                                                  " s, sparse " +
-                                                  (std::isfinite(choice.sparse_seconds)
-                                                       ? std::to_string(int(std::ceil(choice.sparse_seconds))) + " s"
-                                                       : std::string("does not fit in memory")) +
-                                                  ")"
-                                            : std::string()) +
-                      "; Lanczos for " +
+        progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + used + " evaluation" + estimates + "; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
         e = heat_laplacian_eigenpairs(Lh, solver_options(progress),
                                       used == "sparse" ? Heat_laplacian_evaluation::sparse : Heat_laplacian_evaluation::exact,
@@ -249,10 +231,7 @@ Command add_spectrum_command(CLI::App& app) {
       ->capture_default_str()->group("Spectrum");
   sub->add_option("--max-restarts", command->max_restarts, "Lanczos restarts before giving up")->capture_default_str()->group("Spectrum");
   sub->add_option("--tolerance", command->tolerance, "relative tolerance of the Ritz values")->capture_default_str()->group("Spectrum");
-  auto* alpha = sub->add_option("--alpha", command->alpha, "lh: exponent alpha of t = c L^(2-alpha) h^alpha (default 1/3)")->group("Operator");
-  auto* c = sub->add_option("--c,--t-coefficient", command->c, "lh: coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group("Operator");
-  auto* t = add_length_option(*sub, command->t, "lh: heat kernel time t, a length squared (instead of c and alpha)", "Operator");
-  t->excludes(alpha)->excludes(c);
+  add_heat_kernel_options(*sub, command->kernel, "--c,--t-coefficient", "lh: ", "Operator");
   sub->add_option("--evaluation", command->evaluation,
                   "lh: auto (the cheaper by a cost model, doc/benchmarks.md), exact (separable convolution, no "
                   "truncation, no matrix) or sparse (truncated matrix)")

@@ -12,8 +12,9 @@ namespace dlap::cli {
 
 /// The estimators' flags as given: lengths stay text until the grid step is known.
 struct Curvature_flags {
-  Mean_curvature_parameters numbers;  // c, alpha, radius_k
-  Length_flag t{"--t", 2}, radius{"--radius", 1};
+  Heat_kernel_flags kernel;  // lh: --t, --c, --alpha
+  std::optional<double> radius_k;
+  Length_flag radius{"--radius", 1};
   /// Throws Input_error for a bad value, before any heavy work.
   void check(const std::string& estimator) const;
   /// The parameters at grid step h with the length scale L.

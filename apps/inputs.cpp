@@ -8,6 +8,7 @@
 #include "dlap/support/errors.h"
 #include "dlap/io/volume_io.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/heat_laplacian.h"
 
 namespace dlap::cli {
 
@@ -56,7 +57,7 @@ void add_input_options(CLI::App& command, Input_options& o) {
 std::optional<double> Length_flag::value(double h) const {
   if (!text) return std::nullopt;
   const std::string& s = *text;
-  const std::string unit = power == 1 ? "vox" : "vox2";
+  const std::string unit = this->unit();
   const bool voxels = s.size() > unit.size() && s.compare(s.size() - unit.size(), unit.size(), unit) == 0;
   const std::string number = voxels ? s.substr(0, s.size() - unit.size()) : s;
   std::size_t used = 0;
@@ -74,14 +75,39 @@ std::optional<double> Length_flag::value(double h) const {
 }
 
 CLI::Option* add_length_option(CLI::App& command, Length_flag& flag, const std::string& help, const std::string& group) {
-  const std::string unit = flag.power == 1 ? "vox" : "vox2";
-  return command.add_option(flag.flag, flag.text, help + " (in the input's units, or NUMBER" + unit + " in voxels)")
+  return command.add_option(flag.flag, flag.text, help + " (in the input's units, or NUMBER" + flag.unit() + " in voxels)")
       ->group(group);
 }
 
+void Heat_kernel_flags::check() const {
+  t.check();
+  heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // c <= 0, alpha <= 0, non-finite
+}
+
+Named_parameters Heat_kernel_flags::kernel_parameters(double h, double L) const {
+  Named_parameters np = parameters::length_scale(L);
+  if (t.text) np = np.t(*t.value(h));
+  if (c) np = np.t_coefficient(*c);
+  if (alpha) np = np.alpha(*alpha);
+  return np;
+}
+
+void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& f, const std::string& c_names, const std::string& prefix,
+                             const std::string& group) {
+  auto* alpha = command.add_option("--alpha", f.alpha, prefix + "exponent alpha of t = c L^(2-alpha) h^alpha (default 1/3)")->group(group);
+  auto* c = command.add_option(c_names, f.c, prefix + "coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group(group);
+  add_length_option(command, f.t, prefix + "heat kernel time t, a length squared (instead of c and alpha)", group)
+      ->excludes(alpha)->excludes(c);
+}
+
+std::string length_scale_rule(const Input_options& o) {
+  return o.length_scale == "auto" || o.length_scale == "article" ? o.length_scale : "given";
+}
+
 double chosen_length_scale(const Input_options& o, const Digital_surface& surface) {
-  if (o.length_scale == "auto") return surface.length_scale();
-  if (o.length_scale == "article") return 1.0;
+  const std::string rule = length_scale_rule(o);
+  if (rule == "auto") return surface.length_scale();
+  if (rule == "article") return 1.0;
   return *Length_flag{"--length-scale", 1, o.length_scale}.value(surface.h());
 }
 
@@ -182,7 +208,7 @@ std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection(
 
 Loaded_input load_input(const Input_options& o, const Progress& progress) {
   check_input_kind(o);
-  if (o.length_scale != "auto" && o.length_scale != "article") Length_flag{"--length-scale", 1, o.length_scale}.check();
+  if (length_scale_rule(o) == "given") Length_flag{"--length-scale", 1, o.length_scale}.check();
   Loaded_input in;
   if (o.h) check_step(*o.h);
   if (!o.input.empty()) {

@@ -15,6 +15,7 @@
 #include "dlap/volume/binary_volume.h"
 #include "dlap/surface/digital_surface.h"
 #include "dlap/shapes/implicit_shapes.h"
+#include "dlap/support/named_parameters.h"
 #include "dlap/io/mesh_input.h"
 #include "dlap/support/progress.h"
 
@@ -50,6 +51,8 @@ struct Length_flag {
   const char* flag;
   int power = 1;
   std::optional<std::string> text;
+  /// The unit suffix: vox (power 1) or vox2 (power 2).
+  std::string unit() const { return power == 1 ? "vox" : "vox2"; }
   /// The value in the input's units; empty when the flag is absent. Throws Input_error naming
   /// the flag for anything but a positive finite number with an optional unit.
   std::optional<double> value(double h) const;
@@ -58,6 +61,26 @@ struct Length_flag {
 };
 /// Adds `flag.flag` to `command` in `group`; the help gets the unit syntax appended.
 CLI::Option* add_length_option(CLI::App& command, Length_flag& flag, const std::string& help, const std::string& group);
+
+/// The heat-kernel time flags of L_h, shared by dlap laplace and dlap spectrum: --t (a length
+/// squared), or --c and --alpha of t = c L^(2-alpha) h^alpha.
+struct Heat_kernel_flags {
+  std::optional<double> alpha, c;
+  Length_flag t{"--t", 2};
+  /// Whether any of the three was given.
+  bool given() const { return t.text || c || alpha; }
+  /// Throws Input_error for a bad value, before any heavy work.
+  void check() const;
+  /// The named parameters of heat_kernel_time() at grid step h with the length scale L.
+  Named_parameters kernel_parameters(double h, double L) const;
+};
+/// Adds --alpha, `c_names` (--c, with aliases) and --t to `command` in `group`; every help
+/// starts with `prefix` (e.g. "lh: ").
+void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& flags, const std::string& c_names,
+                             const std::string& prefix, const std::string& group);
+
+/// How --length-scale chose L: "auto", "article" or "given".
+std::string length_scale_rule(const Input_options& options);
 
 /// The L of the default radii and times (support/scale_rules.h) chosen by --length-scale:
 /// auto (the default): surface.length_scale() (3V/A, measured); article: 1 (the article's
@@ -90,7 +113,7 @@ Loaded_input load_input(const Input_options& options, const Progress& progress);
 Digital_surface_options surface_options(const Input_options& options);
 
 /// The normals of --normals ii|true|trivial (ii with R = K L^(2/3) h^(1/3), K = `radius_k` or
-/// 2, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws
+/// 1.5, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws
 /// Input_error for true normals of an input without a known surface.
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
                                      const std::optional<double>& radius_k, double length_scale, const Progress& progress);

@@ -11,8 +11,14 @@ namespace dlap::cli {
 double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface) {
   const double L = chosen_length_scale(options, surface);
   summary["length_scale"] = L;
-  summary["length_scale_rule"] = options.length_scale == "auto" || options.length_scale == "article" ? options.length_scale : "given";
+  summary["length_scale_rule"] = length_scale_rule(options);
   return L;
+}
+
+void report_heat_kernel_rule(nlohmann::json& summary, const Heat_kernel_flags& flags) {
+  if (flags.t.text) return;
+  summary["alpha"] = flags.alpha ? *flags.alpha : Scale_rule_defaults::alpha;
+  summary["c"] = flags.c ? *flags.c : Scale_rule_defaults::t_coefficient;
 }
 namespace {
 

@@ -20,6 +20,9 @@ void print_warnings(const nlohmann::json& summary);
 /// "length_scale_rule" (auto, article or given). Returns L.
 double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface);
 
+/// "alpha" and "c" of t = c L^(2-alpha) h^alpha (given or default), unless --t was given.
+void report_heat_kernel_rule(nlohmann::json& summary, const Heat_kernel_flags& flags);
+
 /// Appends `message` to summary["warnings"].
 void add_warning(nlohmann::json& summary, const std::string& message);
 

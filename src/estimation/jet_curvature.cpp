@@ -22,7 +22,7 @@ double jet_radius(double h, const Named_parameters& np) {
   const double k = np.radius_k_or(Scale_rule_defaults::radius_k);
   if (!np.radius_value() && (!(k > 0) || !std::isfinite(k)))
     throw Input_error("jet fitting: radius_k must be a positive finite number");
-  const double R = np.radius_value() ? *np.radius_value() : scaled_radius(k, h, np.length_scale_or(1.0));
+  const double R = radius_or_rule(np, h, Scale_rule_defaults::radius_k);
   if (!(R > 0) || !std::isfinite(R)) throw Input_error("jet fitting: the radius must be a positive finite number");
   return R;
 }

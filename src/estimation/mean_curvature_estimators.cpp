@@ -36,8 +36,12 @@ const std::vector<Estimator_entry>& entries() {
 }
 
 // L: the given one, else the surface's own.
+double length_scale(const Digital_surface& surface, const Mean_curvature_parameters& p) {
+  return p.length_scale ? *p.length_scale : surface.length_scale();
+}
+
 Named_parameters scale_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
-  return parameters::length_scale(p.length_scale ? *p.length_scale : surface.length_scale());
+  return parameters::length_scale(length_scale(surface, p));
 }
 
 Named_parameters radius_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
@@ -69,7 +73,7 @@ Report jet_estimate(const Digital_surface& surface, const Mean_curvature_paramet
 }
 
 Report rloc_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
-  const double r = p.radius ? *p.radius : rloc_radius(surface.h(), *scale_parameters(surface, p).length_scale_value());
+  const double r = p.radius ? *p.radius : rloc_radius(surface.h(), length_scale(surface, p));
   const Rloc_laplacian L(make_dual_triangulation(surface), parameters::radius(r));
   mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
   return Report().set("r", r);

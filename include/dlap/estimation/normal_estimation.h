@@ -52,8 +52,7 @@ struct II_summary {
 /// default 1: the article's rule; the estimators pass the surface's L, with_length_scale_of).
 /// Throws Input_error if R is not finite or R < h (the ball would hold a handful of voxels).
 inline double ii_radius(double h, const Named_parameters& np = {}, double default_k = Scale_rule_defaults::ii_radius_k) {
-  const double R = np.radius_value() ? *np.radius_value()
-                                     : scaled_radius(np.radius_k_or(default_k), h, np.length_scale_or(1.0));
+  const double R = radius_or_rule(np, h, default_k);
   if (!(R > 0.0) || !std::isfinite(R)) throw Input_error("the II radius must be a positive finite number");
   if (R < h)
     throw Input_error("the II radius R = " + std::to_string(R) + " is smaller than the grid step h = " + std::to_string(h) +

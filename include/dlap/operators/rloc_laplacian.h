@@ -7,7 +7,7 @@
 ///
 /// with w_j = 1 (Rloc_weights::uniform, the article's choice) or w_j = D_jj, the lumped area of
 /// L_COT (Rloc_weights::area, the documented option). r = h^(1/3) in the comparisons of §6
-/// (rloc_radius). Sign: the analyst's, L u ≈ Δ_S u; the rows of Φ sum to 1, so L 1 = 0.
+/// (rloc_radius, support/scale_rules.h). Sign: the analyst's, L u ≈ Δ_S u; the rows of Φ sum to 1, so L 1 = 0.
 ///
 /// Φ is never stored: with r = h^(1/3) a row has Θ(h^(-4/3)) entries (about 2000 on the unit
 /// sphere at h = 0.01, 4e8 in all, 5 GB as a sparse matrix). apply() evaluates φ on the fly,
@@ -43,13 +43,6 @@
 #include "dlap/support/resources.h"
 
 namespace dlap {
-
-/// The radius of the §6 comparisons, r = L^(2/3) h^(1/3) (L = 1: the article's h^(1/3)).
-/// Throws Input_error unless h > 0 and L > 0 are finite.
-inline double rloc_radius(double h, double L = 1.0) {
-  if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_R-LOC: the grid step h must be a positive finite number");
-  return scaled_radius(Scale_rule_defaults::radius_k, h, L);
-}
 
 /// L_R-LOC = Φ L_COT on a triangle mesh, applied without storing Φ (see the top of the file).
 class Rloc_laplacian {

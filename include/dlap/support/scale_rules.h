@@ -54,6 +54,20 @@ inline double scaled_time(double c, double alpha, double h, double L) {
   return c * L * L * std::pow(h / L, alpha);
 }
 
+/// The absolute `radius` of the named parameters `np` if set, else radius_k L^(2/3) h^(1/3)
+/// with radius_k = `default_k` and L = length_scale (default 1: the article's rule).
+template <class NamedParameters>
+double radius_or_rule(const NamedParameters& np, double h, double default_k) {
+  return np.radius_value() ? *np.radius_value() : scaled_radius(np.radius_k_or(default_k), h, np.length_scale_or(1.0));
+}
+
+/// The radius of L_R-LOC in the §6 comparisons, r = L^(2/3) h^(1/3) (L = 1: the article's
+/// h^(1/3)). Throws Input_error unless h > 0 and L > 0 are finite.
+inline double rloc_radius(double h, double L = 1.0) {
+  if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_R-LOC: the grid step h must be a positive finite number");
+  return scaled_radius(Scale_rule_defaults::radius_k, h, L);
+}
+
 /// 3V/A of a voxel set of `voxels` voxels of side h whose boundary has `surfels` surfels, with
 /// the area A estimated as (2/3) surfels h² (over all directions n, the digital area
 /// overestimates the true one by the mean of |n|_1, 3/2): r for a ball of radius r, 1.5 r for
