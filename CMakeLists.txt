@@ -48,6 +48,24 @@ if(NOT DLAP_TBB_TARGET)
 endif()
 find_package(ZLIB REQUIRED)
 find_package(muparser REQUIRED)
+# Image readers (src/io): libtiff, libhdf5, teem (NRRD) and libnifti2. NIfTI's CMake package
+# names executables Debian does not install, so its two libraries are found directly.
+find_package(TIFF REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(DLAP_HDF5 REQUIRED hdf5)  # FindHDF5 would need the C language enabled
+find_path(DLAP_NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
+find_library(DLAP_NIFTI2_LIBRARY nifti2)
+find_library(DLAP_ZNZ_LIBRARY znz)
+find_path(DLAP_TEEM_INCLUDE_DIR teem/nrrd.h)
+find_library(DLAP_TEEM_LIBRARY teem)
+foreach(required DLAP_NIFTI_INCLUDE_DIR DLAP_NIFTI2_LIBRARY DLAP_ZNZ_LIBRARY DLAP_TEEM_INCLUDE_DIR DLAP_TEEM_LIBRARY)
+  if(NOT ${required})
+    message(FATAL_ERROR "dlap: ${required} not found: install libnifti2-dev and libteem-dev (scripts/install-deps.sh)")
+  endif()
+endforeach()
+set(DLAP_IMAGE_LIBRARIES ${TIFF_LIBRARIES} ${DLAP_HDF5_LINK_LIBRARIES} ${DLAP_NIFTI2_LIBRARY} ${DLAP_ZNZ_LIBRARY}
+                         ${DLAP_TEEM_LIBRARY})
+set(DLAP_IMAGE_INCLUDE_DIRS ${TIFF_INCLUDE_DIRS} ${DLAP_HDF5_INCLUDE_DIRS} ${DLAP_NIFTI_INCLUDE_DIR} ${DLAP_TEEM_INCLUDE_DIR})
 
 # ---------------------------------------------------------------- the library
 # Templates live in include/dlap; what needs no template (IO, formulas) is compiled here.
@@ -59,7 +77,8 @@ target_include_directories(dlap PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(dlap PUBLIC cxx_std_17)
 target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen ${DLAP_TBB_TARGET}
-                           PRIVATE ZLIB::ZLIB muparser::muparser)
+                           PRIVATE ZLIB::ZLIB muparser::muparser ${DLAP_IMAGE_LIBRARIES})
+target_include_directories(dlap SYSTEM PRIVATE ${DLAP_IMAGE_INCLUDE_DIRS})
 target_compile_options(dlap PRIVATE -Wall -Wextra)
 if(DLAP_TBB_TARGET)
   target_compile_definitions(dlap PUBLIC DLAP_HAS_TBB=1)

@@ -47,10 +47,12 @@ struct Curvature_command {
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
+    report_length_unit(summary, in);
     const Mean_curvature_parameters parameters = flags.resolve(h, report_length_scale(summary, input, surface));
     if (!in.shape && !in.mesh)
-      summary["units"] = "1/length, with lengths in units of h = " + std::to_string(h) +
-                         " per voxel (--h sets the voxel size; default 1: curvature per voxel)";
+      summary["units"] = !in.length_unit.empty() ? "1/" + in.length_unit + " (the file's unit)"
+                         : h == 1 ? std::string("1/voxel (the file gives no voxel size; --spacing sets one)")
+                                  : "1/length, in the unit of the voxel size h = " + nlohmann::json(h).dump();
 
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II at
     // their radius (K = 1.5 by default; the ii estimator's own default is K = 2).

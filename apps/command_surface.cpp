@@ -78,6 +78,7 @@ struct Surface_command {
         {"trivial_area", double(mesh.number_of_faces()) * h * h},
         {"seconds", seconds},
     };
+    report_length_unit(summary, in);
 
     if (!output.output.empty()) {
       // Face properties as plain numbers so that PLY readers see them.
@@ -117,7 +118,7 @@ struct Surface_command {
       std::cout << summary.dump() << std::endl;
     } else {
       std::cout << "input                 " << in.description << "\n"
-                << "h                     " << h << "\n"
+                << "h                     " << h << (in.length_unit.empty() ? "" : " " + in.length_unit) << "\n"
                 << "voxels (box/inside)   " << surface.volume().size() << " / " << summary["inside_voxels"] << "\n"
                 << "surfels               " << mesh.number_of_faces() << "\n"
                 << "vertices              " << mesh.number_of_vertices() << "\n"

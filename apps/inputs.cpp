@@ -30,12 +30,25 @@ void add_input_options(CLI::App& command, Input_options& o) {
                       ->group("Input");
   command.add_option("--bbox", o.bbox, "box of the formula's shape: xmin,ymin,zmin,xmax,ymax,zmax (searched if absent)")
       ->expected(6)->delimiter(',')->group("Input");
-  auto* input = command.add_option("--input", o.input, "voxel image (.vol .longvol .inr .inr.gz, raw with --raw-dims) or closed mesh (.off .ply .obj)")
+  auto* input = command.add_option("--input", o.input,
+                                   "voxel image (.nii .nii.gz .nrrd .nhdr .mha .mhd .tif .tiff, a folder or 'pattern*' of "
+                                   "TIFF slices, FILE.h5:/DATASET, .vol .longvol .inr .inr.gz, raw with --raw-dims) or "
+                                   "closed mesh (.off .ply .obj)")
                     ->group("Input");
   shape->excludes(formula)->excludes(input);
   formula->excludes(input);
   command.add_option("--lower", o.lower, "image: smallest voxel value in the object")->capture_default_str()->group("Image");
   command.add_option("--upper", o.upper, "image: largest voxel value in the object (default: no limit)")->group("Image");
+  auto* label = command.add_option("--label", o.labels, "image: the voxels of this value (a label of a segmentation)")
+                    ->expected(1)->group("Image");
+  auto* labels = command.add_option("--labels", o.labels, "image: the voxels of any of these values: L1,L2,...")
+                     ->delimiter(',')->group("Image");
+  label->excludes(labels);
+  command.add_option("--spacing", o.spacing,
+                     "image: voxel size S or SX,SY,SZ, replacing the file's (default: the file's, else 1 = voxel units)")
+      ->expected(1, 3)->delimiter(',')->group("Image");
+  command.add_option("--origin", o.origin, "image: position X,Y,Z of the centre of the first voxel (default: the file's, else 0)")
+      ->expected(3)->delimiter(',')->group("Image");
   command.add_option("--raw-dims", o.raw_dims, "raw image: dimensions X,Y,Z")->expected(3)->delimiter(',')->group("Image");
   command.add_option("--raw-type", o.raw_type, "raw image: value type")
       ->check(CLI::IsMember({"uint8", "uint16", "int16", "uint32", "int32", "float32", "float64"}))
@@ -43,7 +56,7 @@ void add_input_options(CLI::App& command, Input_options& o) {
   command.add_flag("--big-endian", o.big_endian, "raw image: big-endian values")->group("Image");
   command.add_option("--h", o.h,
                      "grid step (implicit shapes: default 0.1; meshes: default longest side / 64; images: "
-                     "physical size of a voxel, default 1 = voxel units)")
+                     "the same as --spacing H)")
       ->group("Input");
   command.add_option("--adjacency", o.adjacency, "digital topology of the inside: 6 (default) or 18")
       ->check(CLI::IsMember({6, 18}))->group("Input");
@@ -181,7 +194,12 @@ void check_input_kind(const Input_options& o) {
                       "ellipsoid, torus, goursat) or --formula F (see the flags above)");
   }
   const bool image = !o.input.empty() && !is_mesh_file(o.input);
-  if (!image) reject_flags(o, {"--lower", "--upper"}, "it selects the voxels of an image (--input with an image file)");
+  if (!image)
+    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--spacing", "--origin"},
+                 "it applies to a voxel image (--input with an image file)");
+  if (!o.labels.empty()) reject_flags(o, {"--lower", "--upper"}, "--label/--labels select the voxels already");
+  if (o.spacing.size() == 2) throw Input_error("--spacing: give one voxel size S or three, SX,SY,SZ");
+  if (image && o.h && !o.spacing.empty()) throw Input_error("--h and --spacing both give the voxel size: give one");
   if (!image || o.raw_dims.empty())
     reject_flags(o, {"--raw-dims", "--raw-type", "--big-endian"}, "it describes a raw image (--input FILE --raw-dims X,Y,Z)");
   if (o.formula.empty()) reject_flags(o, {"--bbox"}, "it bounds a --formula shape");
@@ -192,7 +210,49 @@ void check_input_kind(const Input_options& o) {
   if (o.shape.empty() || o.shape == "goursat") reject_flags(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
 }
 
+std::string size_text(const std::array<double, 3>& s) {
+  if (s[0] == s[1] && s[1] == s[2]) return shorten(s[0]);
+  return shorten(s[0]) + " x " + shorten(s[1]) + " x " + shorten(s[2]);
+}
+
+/// Puts an image read in voxel units at its physical place: the voxel size and origin of the
+/// flags, else of the file. dlap's digital surfaces have cubic voxels (one h): anisotropic
+/// voxels and oblique grids are refused with what to do instead.
+void place_image(Loaded_input& in, const Input_options& o, const Image_info& info, const Progress& progress) {
+  std::array<double, 3> spacing = info.spacing;
+  std::string source = info.geometry_source.empty() ? "none in the file: voxel units" : "the file's " + info.geometry_source;
+  if (o.h || !o.spacing.empty()) {
+    const std::vector<double> given = o.h ? std::vector<double>{*o.h} : o.spacing;
+    for (double s : given)
+      if (!(s > 0) || !std::isfinite(s)) throw Input_error("--spacing: a voxel size must be a positive finite number");
+    spacing = given.size() == 1 ? std::array<double, 3>{given[0], given[0], given[0]}
+                                : std::array<double, 3>{given[0], given[1], given[2]};
+    source = o.h ? "--h" : "--spacing";
+  } else if (!info.axis_aligned) {
+    throw Input_error(o.input + ": the voxel axes are oblique (" + shorten(info.largest_axis_angle) +
+                      " degrees from the world axes, " + info.geometry_source +
+                      "); dlap needs axis-aligned voxels: resample the image, or give --spacing (and --origin) to "
+                      "work in the voxel grid's own frame");
+  }
+  const double smallest = std::min({spacing[0], spacing[1], spacing[2]});
+  const double largest = std::max({spacing[0], spacing[1], spacing[2]});
+  if (largest > smallest * (1 + 1e-6))
+    throw Input_error(o.input + ": anisotropic voxels " + size_text(spacing) + " (" + source +
+                      "): dlap's digital surfaces need cubic voxels for now; resample the image to cubes, or give "
+                      "--spacing S to treat the voxels as cubes of side S (which stretches the shape)");
+  std::array<double, 3> origin = info.axis_aligned ? info.origin : std::array<double, 3>{0, 0, 0};
+  if (!o.origin.empty()) origin = {o.origin[0], o.origin[1], o.origin[2]};
+  in.volume.set_geometry(spacing[0], origin);
+  in.length_unit = source == "--h" || source == "--spacing" ? "" : info.length_unit;
+  progress.step("voxel size " + size_text(spacing) + (in.length_unit.empty() ? "" : " " + in.length_unit) + " (" +
+                source + ")");
+}
+
 }  // namespace
+
+void report_length_unit(nlohmann::json& summary, const Loaded_input& in) {
+  summary["length_unit"] = in.length_unit.empty() ? "unknown" : in.length_unit;
+}
 
 std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection() const {
   if (shape) {
@@ -223,18 +283,21 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
       in.volume = gauss_digitize(*in.mesh, h);
       in.description = "mesh " + o.input;
     } else {
-      Voxel_selection selection{o.lower, o.upper};
+      Voxel_selection selection{o.lower, o.upper, o.labels};
       Image_info info;
       if (!o.raw_dims.empty())
         in.volume = read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type),
                                     o.big_endian, selection, &info);
       else
         in.volume = read_voxel_image(o.input, selection, &info);
-      if (o.h) in.volume.set_geometry(*o.h);
-      in.description = "image " + o.input + " (" + info.format + ")";
       progress.step("read " + o.input + ": " + std::to_string(info.dims[0]) + " x " + std::to_string(info.dims[1]) +
                     " x " + std::to_string(info.dims[2]) + ", " + std::to_string(info.selected_voxels) +
                     " voxels selected");
+      if (info.selected_voxels == 0)
+        throw Input_error(o.input + ": no voxel has a value in " + selection.describe() + " (the image's values range over [" +
+                          shorten(info.min_value) + ", " + shorten(info.max_value) + "]; choose --lower/--upper or --label)");
+      place_image(in, o, info, progress);
+      in.description = "image " + o.input + " (" + info.format + ")";
     }
     return in;
   }

@@ -4,6 +4,7 @@
 #define DLAP_APPS_INPUTS_H
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
 #include <functional>
@@ -32,6 +33,9 @@ struct Input_options {
   std::vector<double> bbox;  // xmin ymin zmin xmax ymax zmax
   std::string input;
   double lower = 1.0, upper = std::numeric_limits<double>::infinity();
+  std::vector<double> labels;    // --label / --labels: the union of these values
+  std::vector<double> spacing;   // --spacing: 1 or 3 voxel sizes (images)
+  std::vector<double> origin;    // --origin: centre of voxel (0, 0, 0) (images)
   std::vector<int> raw_dims;
   std::string raw_type = "uint8";
   bool big_endian = false;
@@ -93,6 +97,8 @@ struct Loaded_input {
   std::string description;  // e.g. "sphere", "formula x^2+y^2+z^2-1", "image bunny-64.vol"
   std::shared_ptr<const Implicit_shape> shape;  // implicit inputs
   std::shared_ptr<const Mesh_shape> mesh;       // mesh inputs
+  /// Unit of the input's lengths when the file names one ("mm", "um", ...); empty otherwise.
+  std::string length_unit;
   /// ξ, when the true surface is known (implicit shape or mesh); empty for images.
   std::function<Eigen::Vector3d(const Eigen::Vector3d&)> projection() const;
 };
@@ -111,6 +117,10 @@ void require_ply_output(const std::string& output, const std::string& what);
 Loaded_input load_input(const Input_options& options, const Progress& progress);
 
 Digital_surface_options surface_options(const Input_options& options);
+
+/// Records the input's "length_unit" in a command's summary ("unknown" when no file says it):
+/// every length of the summary is in that unit, every area in its square.
+void report_length_unit(nlohmann::json& summary, const Loaded_input& in);
 
 /// The normals of --normals ii|true|trivial (ii with R = K L^(2/3) h^(1/3), K = `radius_k` or
 /// 1.5, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws

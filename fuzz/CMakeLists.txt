@@ -12,12 +12,18 @@ endif()
 set(DLAP_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs for the 'fuzz' target")
 set(DLAP_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -g)
-set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula)
+set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula nii nrrd mha tif)
 
 # The sources of the readers and what they use (no point-set normals, no output), and the
 # targets themselves (fuzz_entry.cpp); each program only adds its LLVMFuzzerTestOneInput.
 set(DLAP_FUZZ_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/volume_io.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/volume_payload.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/nifti_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/nrrd_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/metaimage_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/tiff_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/hdf5_reader.cpp
   ${PROJECT_SOURCE_DIR}/src/io/mesh_input.cpp
   ${PROJECT_SOURCE_DIR}/src/io/mesh_text.cpp
   ${PROJECT_SOURCE_DIR}/src/io/off_reader.cpp
@@ -34,7 +40,8 @@ add_library(dlap_fuzz_readers STATIC ${DLAP_FUZZ_SOURCES})
 target_include_directories(dlap_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(dlap_fuzz_readers PUBLIC cxx_std_17)
 target_link_libraries(dlap_fuzz_readers PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen ${DLAP_TBB_TARGET}
-                                        PRIVATE ZLIB::ZLIB muparser::muparser)
+                                        PRIVATE ZLIB::ZLIB muparser::muparser ${DLAP_IMAGE_LIBRARIES})
+target_include_directories(dlap_fuzz_readers SYSTEM PRIVATE ${DLAP_IMAGE_INCLUDE_DIRS})
 target_compile_options(dlap_fuzz_readers PRIVATE -Wall -Wextra ${DLAP_FUZZ_FLAGS})
 
 set(DLAP_FUZZ_PROGRAMS)

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -118,6 +119,20 @@ inline void run_longvol(const std::uint8_t* data, std::size_t size) {
   });
 }
 
+// ------------------------------------------------------------------ NIfTI, NRRD, MetaImage, TIFF
+/// The file as the tool reads it; the selection is the default (nonzero values) or, for one
+/// input in two (by size), the labels 1 and 2 (the other branch of Volume_builder).
+inline void run_image(const std::uint8_t* data, std::size_t size, const std::string& suffix) {
+  const std::string path = scratch_file(data, size, suffix);
+  expect_success_or_rejection([&] {
+    dlap::Image_info info;
+    const dlap::Voxel_selection sel = size % 2 ? dlap::Voxel_selection::labels_of({1, 2}) : dlap::Voxel_selection{};
+    check_volume(dlap::read_voxel_image(path, sel, &info), info);
+    for (double s : info.spacing)
+      if (!(s > 0) || !std::isfinite(s)) throw Invariant_broken("a voxel size that is not positive and finite");
+  });
+}
+
 // ------------------------------------------------------------------ raw
 /// The first 6 bytes are the "header" the caller would give: value type, flags, the three
 /// dimensions (1..32) and a threshold; the rest is the file. Flag bit 0: big-endian; bit 1:
@@ -207,6 +222,10 @@ inline bool run_by_name(const std::string& target, const std::uint8_t* data, std
   else if (target == "ply") run_mesh(data, size, ".ply");
   else if (target == "obj") run_mesh(data, size, ".obj");
   else if (target == "formula") run_formula(data, size);
+  else if (target == "nii") run_image(data, size, ".nii");
+  else if (target == "nrrd") run_image(data, size, ".nrrd");
+  else if (target == "mha") run_image(data, size, ".mha");
+  else if (target == "tif") run_image(data, size, ".tif");
   else return false;
   return true;
 }

@@ -8,6 +8,7 @@ packages=(
   libcgal-dev libeigen3-dev libboost-dev libtbb-dev libgmp-dev libmpfr-dev zlib1g-dev
   libmuparser-dev libcli11-dev nlohmann-json3-dev
   libspectra-dev
+  libnifti2-dev libtiff-dev libhdf5-dev libteem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   doxygen povray

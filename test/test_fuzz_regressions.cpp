@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path source_dir = fs::path(DLAP_DATA_DIR).parent_path();
-const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula"};
+const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula", "nii", "nrrd", "mha", "tif"};
 
 std::vector<fs::path> files_in(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -76,7 +76,7 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
   const auto ok = [](const std::string& target, const fs::path& file) {
     const std::vector<std::uint8_t> bytes = bytes_of(file);
     bool accepted = false;
-    if (target == "vol" || target == "longvol") {
+    if (target == "vol" || target == "longvol" || target == "nii" || target == "nrrd" || target == "mha" || target == "tif") {
       const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), "." + target);
       accepted = dlap_fuzz::expect_success_or_rejection([&] { dlap::read_voxel_image(path); });
     } else {
@@ -92,6 +92,10 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
   EXPECT_TRUE(ok("off", corpus / "off" / "cube.off"));
   EXPECT_TRUE(ok("ply", corpus / "ply" / "tetra_binary_be.ply"));
   EXPECT_TRUE(ok("obj", corpus / "obj" / "tetra_slashes.obj"));
+  EXPECT_TRUE(ok("nii", corpus / "nii" / "permuted_4x3x2.nii"));
+  EXPECT_TRUE(ok("nrrd", corpus / "nrrd" / "gzip_4x3x2.nrrd"));
+  EXPECT_TRUE(ok("mha", corpus / "mha" / "zlib_4x3x2.mha"));
+  EXPECT_TRUE(ok("tif", corpus / "tif" / "pages_4x3x2.tif"));
 }
 
 // Formulas muParser accepts but that are not a function of x, y, z (found while fuzzing the

@@ -1,10 +1,7 @@
-// Voxel images in (see include/dlap/io/volume_io.h and doc/input_formats.md).
-//
-// Payloads are decoded in chunks straight into the Binary_volume: no buffer of the size of
-// the image is ever allocated for .vol, .longvol and raw files, and the only large
-// allocation (the volume) is checked against the memory limit first, with the file's name in
-// the message. CGAL's ImageIO reads its payload into its own buffer; its size is checked
-// before ImageIO is asked to read the data.
+// Voxel images in (see include/dlap/io/volume_io.h and doc/input_formats.md): the DGtal
+// formats, raw files, CGAL's ImageIO, and the choice of reader by file name. The other
+// formats have a file each (nifti_reader.cpp, nrrd_reader.cpp, metaimage_reader.cpp,
+// tiff_reader.cpp, hdf5_reader.cpp); what they share is in volume_payload.cpp.
 #include "dlap/io/volume_io.h"
 
 #include <zlib.h>
@@ -21,7 +18,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,233 +26,15 @@
 
 #include "dlap/support/errors.h"
 #include "dlap/support/resources.h"
+#include "volume_io_internal.h"
 
 namespace dlap {
 namespace {
 
-constexpr std::size_t chunk_bytes = std::size_t(1) << 16;  // a multiple of every word size
+using namespace volume_detail;
+
 constexpr std::size_t max_header_line = 4096;
 constexpr int max_header_lines = 256;
-
-[[noreturn]] void fail(const std::string& path, const std::string& problem) {
-  throw Input_error(path + ": " + problem);
-}
-
-std::string dims_text(const std::array<int, 3>& d) {
-  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
-}
-
-void check_selection(const std::string& path, const Voxel_selection& sel) {
-  if (std::isnan(sel.lower) || std::isnan(sel.upper) || sel.lower > sel.upper)
-    fail(path, "invalid voxel selection [" + std::to_string(sel.lower) + ", " + std::to_string(sel.upper) +
-                   "] (need lower <= upper, no NaN)");
-}
-
-/// Size of a regular, readable file; Input_error otherwise.
-std::uintmax_t regular_file_size(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) fail(path, "cannot open: no such file");
-  if (!fs::is_regular_file(st)) fail(path, "cannot open: not a regular file");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) fail(path, "cannot open: " + ec.message());
-  return size;
-}
-
-void open_input(const std::string& path, std::ifstream& in) {
-  in.open(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
-}
-
-/// Checks the memory of the volume before anything large exists. Also guards the products
-/// below: after this, X * Y * Z * 8 fits in 64 bits.
-void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0) {
-  const double voxels = double(dims[0]) * double(dims[1]) * double(dims[2]);
-  check_memory(voxels * (Binary_volume<>::memory_bytes({1, 1, 1}) + extra_bytes_per_voxel),
-               path + ": a voxel image of " + dims_text(dims) + " voxels");
-}
-
-// ------------------------------------------------------------------ the volume being filled
-class Volume_builder {
- public:
-  Volume_builder(const std::string& path, const std::array<int, 3>& dims, const Voxel_selection& sel)
-      : path_(path), sel_(sel), volume_({0, 0, 0}, dims, 1.0) {}
-
-  void push(double value) {
-    if (!std::isfinite(value)) {
-      const Lattice_point z = volume_.point(next_);
-      fail(path_, "voxel (" + std::to_string(z[0]) + ", " + std::to_string(z[1]) + ", " + std::to_string(z[2]) +
-                      ") has the non-finite value " + std::to_string(value));
-    }
-    min_ = std::min(min_, value);
-    max_ = std::max(max_, value);
-    if (sel_.lower <= value && value <= sel_.upper) {
-      volume_.set_at(next_, true);
-      ++selected_;
-    }
-    ++next_;
-  }
-
-  std::size_t pushed() const { return next_; }
-
-  Binary_volume<> finish(const std::string& format, const std::array<double, 3>& spacing, Image_info* info) {
-    if (info) {
-      info->format = format;
-      info->dims = volume_.dims();
-      info->spacing = spacing;
-      info->min_value = min_;
-      info->max_value = max_;
-      info->selected_voxels = selected_;
-    }
-    return std::move(volume_);
-  }
-
- private:
-  std::string path_;
-  Voxel_selection sel_;
-  Binary_volume<> volume_;
-  std::size_t next_ = 0, selected_ = 0;
-  double min_ = std::numeric_limits<double>::infinity();
-  double max_ = -std::numeric_limits<double>::infinity();
-};
-
-// ------------------------------------------------------------------ payload byte sources
-class Byte_source {
- public:
-  virtual ~Byte_source() = default;
-  /// Fills up to n bytes; returns fewer only when the data ends.
-  virtual std::size_t read(unsigned char* out, std::size_t n) = 0;
-  /// Called after the declared payload was read: Input_error if more data follows.
-  virtual void expect_end() = 0;
-};
-
-class File_source final : public Byte_source {
- public:
-  File_source(std::istream& in, const std::string& path) : in_(in), path_(path) {}
-  std::size_t read(unsigned char* out, std::size_t n) override {
-    in_.read(reinterpret_cast<char*>(out), std::streamsize(n));
-    return std::size_t(in_.gcount());
-  }
-  void expect_end() override {
-    std::size_t extra = 0;
-    char buffer[4096];
-    while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) extra += std::size_t(in_.gcount());
-    if (extra > 0)
-      fail(path_, "payload longer than declared: " + std::to_string(extra) +
-                      " bytes follow the declared voxels (wrong dimensions?)");
-  }
-
- private:
-  std::istream& in_;
-  std::string path_;
-};
-
-/// Inflates a zlib (or gzip) stream read from `in`.
-class Zlib_source final : public Byte_source {
- public:
-  Zlib_source(std::istream& in, const std::string& path) : in_(in), path_(path), input_(chunk_bytes) {
-    std::memset(&zs_, 0, sizeof zs_);
-    if (inflateInit2(&zs_, 15 + 32) != Z_OK) fail(path_, "cannot initialise zlib");
-  }
-  ~Zlib_source() override { inflateEnd(&zs_); }
-  Zlib_source(const Zlib_source&) = delete;
-  Zlib_source& operator=(const Zlib_source&) = delete;
-
-  std::size_t read(unsigned char* out, std::size_t n) override {
-    zs_.next_out = out;
-    zs_.avail_out = static_cast<uInt>(n);
-    while (zs_.avail_out > 0 && !stream_end_) {
-      if (zs_.avail_in == 0 && !input_eof_) {
-        in_.read(reinterpret_cast<char*>(input_.data()), std::streamsize(input_.size()));
-        zs_.next_in = input_.data();
-        zs_.avail_in = static_cast<uInt>(in_.gcount());
-        if (zs_.avail_in == 0) input_eof_ = true;
-      }
-      const uInt in_before = zs_.avail_in, out_before = zs_.avail_out;
-      const int r = inflate(&zs_, Z_NO_FLUSH);
-      if (r == Z_STREAM_END) {
-        stream_end_ = true;
-      } else if (r == Z_NEED_DICT || r == Z_DATA_ERROR || r == Z_STREAM_ERROR) {
-        fail(path_, std::string("corrupt zlib stream in the payload (") + (zs_.msg ? zs_.msg : "bad data") + ")");
-      } else if (r == Z_MEM_ERROR) {
-        throw Resource_error(path_ + ": zlib ran out of memory");
-      } else if (zs_.avail_in == in_before && zs_.avail_out == out_before && input_eof_) {
-        // Z_BUF_ERROR (or no progress) with the input exhausted: the stream was cut.
-        fail(path_, "truncated compressed payload: the zlib stream ends before its end marker after " +
-                        std::to_string(zs_.total_out) + " decompressed bytes");
-      }
-    }
-    return n - zs_.avail_out;
-  }
-
-  void expect_end() override {
-    unsigned char probe;
-    if (!stream_end_ && read(&probe, 1) == 1)
-      fail(path_, "payload longer than declared: the zlib stream holds more bytes than the declared voxels "
-                  "(wrong dimensions?)");
-    std::size_t trailing = zs_.avail_in;
-    char buffer[4096];
-    while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) trailing += std::size_t(in_.gcount());
-    if (trailing > 0)
-      fail(path_, std::to_string(trailing) + " bytes of unexpected data follow the zlib stream");
-  }
-
- private:
-  std::istream& in_;
-  std::string path_;
-  std::vector<unsigned char> input_;
-  z_stream zs_;
-  bool stream_end_ = false, input_eof_ = false;
-};
-
-// ------------------------------------------------------------------ word decoding
-template <class T, bool Big_endian>
-double decode_word(const unsigned char* p) {
-  constexpr std::size_t n = sizeof(T);
-  unsigned char bytes[n];
-  // Assemble the value in little-endian order, then copy into the host's (checked below).
-  for (std::size_t i = 0; i < n; ++i) bytes[i] = Big_endian ? p[n - 1 - i] : p[i];
-  std::uint64_t bits = 0;
-  for (std::size_t i = 0; i < n; ++i) bits |= std::uint64_t(bytes[i]) << (8 * i);
-  if constexpr (std::is_same_v<T, float>) {
-    const std::uint32_t b32 = static_cast<std::uint32_t>(bits);
-    float f;
-    std::memcpy(&f, &b32, sizeof f);
-    return f;
-  } else if constexpr (std::is_same_v<T, double>) {
-    double d;
-    std::memcpy(&d, &bits, sizeof d);
-    return d;
-  } else if constexpr (std::is_signed_v<T>) {
-    using U = std::make_unsigned_t<T>;
-    return double(static_cast<T>(static_cast<U>(bits)));
-  } else {
-    return double(static_cast<T>(bits));
-  }
-}
-
-using Word_decoder = double (*)(const unsigned char*);
-
-/// Decodes `count` words of `word_size` bytes from `src` into `builder`.
-void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
-                    Word_decoder decode, Volume_builder& builder) {
-  std::vector<unsigned char> buffer(chunk_bytes);
-  const std::size_t total = count * word_size;  // fits: check_volume_memory was called
-  std::size_t done = 0;
-  while (done < total) {
-    const std::size_t want = std::min(chunk_bytes, total - done);
-    const std::size_t got = src.read(buffer.data(), want);
-    const std::size_t words = got / word_size;
-    for (std::size_t w = 0; w < words; ++w) builder.push(decode(buffer.data() + w * word_size));
-    done += got;
-    if (got < want)
-      fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
-                     std::to_string(total) + " declared (" + std::to_string(count) + " voxels of " +
-                     std::to_string(word_size) + " byte" + (word_size > 1 ? "s" : "") + ")");
-  }
-  src.expect_end();
-}
 
 // ------------------------------------------------------------------ DGtal .vol / .longvol
 struct Vol_header {
@@ -408,7 +186,7 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     File_source src(in, path);
     decode_payload(path, src, count, word, decode, builder);
   }
-  return builder.finish(kind + " v" + std::to_string(version), {1.0, 1.0, 1.0}, info);
+  return builder.finish(kind + " v" + std::to_string(version), info);
 }
 
 // ------------------------------------------------------------------ CGAL ImageIO
@@ -478,11 +256,22 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
   const unsigned char* data = static_cast<const unsigned char*>(im->data);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * w));
-  return builder.finish(format, spacing, info);
+  if (info) {
+    info->spacing = spacing;
+    // Inrimage writes VX/VY/VZ always (1 by default): only a value other than 1 is a size.
+    if (spacing != std::array<double, 3>{1.0, 1.0, 1.0}) info->geometry_source = "VX/VY/VZ";
+  }
+  return builder.finish(format, info);
 }
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+/// Position of the ':' of "FILE.h5:/DATASET" (also .hdf5, .he5), or npos.
+std::size_t hdf5_separator(const std::string& path) {
+  for (const char* ext : {".h5:", ".hdf5:", ".he5:"}) {
+    const std::string e = ext;
+    for (std::size_t at = 0; at + e.size() <= path.size(); ++at)
+      if (has_suffix_nocase(path.substr(0, at + e.size()), e)) return at + e.size() - 1;
+  }
+  return std::string::npos;
 }
 
 const char* raw_type_name(Raw_type t) {
@@ -507,12 +296,23 @@ Word_decoder pick_decoder(bool big_endian) {
 
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info) {
   check_selection(path, sel);
-  std::string lower = path;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ends_with(lower, ".longvol")) return read_dgtal_volume(path, true, sel, info);
-  if (ends_with(lower, ".vol")) return read_dgtal_volume(path, false, sel, info);
-  if (ends_with(lower, ".raw"))
+  Image_info scratch;
+  if (!info) info = &scratch;
+  *info = Image_info{};
+  const std::size_t h5 = hdf5_separator(path);
+  if (h5 != std::string::npos) return read_hdf5_volume(path.substr(0, h5), path.substr(h5 + 1), sel, info);
+  if (path.find('*') != std::string::npos) return read_tiff_stack(tiff_slices(path), sel, info);
+  if (has_suffix_nocase(path, ".longvol")) return read_dgtal_volume(path, true, sel, info);
+  if (has_suffix_nocase(path, ".vol")) return read_dgtal_volume(path, false, sel, info);
+  if (has_suffix_nocase(path, ".nii") || has_suffix_nocase(path, ".nii.gz")) return read_nifti(path, sel, info);
+  if (has_suffix_nocase(path, ".nrrd") || has_suffix_nocase(path, ".nhdr")) return read_nrrd(path, sel, info);
+  if (has_suffix_nocase(path, ".mha") || has_suffix_nocase(path, ".mhd")) return read_metaimage(path, sel, info);
+  if (has_suffix_nocase(path, ".tif") || has_suffix_nocase(path, ".tiff")) return read_tiff(path, sel, info);
+  if (has_suffix_nocase(path, ".h5") || has_suffix_nocase(path, ".hdf5") || has_suffix_nocase(path, ".he5"))
+    fail(path, "an HDF5 file holds many datasets: name one as FILE:/DATASET (e.g. " + path + ":/volume)");
+  if (has_suffix_nocase(path, ".raw"))
     fail(path, "a raw file has no header: read it with read_raw_volume() giving its dimensions and value type");
+  if (std::filesystem::is_directory(path)) return read_tiff_stack(tiff_slices(path), sel, info);
   return read_with_imageio(path, sel, info);
 }
 
@@ -548,8 +348,9 @@ Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims
   Volume_builder builder(path, dims, sel);
   File_source src(in, path);
   decode_payload(path, src, count, word, decode, builder);
+  if (info) *info = Image_info{};
   return builder.finish(std::string("raw ") + raw_type_name(type) + (word == 1 ? "" : big_endian ? " big-endian" : " little-endian"),
-                        {1.0, 1.0, 1.0}, info);
+                        info);
 }
 
 void write_vol(const std::string& path, const Binary_volume<>& v, int version) {

@@ -2,12 +2,19 @@
 /// Voxel images in: the sets D_h(M) of METHOD §1 given as images instead of implicit shapes.
 ///
 /// An image is a box of X x Y x Z values, x fastest. A voxel belongs to the object when its
-/// value lies in the closed range of a Voxel_selection. The result is a Binary_volume in voxel
-/// units: lower corner (0, 0, 0), dims = image dims, h = 1, origin = 0. The voxel size stored in
-/// the file goes to Image_info::spacing; the caller rescales (for instance h = spacing[0]).
+/// value is selected by a Voxel_selection (a closed range, or a list of labels). The result is
+/// a Binary_volume in voxel units: lower corner (0, 0, 0), dims = image dims, h = 1, origin 0.
+/// The geometry stored in the file (voxel size, origin, orientation) goes to Image_info; the
+/// caller puts the volume at its physical scale (Binary_volume::set_geometry).
 ///
-/// Formats (doc/input_formats.md has the details):
+/// Formats, chosen by the file name (doc/input_formats.md has the details):
 ///
+///     .nii .nii.gz  NIfTI-1 and NIfTI-2 (nifti2_io of libnifti2);
+///     .nrrd .nhdr   NRRD, every encoding teem reads (raw, gzip, bzip2, ascii, hex);
+///     .mha .mhd     MetaImage, raw or zlib-compressed, local or separate data file;
+///     .tif .tiff    multi-page TIFF and BigTIFF (libtiff), one page per z slice; a folder of
+///                   2-D TIFF slices, or a pattern with '*', is a stack in name order;
+///     FILE.h5:/DATASET (also .hdf5, .he5): a 3-D dataset of an HDF5 file (libhdf5);
 ///     .vol      DGtal/simplevol 8-bit volume, versions 2 (raw payload) and 3 (zlib payload),
 ///               and the older version-less layout;
 ///     .longvol  DGtal 64-bit volume (little-endian words), versions 2 and 3;
@@ -17,35 +24,70 @@
 ///
 /// Errors: a malformed, truncated or unsupported file throws Input_error with the file name in
 /// its message; a header whose dimensions need more memory than allowed throws Resource_error
-/// before anything large is allocated.
+/// before anything large is allocated. The libraries' own messages never reach stderr: they
+/// are part of the Input_error instead.
 #ifndef DLAP_VOLUME_IO_H
 #define DLAP_VOLUME_IO_H
 
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dlap/volume/binary_volume.h"
 
 namespace dlap {
 
-/// The voxels of the object: those whose value v satisfies lower <= v <= upper.
+/// The voxels of the object: those whose value v satisfies lower <= v <= upper, or, when
+/// `labels` is not empty, those whose value is one of the labels (the range is then unused).
 /// The default (v >= 1) selects the nonzero labels of an 8-bit image. A threshold is
-/// {t, inf}; a single label L is {L, L}.
+/// {t, inf}; a single label L is {L, L}; the union of labels 1, 3, 5 is labels_of({1, 3, 5}).
 struct Voxel_selection {
-  double lower = 1;                                        ///< smallest selected value
-  double upper = std::numeric_limits<double>::infinity();  ///< largest selected value
+  /// The values in [lower, upper], or, when `labels` is not empty, the values listed.
+  Voxel_selection(double lower = 1, double upper = std::numeric_limits<double>::infinity(),
+                  std::vector<double> labels = {})
+      : lower(lower), upper(upper), labels(std::move(labels)) {}
+  /// The voxels whose value is one of `labels`.
+  static Voxel_selection labels_of(std::vector<double> labels) {
+    return Voxel_selection(1, std::numeric_limits<double>::infinity(), std::move(labels));
+  }
+  double lower;                ///< smallest selected value
+  double upper;                ///< largest selected value
+  std::vector<double> labels;  ///< selected values (empty: the range)
+  /// Whether a voxel of value v is in the object.
+  bool selects(double v) const;
+  /// "[lower, upper]" or "labels 1, 3, 5", for messages.
+  std::string describe() const;
 };
 
 /// What was found in the file (filled when a pointer is passed to a reader).
 struct Image_info {
   /// "vol v3", "vol v2", "vol v1" (version-less), "longvol v2", "longvol v3",
-  /// "raw <type> <endianness>", or "ImageIO <format name>" (e.g. "ImageIO Inrimage").
+  /// "raw <type> <endianness>", "NIfTI-1", "NIfTI-2", "NRRD <encoding>", "MetaImage",
+  /// "TIFF", "TIFF stack", "HDF5 <type>" or "ImageIO <format name>" (e.g. "ImageIO Inrimage").
   std::string format;
-  std::array<int, 3> dims{0, 0, 0};  ///< X, Y, Z
-  /// Voxel size written in the file (1, 1, 1 for .vol, .longvol and raw files, which store none).
+  std::array<int, 3> dims{0, 0, 0};  ///< X, Y, Z of the returned volume
+  /// Voxel size along the volume's x, y, z, in `length_unit`; (1, 1, 1) when the file
+  /// stores none (`geometry_source` is then empty).
   std::array<double, 3> spacing{1.0, 1.0, 1.0};
+  /// World position of the centre of voxel (0, 0, 0) of the returned volume, in `length_unit`.
+  std::array<double, 3> origin{0.0, 0.0, 0.0};
+  /// The header fields the geometry came from (e.g. "sform", "qform", "pixdim",
+  /// "space directions", "ElementSpacing", "VX/VY/VZ", "element_size_um"); empty when the file
+  /// stores no voxel size.
+  std::string geometry_source;
+  /// Unit of the lengths written in the file ("mm", "um", "m", ...); empty when it says none.
+  std::string length_unit;
+  /// False when a voxel axis of the file is not along a world axis (an oblique sform or
+  /// space directions): the volume then keeps the file's index order, `spacing` holds the
+  /// lengths of the voxel axes and `origin` is 0. Axis permutations and flips are applied:
+  /// the volume's axes are the world's x, y, z, increasing.
+  bool axis_aligned = true;
+  /// Largest angle (degrees) between a voxel axis of the file and the world axis it was mapped to.
+  double largest_axis_angle = 0;
   /// @{
   /// Smallest and largest voxel value of the whole image.
   double min_value = 0, max_value = 0;
@@ -54,10 +96,28 @@ struct Image_info {
   std::size_t selected_voxels = 0;
 };
 
-/// Reads a voxel image, choosing the format by the file extension (see the top of this file).
+/// Reads a voxel image, choosing the format by the file name (see the top of this file).
 /// Throws Input_error (bad file, bad selection) or Resource_error (too large for memory).
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel = {},
                                  Image_info* info = nullptr);
+
+/// A box of voxels of an image: `lower` (first voxel) and `dims` along x, y, z of the file.
+struct Voxel_box {
+  std::array<long long, 3> lower{0, 0, 0};  ///< first voxel of the box (x, y, z)
+  std::array<int, 3> dims{0, 0, 0};         ///< voxels of the box along x, y, z
+};
+
+/// Reads the 3-D dataset `dataset` (e.g. "/volume/data") of the HDF5 file `path`, or only the
+/// sub-box `box` of it: only that box is read from the file (by hyperslab, z slab by z slab).
+/// The dataset's last dimension is x (C order, as h5py and numpy write them). The voxel size
+/// comes from a 3-value attribute `element_size_um` (z, y, x; micrometres) or `spacing`
+/// (z, y, x; no unit) of the dataset, when present. Throws as read_voxel_image.
+Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dataset, const Voxel_selection& sel = {},
+                                 Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
+
+/// Reads 2-D TIFF slices (one page each, the same size and type), slice k at z = k.
+Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Voxel_selection& sel = {},
+                                Image_info* info = nullptr);
 
 /// Value type of a headerless raw volume.
 enum class Raw_type { uint8, uint16, int16, uint32, int32, float32, float64 };

@@ -1,0 +1,120 @@
+// NIfTI-1 and NIfTI-2 images (.nii, .nii.gz), read with nifti2_io of libnifti2. The geometry
+// is the sform when it is set, else the qform (which nifti2_io builds from pixdim when the
+// file has none): both map voxel indices to world millimetres (RAS+).
+#include <nifti2_io.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <mutex>
+
+#include "volume_io_internal.h"
+
+namespace dlap::volume_detail {
+namespace {
+
+std::mutex nifti_mutex;  // nifti2_io keeps its options (the debug level) in globals
+
+Value_kind kind_of(int datatype, std::size_t& bytes) {
+  switch (datatype) {
+    case DT_UINT8: bytes = 1; return Value_kind::unsigned_int;
+    case DT_INT8: bytes = 1; return Value_kind::signed_int;
+    case DT_UINT16: bytes = 2; return Value_kind::unsigned_int;
+    case DT_INT16: bytes = 2; return Value_kind::signed_int;
+    case DT_UINT32: bytes = 4; return Value_kind::unsigned_int;
+    case DT_INT32: bytes = 4; return Value_kind::signed_int;
+    case DT_UINT64: bytes = 8; return Value_kind::unsigned_int;
+    case DT_INT64: bytes = 8; return Value_kind::signed_int;
+    case DT_FLOAT32: bytes = 4; return Value_kind::floating;
+    case DT_FLOAT64: bytes = 8; return Value_kind::floating;
+    default: bytes = 0; return Value_kind::unsigned_int;
+  }
+}
+
+std::string unit_of(int xyz_units) {
+  switch (XYZT_TO_SPACE(xyz_units)) {
+    case NIFTI_UNITS_METER: return "m";
+    case NIFTI_UNITS_MM: return "mm";
+    case NIFTI_UNITS_MICRON: return "um";
+    default: return "";
+  }
+}
+
+/// NIfTI-1 stores its geometry in single precision: 0.4 mm is 0.4000000059604645. The
+/// shortest decimal that gives the same float is what the writer meant (0.4), and is what
+/// areas and curvatures should be computed with.
+double as_written(double stored) {
+  const float f = float(stored);
+  char text[32];
+  for (int digits = 1; digits <= 9; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, double(f));
+    const double d = std::strtod(text, nullptr);
+    if (float(d) == f) return d;
+  }
+  return stored;
+}
+
+}  // namespace
+
+Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+  const std::uintmax_t file_size = regular_file_size(path);
+  std::lock_guard<std::mutex> lock(nifti_mutex);
+  nifti_set_debug_level(0);  // its messages would go to stderr; the Input_error says it instead
+  using Image = std::unique_ptr<nifti_image, void (*)(nifti_image*)>;
+  Image nim(nifti_image_read(path.c_str(), 0), [](nifti_image* p) { nifti_image_free(p); });
+  if (!nim) fail(path, "not a readable NIfTI-1 or NIfTI-2 file (bad magic, header or size)");
+  for (int d = 4; d <= 7; ++d)
+    if (nim->dim[d] > 1)
+      fail(path, "a " + std::to_string(nim->ndim) + "-D image (dim[" + std::to_string(d) + "] = " +
+                     std::to_string(nim->dim[d]) + "): dlap reads one 3-D volume; extract it first");
+  const std::array<int, 3> dims{checked_dimension(path, "dim[1]", nim->nx), checked_dimension(path, "dim[2]", nim->ny),
+                                checked_dimension(path, "dim[3]", nim->nz)};
+  std::size_t bytes = 0;
+  const Value_kind kind = kind_of(nim->datatype, bytes);
+  if (bytes == 0 || std::size_t(nim->nbyper) != bytes)
+    fail(path, std::string("unsupported datatype ") + nifti_datatype_string(nim->datatype) +
+                   " (scalar integers and floats are read; RGB and complex are not)");
+  check_volume_memory(path, dims, double(bytes));  // nifti2_io reads the data into its own buffer
+  const double needed = double(nim->nvox) * double(bytes);
+  const bool single_file = nim->fname && nim->iname && std::string(nim->fname) == nim->iname;
+  if (single_file && nim->iname_offset >= 0) {
+    const bool gz = has_suffix_nocase(path, ".gz");  // the offset is then in the inflated stream
+    const std::uintmax_t offset = gz ? 0 : std::uintmax_t(nim->iname_offset);
+    check_payload_fits(path, file_size > offset ? file_size - offset : 0, needed, gz, dims_text(dims) + " voxels");
+  }
+
+  File_geometry g;
+  const nifti_dmat44& m = nim->sform_code > 0 ? nim->sto_xyz : nim->qto_xyz;
+  const bool single_precision = nim->nifti_type != NIFTI_FTYPE_NIFTI2_1 && nim->nifti_type != NIFTI_FTYPE_NIFTI2_2;
+  auto field = [&](double v) { return single_precision ? as_written(v) : v; };
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) g.axis[a][b] = field(m.m[b][a]);
+    g.origin[a] = field(m.m[a][3]);
+  }
+  Image_info local;
+  Image_info& out = info ? *info : local;
+  const Axis_map map = resolve_geometry(path, g, dims, out);
+  out.geometry_source = nim->sform_code > 0 ? "sform" : nim->qform_code > 0 ? "qform" : "pixdim";
+  out.length_unit = unit_of(nim->xyz_units);
+
+  if (nifti_image_load(nim.get()) < 0 || !nim->data) fail(path, "truncated or unreadable voxel data");
+  // Values are the stored ones scaled by scl_slope, scl_inter when the slope is set (NIfTI §scl).
+  const bool scaled = nim->scl_slope != 0 && std::isfinite(nim->scl_slope) && std::isfinite(nim->scl_inter) &&
+                      !(nim->scl_slope == 1 && nim->scl_inter == 0);
+  const double slope = nim->scl_slope, inter = nim->scl_inter;
+  // nifti_image_load swaps the data to the host's byte order.
+  const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());
+  Volume_builder builder(path, dims, sel, map);
+  const unsigned char* data = static_cast<const unsigned char*>(nim->data);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = decode(data + i * bytes);
+    builder.push(scaled ? slope * v + inter : v);
+  }
+  return builder.finish(nim->nifti_type == NIFTI_FTYPE_NIFTI2_1 || nim->nifti_type == NIFTI_FTYPE_NIFTI2_2 ? "NIfTI-2"
+                                                                                                           : "NIfTI-1",
+                        info);
+}
+
+}  // namespace dlap::volume_detail

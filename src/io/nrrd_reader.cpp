@@ -1,0 +1,117 @@
+// NRRD (.nrrd, or a detached .nhdr header), read with teem's nrrd library, the format's
+// reference implementation: every encoding it knows (raw, gzip, bzip2, ascii, hex) and
+// detached data files. The geometry is `space directions` and `space origin` when the file
+// has a space, else the per-axis `spacings`.
+#include <teem/nrrd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <mutex>
+
+#include "volume_io_internal.h"
+
+namespace dlap::volume_detail {
+namespace {
+
+std::mutex teem_mutex;  // biff keeps its messages in globals
+
+/// teem's accumulated error message for the NRRD key (and clears it).
+std::string teem_error() {
+  char* err = biffGetDone(NRRD);
+  std::string message = err ? err : "unknown error";
+  std::free(err);
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+  // biff stacks one line per call level; the last line is the original cause.
+  const std::size_t last = message.rfind('\n');
+  return last == std::string::npos ? message : message.substr(last + 1);
+}
+
+Value_kind kind_of(int type, std::size_t& bytes) {
+  switch (type) {
+    case nrrdTypeChar: bytes = 1; return Value_kind::signed_int;
+    case nrrdTypeUChar: bytes = 1; return Value_kind::unsigned_int;
+    case nrrdTypeShort: bytes = 2; return Value_kind::signed_int;
+    case nrrdTypeUShort: bytes = 2; return Value_kind::unsigned_int;
+    case nrrdTypeInt: bytes = 4; return Value_kind::signed_int;
+    case nrrdTypeUInt: bytes = 4; return Value_kind::unsigned_int;
+    case nrrdTypeLLong: bytes = 8; return Value_kind::signed_int;
+    case nrrdTypeULLong: bytes = 8; return Value_kind::unsigned_int;
+    case nrrdTypeFloat: bytes = 4; return Value_kind::floating;
+    case nrrdTypeDouble: bytes = 8; return Value_kind::floating;
+    default: bytes = 0; return Value_kind::unsigned_int;
+  }
+}
+
+using Nrrd_ptr = std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)>;
+using Io_ptr = std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)>;
+
+}  // namespace
+
+Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+  regular_file_size(path);
+  {
+    // teem would also take plain text, PNM and VTK files for a NRRD (and leaks on some of
+    // them): a .nrrd or .nhdr must start with the NRRD magic.
+    std::ifstream in;
+    open_input(path, in);
+    char magic[8] = {};
+    in.read(magic, sizeof magic);
+    if (in.gcount() < 8 || std::string(magic, 7) != "NRRD000")
+      fail(path, "not a NRRD file (it must start with NRRD0001 ... NRRD0005)");
+  }
+  std::lock_guard<std::mutex> lock(teem_mutex);
+  nrrdStateVerboseIO = 0;
+  // The header first, without the data, so that the memory is checked before teem allocates.
+  Nrrd_ptr header(nrrdNew(), nrrdNuke);
+  Io_ptr io(nrrdIoStateNew(), nrrdIoStateNix);
+  nrrdIoStateSet(io.get(), nrrdIoStateSkipData, AIR_TRUE);
+  if (nrrdLoad(header.get(), path.c_str(), io.get())) fail(path, "not a readable NRRD file: " + teem_error());
+  const Nrrd& h = *header;
+  if (h.dim != 2 && h.dim != 3)
+    fail(path, "a " + std::to_string(h.dim) + "-D NRRD: dlap reads 3-D (or 2-D) scalar images");
+  std::array<int, 3> dims{1, 1, 1};
+  for (unsigned a = 0; a < h.dim; ++a)
+    dims[a] = checked_dimension(path, "sizes[" + std::to_string(a) + "]", (long long)h.axis[a].size);
+  std::size_t bytes = 0;
+  const Value_kind kind = kind_of(h.type, bytes);
+  if (bytes == 0) fail(path, "unsupported NRRD type (block): scalar integers and floats are read");
+  check_volume_memory(path, dims, double(bytes));  // teem reads the data into its own buffer
+
+  Image_info local;
+  Image_info& out = info ? *info : local;
+  File_geometry g;
+  if (h.spaceDim == 3) {
+    for (unsigned a = 0; a < h.dim; ++a)
+      for (int b = 0; b < 3; ++b) g.axis[a][b] = h.axis[a].spaceDirection[b];
+    for (int b = 0; b < 3; ++b)
+      if (!std::isnan(h.spaceOrigin[b])) g.origin[b] = h.spaceOrigin[b];
+    out.geometry_source = "space directions";
+    if (h.spaceUnits[0]) out.length_unit = h.spaceUnits[0];
+  } else if (h.spaceDim == 0) {
+    bool any = false;
+    for (unsigned a = 0; a < h.dim; ++a)
+      if (std::isfinite(h.axis[a].spacing)) {
+        g.axis[a] = {0, 0, 0};
+        g.axis[a][a] = h.axis[a].spacing;
+        any = true;
+      }
+    if (any) out.geometry_source = "spacings";
+  } else {
+    fail(path, "a " + std::to_string(h.spaceDim) + "-D space: dlap reads images in 3-D space");
+  }
+  const Axis_map map = resolve_geometry(path, g, dims, out);
+  const std::string encoding = io->encoding ? io->encoding->name : "?";
+
+  Nrrd_ptr image(nrrdNew(), nrrdNuke);
+  if (nrrdLoad(image.get(), path.c_str(), nullptr) || !image->data)
+    fail(path, "cannot read the voxel data: " + teem_error());
+  const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());  // teem swaps to the host's order
+  Volume_builder builder(path, dims, sel, map);
+  const unsigned char* data = static_cast<const unsigned char*>(image->data);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * bytes));
+  return builder.finish("NRRD " + encoding, info);
+}
+
+}  // namespace dlap::volume_detail

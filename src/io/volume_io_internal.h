@@ -1,0 +1,182 @@
+// What every voxel-image reader of src/io shares: errors that name the file, the memory check,
+// the volume being filled (selection, value range, axis remapping), payload byte sources
+// (plain and zlib) and word decoding. Not installed: include/dlap/io/volume_io.h is the API.
+#ifndef DLAP_SRC_IO_VOLUME_IO_INTERNAL_H
+#define DLAP_SRC_IO_VOLUME_IO_INTERNAL_H
+
+#include <zlib.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "dlap/io/volume_io.h"
+
+namespace dlap::volume_detail {
+
+constexpr std::size_t chunk_bytes = std::size_t(1) << 16;  // a multiple of every word size
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem);
+std::string dims_text(const std::array<int, 3>& d);
+std::string number_text(double v);  // %g
+/// Size of a regular, readable file; Input_error otherwise.
+std::uintmax_t regular_file_size(const std::string& path);
+void open_input(const std::string& path, std::ifstream& in);
+/// Checks the memory of the volume (plus `extra_bytes_per_voxel` of reader buffers) before
+/// anything large exists. Also guards the products below: after this, X * Y * Z * 8 fits.
+void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0);
+/// Refuses, before the volume is allocated, a payload that cannot hold `needed` bytes:
+/// `available` bytes of file, raw or (when `compressed`) deflated, which expands at most 1032
+/// times. A 100-byte file must not cost gigabytes.
+void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
+                        const std::string& what);
+/// Throws Input_error for an invalid selection (lower > upper, NaN, NaN label).
+void check_selection(const std::string& path, const Voxel_selection& sel);
+/// A dimension read from a header: positive and at most INT_MAX, else Input_error naming `field`.
+int checked_dimension(const std::string& path, const std::string& field, long long value);
+
+/// Where each axis of the file goes in the volume: file axis a becomes volume axis to[a],
+/// reversed when flip[a]. The identity keeps the file's index order.
+struct Axis_map {
+  std::array<int, 3> to{0, 1, 2};
+  std::array<bool, 3> flip{false, false, false};
+  bool identity() const { return to == std::array<int, 3>{0, 1, 2} && !flip[0] && !flip[1] && !flip[2]; }
+};
+
+/// The voxel-to-world geometry of a file: world(i) = origin + sum_a i_a * axis[a] for the file's
+/// index i. Splits it into an Axis_map, the spacing and origin of the remapped volume, or, when
+/// an axis is not along a world axis (oblique), into the identity map with spacing |axis[a]|.
+struct File_geometry {
+  std::array<std::array<double, 3>, 3> axis{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  std::array<double, 3> origin{0, 0, 0};
+};
+/// Fills info->spacing, info->origin, info->axis_aligned, info->largest_axis_angle and returns
+/// the map to world axis order. Input_error for a zero, non-finite or degenerate axis.
+Axis_map resolve_geometry(const std::string& path, const File_geometry& g, const std::array<int, 3>& file_dims,
+                          Image_info& info);
+
+/// The volume being filled, one value at a time in the file's order (x fastest).
+class Volume_builder {
+ public:
+  Volume_builder(const std::string& path, const std::array<int, 3>& file_dims, const Voxel_selection& sel,
+                 const Axis_map& map = {});
+  void push(double value);
+  std::size_t pushed() const { return next_; }
+  /// The volume in voxel units; fills info (format, dims, value range, selected count) without
+  /// touching its geometry fields.
+  Binary_volume<> finish(const std::string& format, Image_info* info);
+
+ private:
+  std::size_t target_index() const;
+  std::string path_;
+  Voxel_selection sel_;
+  Axis_map map_;
+  std::array<int, 3> file_dims_;
+  std::array<std::size_t, 3> stride_{};  // volume index step per file axis
+  Binary_volume<> volume_;
+  std::array<int, 3> at_{0, 0, 0};  // file index of the next value
+  std::size_t next_ = 0, selected_ = 0;
+  double min_ = std::numeric_limits<double>::infinity();
+  double max_ = -std::numeric_limits<double>::infinity();
+};
+
+/// A stream of payload bytes.
+class Byte_source {
+ public:
+  virtual ~Byte_source() = default;
+  /// Fills up to n bytes; returns fewer only when the data ends.
+  virtual std::size_t read(unsigned char* out, std::size_t n) = 0;
+  /// Called after the declared payload was read: Input_error if more data follows.
+  virtual void expect_end() = 0;
+};
+
+class File_source final : public Byte_source {
+ public:
+  File_source(std::istream& in, const std::string& path) : in_(in), path_(path) {}
+  std::size_t read(unsigned char* out, std::size_t n) override;
+  void expect_end() override;
+
+ private:
+  std::istream& in_;
+  std::string path_;
+};
+
+/// Inflates a zlib (or gzip) stream read from `in`.
+class Zlib_source final : public Byte_source {
+ public:
+  Zlib_source(std::istream& in, const std::string& path);
+  ~Zlib_source() override;
+  Zlib_source(const Zlib_source&) = delete;
+  Zlib_source& operator=(const Zlib_source&) = delete;
+  std::size_t read(unsigned char* out, std::size_t n) override;
+  void expect_end() override;
+
+ private:
+  std::istream& in_;
+  std::string path_;
+  std::vector<unsigned char> input_;
+  z_stream zs_;
+  bool stream_end_ = false, input_eof_ = false;
+};
+
+/// Decodes one word of T stored little- or big-endian into a double.
+template <class T, bool Big_endian>
+double decode_word(const unsigned char* p) {
+  constexpr std::size_t n = sizeof(T);
+  std::uint64_t bits = 0;
+  for (std::size_t i = 0; i < n; ++i) bits |= std::uint64_t(p[Big_endian ? n - 1 - i : i]) << (8 * i);
+  if constexpr (std::is_same_v<T, float>) {
+    const std::uint32_t b32 = static_cast<std::uint32_t>(bits);
+    float f;
+    std::memcpy(&f, &b32, sizeof f);
+    return f;
+  } else if constexpr (std::is_same_v<T, double>) {
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+  } else if constexpr (std::is_signed_v<T>) {
+    using U = std::make_unsigned_t<T>;
+    return double(static_cast<T>(static_cast<U>(bits)));
+  } else {
+    return double(static_cast<T>(bits));
+  }
+}
+
+using Word_decoder = double (*)(const unsigned char*);
+
+/// A scalar value type of a file: its size and decoder, by kind and byte order.
+enum class Value_kind { unsigned_int, signed_int, floating };
+/// The decoder of `bytes`-byte words of `kind` (nullptr when unsupported: 1/2/4/8-byte
+/// integers, 4/8-byte floats are).
+Word_decoder pick_word_decoder(Value_kind kind, std::size_t bytes, bool big_endian);
+
+/// Decodes `count` words of `word_size` bytes from `src` into `builder`; Input_error when the
+/// data ends early or continues past the declared words.
+void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
+                    Word_decoder decode, Volume_builder& builder);
+
+/// Whether this machine stores words most significant byte first (the libraries that convert
+/// to the host's order then need the host's decoder).
+bool host_big_endian();
+
+/// Case-insensitive suffix test.
+bool has_suffix_nocase(const std::string& s, const std::string& suffix);
+
+// The readers of the other files of src/io, chosen by read_voxel_image.
+Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info);
+Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& sel, Image_info* info);
+Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info);
+Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info);
+/// The slices of a TIFF stack given as a folder (its .tif/.tiff files) or a pattern with '*'
+/// (the files it matches), in natural name order (slice2 before slice10).
+std::vector<std::string> tiff_slices(const std::string& folder_or_pattern);
+
+}  // namespace dlap::volume_detail
+
+#endif

@@ -1,0 +1,319 @@
+// The shared parts of the voxel-image readers (src/io/volume_io_internal.h): payloads are
+// decoded in chunks straight into the Binary_volume, so no buffer of the size of the image is
+// needed, and the only large allocation (the volume) is checked against the memory limit first.
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
+#include "volume_io_internal.h"
+
+namespace dlap {
+
+bool Voxel_selection::selects(double v) const {
+  if (labels.empty()) return lower <= v && v <= upper;
+  return std::find(labels.begin(), labels.end(), v) != labels.end();
+}
+
+std::string Voxel_selection::describe() const {
+  if (labels.empty()) return "[" + volume_detail::number_text(lower) + ", " + volume_detail::number_text(upper) + "]";
+  std::string s = labels.size() == 1 ? "label " : "labels ";
+  for (std::size_t i = 0; i < labels.size(); ++i) s += (i ? ", " : "") + volume_detail::number_text(labels[i]);
+  return s;
+}
+
+namespace volume_detail {
+
+void fail(const std::string& path, const std::string& problem) { throw Input_error(path + ": " + problem); }
+
+std::string dims_text(const std::array<int, 3>& d) {
+  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
+}
+
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+void check_selection(const std::string& path, const Voxel_selection& sel) {
+  if (std::isnan(sel.lower) || std::isnan(sel.upper) || sel.lower > sel.upper)
+    fail(path, "invalid voxel selection [" + std::to_string(sel.lower) + ", " + std::to_string(sel.upper) +
+                   "] (need lower <= upper, no NaN)");
+  for (double label : sel.labels)
+    if (!std::isfinite(label)) fail(path, "invalid label " + std::to_string(label) + " in the voxel selection");
+}
+
+std::uintmax_t regular_file_size(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) fail(path, "cannot open: no such file");
+  if (!fs::is_regular_file(st)) fail(path, "cannot open: not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot open: " + ec.message());
+  return size;
+}
+
+void open_input(const std::string& path, std::ifstream& in) {
+  in.open(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
+}
+
+void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel) {
+  const double voxels = double(dims[0]) * double(dims[1]) * double(dims[2]);
+  check_memory(voxels * (Binary_volume<>::memory_bytes({1, 1, 1}) + extra_bytes_per_voxel),
+               path + ": a voxel image of " + dims_text(dims) + " voxels");
+}
+
+void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
+                        const std::string& what) {
+  if (!compressed && double(available) < needed)
+    fail(path, "truncated payload: " + std::to_string(available) + " bytes of voxel data instead of the " +
+                   std::to_string(std::uintmax_t(needed)) + " of " + what);
+  if (compressed && double(available) * 1032.0 + 64.0 < needed)
+    fail(path, "truncated compressed payload: " + std::to_string(available) + " bytes of compressed data cannot hold the " +
+                   std::to_string(std::uintmax_t(needed)) + " bytes of " + what + " (deflate expands at most 1032 times)");
+}
+
+int checked_dimension(const std::string& path, const std::string& field, long long value) {
+  if (value <= 0) fail(path, field + " = " + std::to_string(value) + " must be positive");
+  if (value > std::numeric_limits<int>::max())
+    fail(path, field + " = " + std::to_string(value) + " overflows (largest dimension: " +
+                   std::to_string(std::numeric_limits<int>::max()) + ")");
+  return int(value);
+}
+
+bool host_big_endian() {
+  const std::uint16_t probe = 1;
+  unsigned char first;
+  std::memcpy(&first, &probe, 1);
+  return first == 0;
+}
+
+bool has_suffix_nocase(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) !=
+        std::tolower(static_cast<unsigned char>(suffix[i])))
+      return false;
+  return true;
+}
+
+// ------------------------------------------------------------------ geometry
+Axis_map resolve_geometry(const std::string& path, const File_geometry& g, const std::array<int, 3>& file_dims,
+                          Image_info& info) {
+  constexpr double pi = 3.14159265358979323846;
+  Axis_map map;
+  std::array<double, 3> length{};
+  std::array<bool, 3> used{false, false, false};
+  bool aligned = true;
+  double largest_angle = 0;
+  for (int a = 0; a < 3; ++a) {
+    const auto& v = g.axis[a];
+    length[a] = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(length[a] > 0) || !std::isfinite(length[a]))
+      fail(path, "voxel axis " + std::to_string(a) + " has length " + number_text(length[a]) +
+                     " (the voxel size must be positive and finite)");
+    int best = 0;
+    for (int b = 1; b < 3; ++b)
+      if (std::abs(v[b]) > std::abs(v[best])) best = b;
+    const double angle = std::acos(std::min(1.0, std::abs(v[best]) / length[a])) * 180.0 / pi;
+    largest_angle = std::max(largest_angle, angle);
+    if (used[best]) aligned = false;  // two voxel axes along one world axis: degenerate or oblique
+    used[best] = true;
+    map.to[a] = best;
+    map.flip[a] = v[best] < 0;
+  }
+  for (double o : g.origin)
+    if (!std::isfinite(o)) fail(path, "the origin is not finite");
+  // Round-off of a stored rotation matrix is about 1e-7 in single precision: 1e-4 degrees.
+  if (largest_angle > 1e-4) aligned = false;
+  info.largest_axis_angle = largest_angle;
+  info.axis_aligned = aligned;
+  if (!aligned) {
+    info.spacing = length;
+    info.origin = {0, 0, 0};
+    return Axis_map{};
+  }
+  for (int a = 0; a < 3; ++a) {
+    const int b = map.to[a];
+    info.spacing[b] = length[a];
+    // The volume's first voxel along b is the file's last one along a when the axis is flipped.
+    info.origin[b] = g.origin[b] + (map.flip[a] ? -length[a] * double(file_dims[a] - 1) : 0.0);
+  }
+  return map;
+}
+
+// ------------------------------------------------------------------ the volume being filled
+namespace {
+std::array<int, 3> mapped_dims(const std::array<int, 3>& file_dims, const Axis_map& map) {
+  std::array<int, 3> d{};
+  for (int a = 0; a < 3; ++a) d[map.to[a]] = file_dims[a];
+  return d;
+}
+}  // namespace
+
+Volume_builder::Volume_builder(const std::string& path, const std::array<int, 3>& file_dims,
+                               const Voxel_selection& sel, const Axis_map& map)
+    : path_(path), sel_(sel), map_(map), file_dims_(file_dims), volume_({0, 0, 0}, mapped_dims(file_dims, map), 1.0) {
+  const std::array<int, 3>& d = volume_.dims();
+  const std::array<std::size_t, 3> volume_stride{1, std::size_t(d[0]), std::size_t(d[0]) * std::size_t(d[1])};
+  for (int a = 0; a < 3; ++a) stride_[a] = volume_stride[map_.to[a]];
+}
+
+std::size_t Volume_builder::target_index() const {
+  std::size_t index = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t i = std::size_t(map_.flip[a] ? file_dims_[a] - 1 - at_[a] : at_[a]);
+    index += i * stride_[a];
+  }
+  return index;
+}
+
+void Volume_builder::push(double value) {
+  if (!std::isfinite(value))
+    fail(path_, "voxel (" + std::to_string(at_[0]) + ", " + std::to_string(at_[1]) + ", " + std::to_string(at_[2]) +
+                    ") has the non-finite value " + std::to_string(value));
+  min_ = std::min(min_, value);
+  max_ = std::max(max_, value);
+  if (sel_.selects(value)) {
+    volume_.set_at(map_.identity() ? next_ : target_index(), true);
+    ++selected_;
+  }
+  ++next_;
+  if (++at_[0] == file_dims_[0]) {
+    at_[0] = 0;
+    if (++at_[1] == file_dims_[1]) {
+      at_[1] = 0;
+      ++at_[2];
+    }
+  }
+}
+
+Binary_volume<> Volume_builder::finish(const std::string& format, Image_info* info) {
+  if (info) {
+    info->format = format;
+    info->dims = volume_.dims();
+    info->min_value = min_;
+    info->max_value = max_;
+    info->selected_voxels = selected_;
+  }
+  return std::move(volume_);
+}
+
+// ------------------------------------------------------------------ payload byte sources
+std::size_t File_source::read(unsigned char* out, std::size_t n) {
+  in_.read(reinterpret_cast<char*>(out), std::streamsize(n));
+  return std::size_t(in_.gcount());
+}
+
+void File_source::expect_end() {
+  std::size_t extra = 0;
+  char buffer[4096];
+  while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) extra += std::size_t(in_.gcount());
+  if (extra > 0)
+    fail(path_, "payload longer than declared: " + std::to_string(extra) +
+                    " bytes follow the declared voxels (wrong dimensions?)");
+}
+
+Zlib_source::Zlib_source(std::istream& in, const std::string& path) : in_(in), path_(path), input_(chunk_bytes) {
+  std::memset(&zs_, 0, sizeof zs_);
+  if (inflateInit2(&zs_, 15 + 32) != Z_OK) fail(path_, "cannot initialise zlib");
+}
+
+Zlib_source::~Zlib_source() { inflateEnd(&zs_); }
+
+std::size_t Zlib_source::read(unsigned char* out, std::size_t n) {
+  zs_.next_out = out;
+  zs_.avail_out = static_cast<uInt>(n);
+  while (zs_.avail_out > 0 && !stream_end_) {
+    if (zs_.avail_in == 0 && !input_eof_) {
+      in_.read(reinterpret_cast<char*>(input_.data()), std::streamsize(input_.size()));
+      zs_.next_in = input_.data();
+      zs_.avail_in = static_cast<uInt>(in_.gcount());
+      if (zs_.avail_in == 0) input_eof_ = true;
+    }
+    const uInt in_before = zs_.avail_in, out_before = zs_.avail_out;
+    const int r = inflate(&zs_, Z_NO_FLUSH);
+    if (r == Z_STREAM_END) {
+      stream_end_ = true;
+    } else if (r == Z_NEED_DICT || r == Z_DATA_ERROR || r == Z_STREAM_ERROR) {
+      fail(path_, std::string("corrupt zlib stream in the payload (") + (zs_.msg ? zs_.msg : "bad data") + ")");
+    } else if (r == Z_MEM_ERROR) {
+      throw Resource_error(path_ + ": zlib ran out of memory");
+    } else if (zs_.avail_in == in_before && zs_.avail_out == out_before && input_eof_) {
+      // Z_BUF_ERROR (or no progress) with the input exhausted: the stream was cut.
+      fail(path_, "truncated compressed payload: the zlib stream ends before its end marker after " +
+                      std::to_string(zs_.total_out) + " decompressed bytes");
+    }
+  }
+  return n - zs_.avail_out;
+}
+
+void Zlib_source::expect_end() {
+  unsigned char probe;
+  if (!stream_end_ && read(&probe, 1) == 1)
+    fail(path_, "payload longer than declared: the zlib stream holds more bytes than the declared voxels "
+                "(wrong dimensions?)");
+  std::size_t trailing = zs_.avail_in;
+  char buffer[4096];
+  while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) trailing += std::size_t(in_.gcount());
+  if (trailing > 0) fail(path_, std::to_string(trailing) + " bytes of unexpected data follow the zlib stream");
+}
+
+// ------------------------------------------------------------------ words
+namespace {
+template <class T>
+Word_decoder decoder_of(bool big_endian) {
+  return big_endian ? &decode_word<T, true> : &decode_word<T, false>;
+}
+}  // namespace
+
+Word_decoder pick_word_decoder(Value_kind kind, std::size_t bytes, bool big_endian) {
+  switch (kind) {
+    case Value_kind::unsigned_int:
+      if (bytes == 1) return decoder_of<std::uint8_t>(big_endian);
+      if (bytes == 2) return decoder_of<std::uint16_t>(big_endian);
+      if (bytes == 4) return decoder_of<std::uint32_t>(big_endian);
+      if (bytes == 8) return decoder_of<std::uint64_t>(big_endian);
+      break;
+    case Value_kind::signed_int:
+      if (bytes == 1) return decoder_of<std::int8_t>(big_endian);
+      if (bytes == 2) return decoder_of<std::int16_t>(big_endian);
+      if (bytes == 4) return decoder_of<std::int32_t>(big_endian);
+      if (bytes == 8) return decoder_of<std::int64_t>(big_endian);
+      break;
+    case Value_kind::floating:
+      if (bytes == 4) return decoder_of<float>(big_endian);
+      if (bytes == 8) return decoder_of<double>(big_endian);
+      break;
+  }
+  return nullptr;
+}
+
+void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
+                    Word_decoder decode, Volume_builder& builder) {
+  std::vector<unsigned char> buffer(chunk_bytes);
+  const std::size_t total = count * word_size;  // fits: check_volume_memory was called
+  std::size_t done = 0;
+  while (done < total) {
+    const std::size_t want = std::min(chunk_bytes, total - done);
+    const std::size_t got = src.read(buffer.data(), want);
+    const std::size_t words = got / word_size;
+    for (std::size_t w = 0; w < words; ++w) builder.push(decode(buffer.data() + w * word_size));
+    done += got;
+    if (got < want)
+      fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
+                     std::to_string(total) + " declared (" + std::to_string(count) + " voxels of " +
+                     std::to_string(word_size) + " byte" + (word_size > 1 ? "s" : "") + ")");
+  }
+  src.expect_end();
+}
+
+}  // namespace volume_detail
+}  // namespace dlap
