@@ -12,8 +12,24 @@
 
 namespace dlap::cli {
 
+namespace {
+std::vector<const Input_options*>& registered_inputs() {
+  static std::vector<const Input_options*> all;
+  return all;
+}
+}  // namespace
+
+void forget_registered_inputs() { registered_inputs().clear(); }
+
+const Input_options* each_label_request() {
+  for (const Input_options* o : registered_inputs())
+    if (o->command && o->command->parsed() && o->each_label) return o;
+  return nullptr;
+}
+
 void add_input_options(CLI::App& command, Input_options& o) {
   o.command = &command;
+  registered_inputs().push_back(&o);
   auto* shape = command.add_option("--shape", o.shape, "built-in implicit shape")
                     ->check(CLI::IsMember({"sphere", "ellipsoid", "torus", "goursat"}))
                     ->group("Input");
@@ -44,6 +60,11 @@ void add_input_options(CLI::App& command, Input_options& o) {
   auto* labels = command.add_option("--labels", o.labels, "image: the voxels of any of these values: L1,L2,...")
                      ->delimiter(',')->group("Image");
   label->excludes(labels);
+  auto* each = command.add_flag("--each-label", o.each_label,
+                                "image: run once per nonzero label; outputs are named FILE_labelL.EXT, --json prints one "
+                                "object per line")
+                   ->group("Image");
+  each->excludes(label)->excludes(labels);
   command.add_option("--spacing", o.spacing,
                      "image: voxel size S or SX,SY,SZ, replacing the file's (default: the file's, else 1 = voxel units)")
       ->expected(1, 3)->delimiter(',')->group("Image");
@@ -195,9 +216,10 @@ void check_input_kind(const Input_options& o) {
   }
   const bool image = !o.input.empty() && !is_mesh_file(o.input);
   if (!image)
-    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--spacing", "--origin"},
+    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--each-label", "--spacing", "--origin"},
                  "it applies to a voxel image (--input with an image file)");
-  if (!o.labels.empty()) reject_flags(o, {"--lower", "--upper"}, "--label/--labels select the voxels already");
+  if (!o.labels.empty() || o.each_label)
+    reject_flags(o, {"--lower", "--upper"}, "--label/--labels/--each-label select the voxels already");
   if (o.spacing.size() == 2) throw Input_error("--spacing: give one voxel size S or three, SX,SY,SZ");
   if (image && o.h && !o.spacing.empty()) throw Input_error("--h and --spacing both give the voxel size: give one");
   if (!image || o.raw_dims.empty())
@@ -250,6 +272,24 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
 
 }  // namespace
 
+std::vector<double> image_labels(const Input_options& o) {
+  check_input_kind(o);
+  Image_info info;
+  if (!o.raw_dims.empty())
+    read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type), o.big_endian, {}, &info);
+  else
+    read_voxel_image(o.input, {}, &info);
+  if (info.values.empty())
+    throw Input_error(o.input + ": --each-label needs a label image (integer values, at most " +
+                      std::to_string(Image_info::max_listed_values) + " distinct ones); its values range over [" +
+                      shorten(info.min_value) + ", " + shorten(info.max_value) + "]: use --lower/--upper");
+  std::vector<double> labels;
+  for (double v : info.values)
+    if (v != 0) labels.push_back(v);
+  if (labels.empty()) throw Input_error(o.input + ": --each-label: the image holds no nonzero label");
+  return labels;
+}
+
 void report_length_unit(nlohmann::json& summary, const Loaded_input& in) {
   summary["length_unit"] = in.length_unit.empty() ? "unknown" : in.length_unit;
 }
@@ -297,7 +337,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
         throw Input_error(o.input + ": no voxel has a value in " + selection.describe() + " (the image's values range over [" +
                           shorten(info.min_value) + ", " + shorten(info.max_value) + "]; choose --lower/--upper or --label)");
       place_image(in, o, info, progress);
-      in.description = "image " + o.input + " (" + info.format + ")";
+      in.description = "image " + o.input + " (" + info.format + ")" + (o.labels.empty() ? "" : ", " + selection.describe());
     }
     return in;
   }

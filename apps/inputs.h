@@ -34,6 +34,7 @@ struct Input_options {
   std::string input;
   double lower = 1.0, upper = std::numeric_limits<double>::infinity();
   std::vector<double> labels;    // --label / --labels: the union of these values
+  bool each_label = false;       // --each-label: the command once per nonzero label (main.cpp)
   std::vector<double> spacing;   // --spacing: 1 or 3 voxel sizes (images)
   std::vector<double> origin;    // --origin: centre of voxel (0, 0, 0) (images)
   std::vector<int> raw_dims;
@@ -46,6 +47,17 @@ struct Input_options {
 };
 
 void add_input_options(CLI::App& command, Input_options& options);
+
+/// The input flags of the subcommand the command line chose, when they ask for --each-label
+/// (main.cpp then runs the command once per label); nullptr otherwise.
+const Input_options* each_label_request();
+/// Forgets the input flags registered so far (before a command line is parsed anew).
+void forget_registered_inputs();
+
+/// The nonzero labels of the image of `options` (its distinct values but 0). Throws
+/// Input_error when the image is not a label image (non-integer values, or more than
+/// Image_info::max_listed_values distinct values) or has no nonzero label.
+std::vector<double> image_labels(const Input_options& options);
 
 /// A length (power 1) or an area, such as t (power 2), given on the command line as NUMBER (in
 /// the input's units) or NUMBERvox (power 1) / NUMBERvox2 (power 2): in voxels of side h.

@@ -3,16 +3,70 @@
 // (see doc/errors.md).
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/interrupt.h"
+#include "inputs.h"
+
+namespace {
+
+/// FILE.EXT -> FILE_labelL.EXT (the output of one label of --each-label).
+std::string labelled_name(const std::string& path, const std::string& label) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "_label" + label;
+  return path.substr(0, dot) + "_label" + label + path.substr(dot);
+}
+
+/// The command line of one label of --each-label: the flag replaced by --label L, the
+/// output renamed.
+std::vector<std::string> label_arguments(const std::vector<std::string>& args, const std::string& label) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--each-label") continue;
+    if ((a == "-o" || a == "--output") && i + 1 < args.size()) {
+      out.push_back(a);
+      out.push_back(labelled_name(args[++i], label));
+    } else if (a.rfind("--output=", 0) == 0) {
+      out.push_back("--output=" + labelled_name(a.substr(9), label));
+    } else {
+      out.push_back(a);
+    }
+  }
+  out.push_back("--label");
+  out.push_back(label);
+  return out;
+}
+
+std::string label_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+int run_dlap(const std::vector<std::string>& args, bool allow_each_label);
+
+}  // namespace
 
 int main(int argc, char** argv) {
   dlap::install_interrupt_handlers();  // SIGINT/SIGTERM: remove temporaries, exit 130/143
+  return run_dlap(std::vector<std::string>(argv, argv + argc), true);
+}
+
+namespace {
+
+int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
+  dlap::cli::forget_registered_inputs();
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  const int argc = int(argv.size());
   CLI::App app{"dlap: Laplace-Beltrami operator and differential geometry on digital surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "dlap " DLAP_VERSION_STRING);
@@ -25,7 +79,7 @@ int main(int argc, char** argv) {
     commands.push_back(dlap::cli::add_study_command(app));
     commands.push_back(dlap::cli::add_spectrum_command(app));
     commands.push_back(dlap::cli::add_reproduce_command(app));
-    app.parse(argc, argv);
+    app.parse(argc, argv.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
@@ -34,6 +88,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
+    if (const dlap::cli::Input_options* each = allow_each_label ? dlap::cli::each_label_request() : nullptr) {
+      const std::vector<double> labels = dlap::cli::image_labels(*each);
+      for (std::size_t k = 0; k < labels.size(); ++k) {
+        const std::string label = label_text(labels[k]);
+        if (!each->command->count("--quiet"))
+          std::cerr << "[dlap] label " << label << " (" << k + 1 << " of " << labels.size() << ")" << std::endl;
+        const int code = run_dlap(label_arguments(args, label), false);
+        if (code != 0) return code;
+      }
+      return 0;
+    }
     for (const auto& command : commands) {
       const int code = command();
       if (code >= 0) return code;
@@ -53,3 +118,5 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace

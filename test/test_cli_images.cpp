@@ -8,6 +8,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -91,6 +92,38 @@ TEST_F(Cli_images, LabelsAreSelectedOneOrSeveral) {
   const Result mesh = run("surface --shape sphere --label 1", &err);
   EXPECT_EQ(mesh.code, 2);
   EXPECT_NE(err.find("--label does not apply here"), std::string::npos) << err;
+}
+
+TEST_F(Cli_images, EachLabelRunsOncePerLabelWithItsOwnOutput) {
+  const std::string path = nifti("labels.nii", {1, 1, 1});
+  const std::string off = (dir_ / "part.off").string();
+  const Result r = run("surface --quiet --json --input " + path + " --each-label -o " + off);
+  ASSERT_EQ(r.code, 0);
+  std::istringstream lines(r.out);
+  std::string first, second, extra;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_FALSE(std::getline(lines, extra));
+  EXPECT_EQ(nlohmann::json::parse(first)["surfels"], 94);
+  EXPECT_EQ(nlohmann::json::parse(second)["surfels"], 24);
+  EXPECT_NE(nlohmann::json::parse(second)["input"].get<std::string>().find("label 2"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "part_label1.off"));
+  EXPECT_TRUE(fs::exists(dir_ / "part_label2.off"));
+  EXPECT_FALSE(fs::exists(dir_ / "part.off"));
+  // A grey-level image (floats) is not a label image.
+  std::string header = dlap::test::metaimage_header(dims, "", "LOCAL");
+  header.replace(header.find("MET_UCHAR"), 9, "MET_FLOAT");
+  std::string values;
+  for (int i = 0; i < 9 * 9 * 9; ++i) dlap::test::append(values, float(i % 10) * 0.25f);
+  const std::string grey = (dir_ / "grey.mha").string();
+  dlap::test::write_file(grey, header + values);
+  std::string err;
+  EXPECT_EQ(run("surface --input " + grey + " --each-label", &err).code, 2);
+  EXPECT_NE(err.find("--each-label needs a label image"), std::string::npos) << err;
+  EXPECT_NE(err.find("range over [0, 2.25]"), std::string::npos) << err;
+  const std::string ramp = path;
+  EXPECT_EQ(run("surface --input " + ramp + " --each-label --lower 3", &err).code, 2);
+  EXPECT_NE(err.find("--lower does not apply here"), std::string::npos) << err;
 }
 
 TEST_F(Cli_images, AnisotropicAndObliqueGridsAreRefusedWithWhatToDo) {

@@ -135,6 +135,29 @@ TEST_F(Image_formats, EveryFormatWrittenFromItsSpecificationGivesTheSameVoxels) 
   }
 }
 
+TEST_F(Image_formats, NrrdEncodingsByteOrdersAndDetachedData) {
+  // Big-endian 16-bit raw (dlap's streaming decoder), ASCII (teem's), a detached header (teem's).
+  std::string big, ascii;
+  for (std::uint8_t v : image_bytes()) {
+    big.push_back(char(0x01));  // 256 + v: the high byte first
+    big.push_back(char(v));
+    ascii += std::to_string(int(v)) + (ascii.size() % 50 ? " " : "\n");
+  }
+  const std::string sizes = "sizes: " + std::to_string(X) + " " + std::to_string(Y) + " " + std::to_string(Z) + "\n";
+  write_file(file("big.nrrd"), "NRRD0004\ntype: ushort\ndimension: 3\n" + sizes + "endian: big\nencoding: raw\n\n" + big);
+  write_file(file("ascii.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\n" + sizes + "encoding: ascii\n\n" + ascii);
+  write_file(file("split.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\n" + sizes + "encoding: raw\ndata file: split.raw\n\n");
+  write_file(file("split.raw"), payload());
+  Image_info info;
+  expect_image(read_voxel_image(file("big.nrrd"), {257}, &info));
+  EXPECT_EQ(info.min_value, 256);
+  EXPECT_EQ(info.max_value, 259);
+  expect_image(read_voxel_image(file("ascii.nrrd"), {}, &info));
+  EXPECT_EQ(info.format, "NRRD ASCII");  // teem's name of the encoding
+  expect_image(read_voxel_image(file("split.nhdr"), {}, &info));
+  EXPECT_EQ(info.format, "NRRD raw");
+}
+
 TEST_F(Image_formats, LabelsSelectTheirUnion) {
   write_file(file("labels.nii"), nifti1_bytes({1, 1, 1}));
   const Voxel_selection two_and_three = Voxel_selection::labels_of({2, 3});
@@ -399,7 +422,13 @@ TEST_F(Image_formats, BadFilesGiveErrorsThatNameTheProblem) {
   expect_input_error([&] { read_voxel_image(file("4d.nii")); }, "dlap reads one 3-D volume");
 
   write_file(file("short.nrrd"), nrrd_bytes("raw", "").substr(0, 200));
-  expect_input_error([&] { read_voxel_image(file("short.nrrd")); }, "short.nrrd: cannot read the voxel data");
+  expect_input_error([&] { read_voxel_image(file("short.nrrd")); }, "short.nrrd: truncated payload");
+  write_file(file("corrupt.nrrd"), nrrd_bytes("gzip", "").substr(0, 150) + std::string(40, 'x'));
+  expect_input_error([&] { read_voxel_image(file("corrupt.nrrd")); }, "corrupt.nrrd: corrupt zlib stream");
+  write_file(file("short.nhdr"), std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 13 11 9\n"
+                                 "encoding: raw\ndata file: short.raw\n\n"));
+  write_file(file("short.raw"), payload().substr(0, 100));
+  expect_input_error([&] { read_voxel_image(file("short.nhdr")); }, "short.nhdr: cannot read the voxel data");
   write_file(file("bad.nrrd"), "NRRD0004\ntype: banana\n\n");
   expect_input_error([&] { read_voxel_image(file("bad.nrrd")); }, "not a readable NRRD file");
   write_file(file("text.nrrd"), "0\n\n");  // teem alone would read a plain-text image

@@ -1,11 +1,15 @@
 // NRRD (.nrrd, or a detached .nhdr header), read with teem's nrrd library, the format's
 // reference implementation: every encoding it knows (raw, gzip, bzip2, ascii, hex) and
 // detached data files. The geometry is `space directions` and `space origin` when the file
-// has a space, else the per-axis `spacings`.
+// has a space, else the per-axis `spacings`. Raw and gzip data attached to the header (the
+// common case) are decoded here, streamed into the volume like a .vol payload: no buffer of
+// the image's size, and teem's error path for a corrupt gzip stream (which leaks it) is
+// never taken.
 #include <teem/nrrd.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <mutex>
 
@@ -43,6 +47,24 @@ Value_kind kind_of(int type, std::size_t& bytes) {
   }
 }
 
+/// Where the attached data starts when dlap can stream it itself (raw or gzip encoding, data
+/// after the header's blank line, no line or byte skip); -1 otherwise (teem reads it).
+long long attached_data_offset(const std::string& path, const std::string& encoding) {
+  if (encoding != "raw" && encoding != "gzip") return -1;
+  std::ifstream in;
+  open_input(path, in);
+  std::string header, line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) return static_cast<long long>(in.tellg());
+    for (const char* key : {"data file:", "datafile:", "line skip:", "lineskip:", "byte skip:", "byteskip:"})
+      if (line.rfind(key, 0) == 0) return -1;
+    if (header.size() + line.size() > (std::size_t(1) << 20)) return -1;
+    header += line;
+  }
+  return -1;
+}
+
 using Nrrd_ptr = std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)>;
 using Io_ptr = std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)>;
 
@@ -76,7 +98,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   std::size_t bytes = 0;
   const Value_kind kind = kind_of(h.type, bytes);
   if (bytes == 0) fail(path, "unsupported NRRD type (block): scalar integers and floats are read");
-  check_volume_memory(path, dims, double(bytes));  // teem reads the data into its own buffer
+  check_volume_memory(path, dims, double(bytes));  // teem may read the data into its own buffer
 
   Image_info local;
   Image_info& out = info ? *info : local;
@@ -103,13 +125,32 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   const Axis_map map = resolve_geometry(path, g, dims, out);
   const std::string encoding = io->encoding ? io->encoding->name : "?";
 
+  Volume_builder builder(path, dims, sel, map);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  const long long offset = attached_data_offset(path, encoding);
+  if (offset >= 0) {
+    const bool big_endian = bytes > 1 && io->endian == airEndianBig;
+    std::ifstream in;
+    open_input(path, in);
+    in.seekg(std::streamoff(offset));
+    const std::uintmax_t size = regular_file_size(path);
+    check_payload_fits(path, size > std::uintmax_t(offset) ? size - std::uintmax_t(offset) : 0,
+                       double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels");
+    const Word_decoder decode = pick_word_decoder(kind, bytes, big_endian);
+    if (encoding == "gzip") {
+      Zlib_source src(in, path);
+      decode_payload(path, src, count, bytes, decode, builder);
+    } else {
+      File_source src(in, path);
+      decode_payload(path, src, count, bytes, decode, builder);
+    }
+    return builder.finish("NRRD " + encoding, info);
+  }
   Nrrd_ptr image(nrrdNew(), nrrdNuke);
   if (nrrdLoad(image.get(), path.c_str(), nullptr) || !image->data)
     fail(path, "cannot read the voxel data: " + teem_error());
   const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());  // teem swaps to the host's order
-  Volume_builder builder(path, dims, sel, map);
   const unsigned char* data = static_cast<const unsigned char*>(image->data);
-  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * bytes));
   return builder.finish("NRRD " + encoding, info);
 }

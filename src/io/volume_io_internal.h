@@ -81,6 +81,10 @@ class Volume_builder {
   std::array<std::size_t, 3> stride_{};  // volume index step per file axis
   Binary_volume<> volume_;
   std::array<int, 3> at_{0, 0, 0};  // file index of the next value
+  void note_value(double value);
+  std::vector<double> values_;  // distinct integer values seen, sorted, until too many
+  bool listing_values_ = true;
+  double last_value_ = std::numeric_limits<double>::quiet_NaN();
   std::size_t next_ = 0, selected_ = 0;
   double min_ = std::numeric_limits<double>::infinity();
   double max_ = -std::numeric_limits<double>::infinity();

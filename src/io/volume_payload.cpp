@@ -175,12 +175,32 @@ std::size_t Volume_builder::target_index() const {
   return index;
 }
 
+void Volume_builder::note_value(double value) {
+  // Label images come in long runs of one value: the last one is checked first.
+  if (!listing_values_ || value == last_value_) return;
+  last_value_ = value;
+  if (value != std::floor(value)) {
+    listing_values_ = false;
+    values_.clear();
+    return;
+  }
+  const auto at = std::lower_bound(values_.begin(), values_.end(), value);
+  if (at != values_.end() && *at == value) return;
+  if (values_.size() == Image_info::max_listed_values) {
+    listing_values_ = false;
+    values_.clear();
+    return;
+  }
+  values_.insert(at, value);
+}
+
 void Volume_builder::push(double value) {
   if (!std::isfinite(value))
     fail(path_, "voxel (" + std::to_string(at_[0]) + ", " + std::to_string(at_[1]) + ", " + std::to_string(at_[2]) +
                     ") has the non-finite value " + std::to_string(value));
   min_ = std::min(min_, value);
   max_ = std::max(max_, value);
+  note_value(value);
   if (sel_.selects(value)) {
     volume_.set_at(map_.identity() ? next_ : target_index(), true);
     ++selected_;
@@ -202,6 +222,7 @@ Binary_volume<> Volume_builder::finish(const std::string& format, Image_info* in
     info->min_value = min_;
     info->max_value = max_;
     info->selected_voxels = selected_;
+    info->values = values_;
   }
   return std::move(volume_);
 }

@@ -94,6 +94,11 @@ struct Image_info {
   /// @}
   /// Number of voxels selected into the object.
   std::size_t selected_voxels = 0;
+  /// The distinct values of the image in increasing order, when it has at most
+  /// `max_listed_values` of them, all integers (a label image); empty otherwise.
+  std::vector<double> values;
+  /// The most distinct values `values` lists.
+  static constexpr std::size_t max_listed_values = 4096;
 };
 
 /// Reads a voxel image, choosing the format by the file name (see the top of this file).
