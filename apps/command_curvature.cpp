@@ -47,7 +47,7 @@ struct Curvature_command {
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
-    report_length_unit(summary, in);
+    report_input_geometry(summary, in);
     const Mean_curvature_parameters parameters = flags.resolve(h, report_length_scale(summary, input, surface));
     if (!in.shape && !in.mesh)
       summary["units"] = !in.length_unit.empty() ? "1/" + in.length_unit + " (the file's unit)"

@@ -75,7 +75,7 @@ struct Laplace_command {
     // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},
                               {"normals", normals}, {"extension", ext}, {"method", method}};
-    report_length_unit(summary, in);
+    report_input_geometry(summary, in);
     const double length_scale = report_length_scale(summary, input, surface);
     const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, length_scale, progress);
     if (normals == "ii") summary["radius"] = info.radius;

@@ -47,7 +47,7 @@ struct Normals_command {
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", surface.number_of_surfels()},
                               {"estimator", estimator}};
-    report_length_unit(summary, in);
+    report_input_geometry(summary, in);
     const double start = progress.seconds();
     const Named_parameters np = parameters(h, report_length_scale(summary, input, surface));
     auto ii_curvature = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;

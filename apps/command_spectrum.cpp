@@ -98,7 +98,7 @@ struct Spectrum_command {
                         " surfels, so at most " + std::to_string(n - 1) + " eigenpairs");
     const double h = surface.h();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"operator", operator_name}, {"count", count}};
-    report_length_unit(summary, in);
+    report_input_geometry(summary, in);
     const double L = report_length_scale(summary, input, surface);
 
     Eigenpairs e;

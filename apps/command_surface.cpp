@@ -78,7 +78,7 @@ struct Surface_command {
         {"trivial_area", double(mesh.number_of_faces()) * h * h},
         {"seconds", seconds},
     };
-    report_length_unit(summary, in);
+    report_input_geometry(summary, in);
 
     if (!output.output.empty()) {
       // Face properties as plain numbers so that PLY readers see them.
@@ -110,7 +110,7 @@ struct Surface_command {
       summary["dual_projected"] = dual_projected;
     }
 
-    summary["warnings"] = nlohmann::json::array();
+    if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();
     if (components > 1)
       add_warning(summary, std::to_string(components) + " connected components: several objects, or a step h too coarse for a thin part");
     print_warnings(summary);

@@ -1,10 +1,12 @@
 #include "inputs.h"
+#include "reports.h"
 
 #include <atomic>
 #include <iostream>
 #include <memory>
 
 #include "dlap/volume/digitization.h"
+#include "dlap/volume/resampling.h"
 #include "dlap/support/errors.h"
 #include "dlap/io/volume_io.h"
 #include "dlap/estimation/normal_estimation.h"
@@ -68,6 +70,10 @@ void add_input_options(CLI::App& command, Input_options& o) {
   command.add_option("--spacing", o.spacing,
                      "image: voxel size S or SX,SY,SZ, replacing the file's (default: the file's, else 1 = voxel units)")
       ->expected(1, 3)->delimiter(',')->group("Image");
+  command.add_flag("--resample", o.resample,
+                   "image: interpolate anisotropic voxels to cubes of the smallest voxel size (trilinear "
+                   "interpolation of the object, reported in the summary)")
+      ->group("Image");
   command.add_option("--origin", o.origin, "image: position X,Y,Z of the centre of the first voxel (default: the file's, else 0)")
       ->expected(3)->delimiter(',')->group("Image");
   command.add_option("--raw-dims", o.raw_dims, "raw image: dimensions X,Y,Z")->expected(3)->delimiter(',')->group("Image");
@@ -216,7 +222,7 @@ void check_input_kind(const Input_options& o) {
   }
   const bool image = !o.input.empty() && !is_mesh_file(o.input);
   if (!image)
-    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--each-label", "--spacing", "--origin"},
+    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--each-label", "--spacing", "--origin", "--resample"},
                  "it applies to a voxel image (--input with an image file)");
   if (!o.labels.empty() || o.each_label)
     reject_flags(o, {"--lower", "--upper"}, "--label/--labels/--each-label select the voxels already");
@@ -258,16 +264,28 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
   }
   const double smallest = std::min({spacing[0], spacing[1], spacing[2]});
   const double largest = std::max({spacing[0], spacing[1], spacing[2]});
-  if (largest > smallest * (1 + 1e-6))
+  const bool anisotropic = largest > smallest * (1 + 1e-6);
+  if (anisotropic && !o.resample)
     throw Input_error(o.input + ": anisotropic voxels " + size_text(spacing) + " (" + source +
-                      "): dlap's digital surfaces need cubic voxels for now; resample the image to cubes, or give "
-                      "--spacing S to treat the voxels as cubes of side S (which stretches the shape)");
+                      "): dlap's digital surfaces need cubic voxels for now; give --resample to interpolate the "
+                      "object to cubes of side " + shorten(smallest) + ", or --spacing S to treat the voxels as "
+                      "cubes of side S (which stretches the shape)");
+  if (!anisotropic) reject_flags(o, {"--resample"}, "the voxels are cubes already (" + size_text(spacing) + ")");
   std::array<double, 3> origin = info.axis_aligned ? info.origin : std::array<double, 3>{0, 0, 0};
   if (!o.origin.empty()) origin = {o.origin[0], o.origin[1], o.origin[2]};
-  in.volume.set_geometry(spacing[0], origin);
   in.length_unit = source == "--h" || source == "--spacing" ? "" : info.length_unit;
-  progress.step("voxel size " + size_text(spacing) + (in.length_unit.empty() ? "" : " " + in.length_unit) + " (" +
-                source + ")");
+  const std::string unit = in.length_unit.empty() ? "" : " " + in.length_unit;
+  progress.step("voxel size " + size_text(spacing) + unit + " (" + source + ")");
+  if (anisotropic) {
+    in.volume = resample_to_cubes(in.volume, spacing, smallest, origin);
+    in.resampled_from = {spacing[0], spacing[1], spacing[2]};
+    const std::array<int, 3>& d = in.volume.dims();
+    progress.step("resampled to cubes of " + shorten(smallest) + unit + " (trilinear interpolation of the object): " +
+                  std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]) + ", " +
+                  std::to_string(in.volume.count()) + " voxels inside");
+    return;
+  }
+  in.volume.set_geometry(spacing[0], origin);
 }
 
 }  // namespace
@@ -290,8 +308,15 @@ std::vector<double> image_labels(const Input_options& o) {
   return labels;
 }
 
-void report_length_unit(nlohmann::json& summary, const Loaded_input& in) {
+void report_input_geometry(nlohmann::json& summary, const Loaded_input& in) {
   summary["length_unit"] = in.length_unit.empty() ? "unknown" : in.length_unit;
+  if (!in.resampled_from.empty()) {
+    summary["resampled_from"] = in.resampled_from;
+    add_warning(summary, "the image's anisotropic voxels (" +
+                             size_text({in.resampled_from[0], in.resampled_from[1], in.resampled_from[2]}) +
+                             ") were resampled to cubes of side h by trilinear interpolation of the object "
+                             "(--resample): a fallback, not the anisotropic lattice of the method");
+  }
 }
 
 std::function<Eigen::Vector3d(const Eigen::Vector3d&)> Loaded_input::projection() const {

@@ -35,6 +35,7 @@ struct Input_options {
   double lower = 1.0, upper = std::numeric_limits<double>::infinity();
   std::vector<double> labels;    // --label / --labels: the union of these values
   bool each_label = false;       // --each-label: the command once per nonzero label (main.cpp)
+  bool resample = false;         // --resample: anisotropic voxels interpolated to cubes
   std::vector<double> spacing;   // --spacing: 1 or 3 voxel sizes (images)
   std::vector<double> origin;    // --origin: centre of voxel (0, 0, 0) (images)
   std::vector<int> raw_dims;
@@ -111,6 +112,8 @@ struct Loaded_input {
   std::shared_ptr<const Mesh_shape> mesh;       // mesh inputs
   /// Unit of the input's lengths when the file names one ("mm", "um", ...); empty otherwise.
   std::string length_unit;
+  /// The file's voxel sizes when the image was resampled to cubes (--resample); empty otherwise.
+  std::vector<double> resampled_from;
   /// ξ, when the true surface is known (implicit shape or mesh); empty for images.
   std::function<Eigen::Vector3d(const Eigen::Vector3d&)> projection() const;
 };
@@ -131,8 +134,9 @@ Loaded_input load_input(const Input_options& options, const Progress& progress);
 Digital_surface_options surface_options(const Input_options& options);
 
 /// Records the input's "length_unit" in a command's summary ("unknown" when no file says it):
-/// every length of the summary is in that unit, every area in its square.
-void report_length_unit(nlohmann::json& summary, const Loaded_input& in);
+/// every length of the summary is in that unit, every area in its square; and, for an image
+/// resampled to cubes (--resample), "resampled_from" (the file's voxel sizes) and a warning.
+void report_input_geometry(nlohmann::json& summary, const Loaded_input& in);
 
 /// The normals of --normals ii|true|trivial (ii with R = K L^(2/3) h^(1/3), K = `radius_k` or
 /// 1.5, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws

@@ -132,7 +132,19 @@ TEST_F(Cli_images, AnisotropicAndObliqueGridsAreRefusedWithWhatToDo) {
   const Result r = run("surface --input " + aniso, &err);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(err.find("anisotropic voxels 0.5 x 0.5 x 1 (the file's pixdim)"), std::string::npos) << err;
+  EXPECT_NE(err.find("give --resample to interpolate the object to cubes of side 0.5"), std::string::npos) << err;
   EXPECT_EQ(surface("--input " + aniso + " --label 1 --spacing 1")["surfels"], 94);  // the user's choice
+  // --resample: the 3 x 4 x 5 box of 0.5 x 0.5 x 1 voxels spans 4 along z: 9 cubes of 0.5, and
+  // one more at each end, where trilinear interpolation reaches 1/2 halfway: 3 x 4 x 11 cubes.
+  const nlohmann::json cubes = surface("--input " + aniso + " --label 1 --resample");
+  EXPECT_EQ(cubes["inside_voxels"], 3 * 4 * 11);
+  EXPECT_EQ(cubes["h"], 0.5);
+  EXPECT_EQ(cubes["resampled_from"], nlohmann::json::array({0.5, 0.5, 1.0}));
+  ASSERT_EQ(cubes["warnings"].size(), 1u);
+  EXPECT_NE(cubes["warnings"][0].get<std::string>().find("resampled to cubes"), std::string::npos);
+  const Result cubic = run("surface --input " + nifti("cubic.nii", {1, 1, 1}) + " --resample", &err);
+  EXPECT_EQ(cubic.code, 2);
+  EXPECT_NE(err.find("--resample does not apply here: the voxels are cubes already"), std::string::npos) << err;
 
   const dlap::test::Sform rotated{{{0.8f, -0.6f, 0, 0}, {0.6f, 0.8f, 0, 0}, {0, 0, 1, 0}}};
   const std::string oblique = nifti("oblique.nii", {1, 1, 1}, &rotated);

@@ -77,10 +77,11 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     // them): a .nrrd or .nhdr must start with the NRRD magic.
     std::ifstream in;
     open_input(path, in);
-    char magic[8] = {};
+    char magic[9] = {};
     in.read(magic, sizeof magic);
-    if (in.gcount() < 8 || std::string(magic, 7) != "NRRD000")
-      fail(path, "not a NRRD file (it must start with NRRD0001 ... NRRD0005)");
+    const bool known = in.gcount() == 9 && std::string(magic, 7) == "NRRD000" && magic[7] >= '1' && magic[7] <= '5' &&
+                       (magic[8] == '\n' || magic[8] == '\r');
+    if (!known) fail(path, "not a NRRD file (its first line must be NRRD0001 ... NRRD0005)");
   }
   std::lock_guard<std::mutex> lock(teem_mutex);
   nrrdStateVerboseIO = 0;
