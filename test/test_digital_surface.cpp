@@ -482,6 +482,53 @@ TEST(DigitalSurfaceClass, GridGeometry) {
   for (std::size_t i = 0; i < q.size(); ++i) EXPECT_EQ(surface.grid().half_lattice_point(q[i]), centroids[Digital_surface::face(i)]);
 }
 
+// ------------------------------------------------------------------ anisotropic voxels (#17 item 3)
+TEST(AnisotropicSurface, ABoxOfAnisotropicVoxelsHasItsExactAreaAndPlace) {
+  // 3 x 4 x 5 voxels of 0.5 x 1 x 2: a box of 1.5 x 4 x 10, area 2 (6 + 40 + 15) = 122.
+  const std::array<double, 3> spacing{0.5, 1.0, 2.0};
+  Binary_volume<> box({0, 0, 0}, {5, 6, 7}, spacing, {10, 20, 30});
+  for (int z = 1; z <= 5; ++z)
+    for (int y = 1; y <= 4; ++y)
+      for (int x = 1; x <= 3; ++x) box.set({x, y, z}, true);
+  EXPECT_FALSE(box.is_isotropic());
+  EXPECT_THROW(box.h(), Input_error);
+  EXPECT_EQ(box.center({1, 1, 1}), (std::array<double, 3>{10.5, 21, 32}));
+  Digital_surface surface(box);
+  EXPECT_EQ(surface.grid().spacing, spacing);
+  EXPECT_THROW(surface.h(), Input_error);
+  EXPECT_EQ(surface.number_of_surfels(), std::size_t(2 * (3 * 4 + 4 * 5 + 3 * 5)));
+  const Normals_info info = estimate_normals(surface, Normal_estimator::trivial);
+  EXPECT_DOUBLE_EQ(info.area, 122.0);
+  // The vertices span the box: voxel centres 1..3 along x at 10 + 0.5 x, faces half a voxel out.
+  std::array<double, 3> lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+  for (auto v : surface.mesh().vertices()) {
+    const Point_3& p = surface.mesh().point(v);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  }
+  EXPECT_EQ(lo, (std::array<double, 3>{10.25, 20.5, 31}));
+  EXPECT_EQ(hi, (std::array<double, 3>{11.75, 24.5, 41}));
+  // L = 3V/A with A = (2/3) of the digital area: 4.5 V / 122 for V = 60 voxels of 1 unit^3.
+  EXPECT_DOUBLE_EQ(surface.length_scale(), 4.5 * 60.0 / 122.0);
+  // What still needs cubes says so instead of using a wrong h.
+  EXPECT_THROW(estimate_normals(surface, Normal_estimator::ii), Input_error);
+}
+
+TEST(AnisotropicSurface, TheMeasuresOfTrueNormalsConvergeToTheSpheresArea) {
+  // μ = (area of the surfel) |n · n_s|: the area of the unit sphere digitized with voxels
+  // h x h x 2h tends to 4 pi, as with cubes (METHOD §3).
+  std::vector<double> errors;
+  for (double h : {0.08, 0.04, 0.02}) {
+    Digital_surface surface(gauss_digitize(test::unit_sphere(), std::array<double, 3>{h, h, 2 * h}));
+    const Normals_info info = set_true_normals(surface, test::unit_sphere());
+    errors.push_back(std::abs(info.area / (4 * M_PI) - 1));
+  }
+  EXPECT_LT(errors.back(), 2e-3);
+  EXPECT_LT(errors[2], errors[0]);
+  // The same sphere with cubes of the finest and the coarsest size bracket its length scale.
+  const double L = Digital_surface(gauss_digitize(test::unit_sphere(), std::array<double, 3>{0.02, 0.02, 0.04})).length_scale();
+  EXPECT_NEAR(L, 1.0, 0.03);
+}
+
 // What the old free functions reported by an invalid map is now an Input_error of the class.
 TEST(DigitalSurfaceClass, MissingDataIsAnInputError) {
   const Digital_surface empty;

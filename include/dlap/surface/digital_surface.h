@@ -240,7 +240,8 @@ inline std::uint32_t next_halfedge(std::uint32_t h) { return (h & ~std::uint32_t
 // the same pointel): a pointel with several umbrellas becomes several vertices. Fills the
 // target vertex of every halfedge and returns the vertex positions.
 inline std::vector<Point_3> umbrella_vertices(const std::vector<Surfel>& surfels, const std::vector<std::uint32_t>& opposite,
-                                              double h, const std::array<double, 3>& origin, std::vector<std::uint32_t>& target) {
+                                              const std::array<double, 3>& spacing, const std::array<double, 3>& origin,
+                                              std::vector<std::uint32_t>& target) {
   const std::size_t n = surfels.size();
   const std::uint32_t unassigned = ~std::uint32_t(0);
   target.assign(4 * n, unassigned);
@@ -257,7 +258,7 @@ inline std::vector<Point_3> umbrella_vertices(const std::vector<Surfel>& surfels
     p[s.axis] += 0.5 * s.sign;
     p[(s.axis + 1) % 3] += 0.5 * corner[0];
     p[(s.axis + 2) % 3] += 0.5 * corner[1];
-    points.emplace_back(origin[0] + h * p[0], origin[1] + h * p[1], origin[2] + h * p[2]);
+    points.emplace_back(origin[0] + spacing[0] * p[0], origin[1] + spacing[1] * p[1], origin[2] + spacing[2] * p[2]);
     std::uint32_t e = start;
     do {
       target[e] = v;
@@ -295,8 +296,8 @@ inline void wire_quad_mesh(const std::vector<Point_3>& points, const std::vector
 }
 
 // Step 5: the face properties centroid, trivial normal and surfel.
-inline void add_surfel_properties(const std::vector<Surfel>& surfels, double h, const std::array<double, 3>& origin,
-                                  Surface_mesh& mesh) {
+inline void add_surfel_properties(const std::vector<Surfel>& surfels, const std::array<double, 3>& spacing,
+                                  const std::array<double, 3>& origin, Surface_mesh& mesh) {
   auto centroids = mesh.add_property_map<Face_index, Point_3>(centroid_property).first;
   auto normals = mesh.add_property_map<Face_index, Vector_3>(trivial_normal_property).first;
   auto cells = mesh.add_property_map<Face_index, Surfel>(surfel_property).first;
@@ -305,7 +306,7 @@ inline void add_surfel_properties(const std::vector<Surfel>& surfels, double h, 
     const Face_index f{Surface_mesh::size_type(i)};
     std::array<double, 3> c{double(s.voxel[0]), double(s.voxel[1]), double(s.voxel[2])};
     c[s.axis] += 0.5 * s.sign;
-    centroids[f] = Point_3(origin[0] + h * c[0], origin[1] + h * c[1], origin[2] + h * c[2]);
+    centroids[f] = Point_3(origin[0] + spacing[0] * c[0], origin[1] + spacing[1] * c[1], origin[2] + spacing[2] * c[2]);
     std::array<double, 3> t{0.0, 0.0, 0.0};
     t[s.axis] = s.sign;
     normals[f] = Vector_3(t[0], t[1], t[2]);
@@ -335,9 +336,9 @@ Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Sur
   Surfel_index index(volume.lower(), volume.dims(), std::move(keys));
   const std::vector<std::uint32_t> opposite = internal::glue_surfels(volume, surfels, index, options);
   std::vector<std::uint32_t> target;
-  const std::vector<Point_3> points = internal::umbrella_vertices(surfels, opposite, volume.h(), volume.origin(), target);
+  const std::vector<Point_3> points = internal::umbrella_vertices(surfels, opposite, volume.spacing(), volume.origin(), target);
   internal::wire_quad_mesh(points, opposite, target, mesh);
-  internal::add_surfel_properties(surfels, volume.h(), volume.origin(), mesh);
+  internal::add_surfel_properties(surfels, volume.spacing(), volume.origin(), mesh);
   return index;
 }
 
@@ -357,6 +358,8 @@ struct Grid_geometry {
                         ", " + std::to_string(spacing[2]) + ") are not supported by this computation yet");
     return spacing[0];
   }
+  /// Area of a surfel orthogonal to `axis`: the product of the two other voxel sizes.
+  double surfel_area(int axis) const { return spacing[(axis + 1) % 3] * spacing[(axis + 2) % 3]; }
   /// World position of the half-lattice point q = 2 z + e (e ∈ {0, 1}^3 picks face centres).
   Point_3 half_lattice_point(const std::array<int, 3>& q) const {
     return Point_3(origin[0] + 0.5 * spacing[0] * q[0], origin[1] + 0.5 * spacing[1] * q[1],
@@ -375,7 +378,8 @@ struct Normals_info {
 
 class Digital_surface;
 
-/// μ(s) = h^2 |n̂(s) · n_s| of any normals (a readable Face_index -> Vector_3 map) into
+/// μ(s) = a(s) |n̂(s) · n_s| (a(s): the area of the surfel, h^2 for cubes, the product of
+/// the two voxel sizes across it otherwise) of any normals (a readable Face_index -> Vector_3 map) into
 /// `measures`; returns the estimated area Σ μ (METHOD §3). Digital_surface::set_normals() uses
 /// it for the surface's own normals.
 template <class NormalMap, class MeasureMap>
@@ -412,8 +416,9 @@ class Digital_surface {
       : volume_(std::move(volume)) {
     index_ = make_digital_surface_mesh(volume_, mesh_, options);
     grid_.origin = volume_.origin();
-    grid_.spacing = {volume_.h(), volume_.h(), volume_.h()};
-    length_scale_ = volume_to_area_length(volume_.count(), number_of_surfels(), volume_.h());
+    grid_.spacing = volume_.spacing();
+    length_scale_ = volume_.is_isotropic() ? volume_to_area_length(volume_.count(), number_of_surfels(), volume_.h())
+                                           : anisotropic_length_scale();
   }
 
   /// The voxel set.
@@ -484,7 +489,6 @@ class Digital_surface {
   /// `info.massless` are filled in.
   template <class NormalMap>
   void set_normals(const NormalMap& normals, Normals_info info) {
-    grid_.step();  // throws for anisotropic voxels before anything changes
     Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
     for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
@@ -496,6 +500,16 @@ class Digital_surface {
   }
 
  private:
+  // 3V/A with A = (2/3) of the digital area, as volume_to_area_length() for cubes.
+  double anisotropic_length_scale() const {
+    const auto surfels = surfel_map();
+    double digital_area = 0;
+    for (Face_index f : mesh_.faces()) digital_area += grid_.surfel_area(surfels[f].axis);
+    const std::array<double, 3>& s = grid_.spacing;
+    if (digital_area <= 0) throw Input_error("the length scale of an empty surface is undefined");
+    return 4.5 * double(volume_.count()) * s[0] * s[1] * s[2] / digital_area;
+  }
+
   template <class T>
   Surface_mesh::Property_map<Face_index, T> find(const char* name) const {
     const auto found = mesh_.property_map<Face_index, T>(name);
@@ -525,11 +539,13 @@ NP with_length_scale_of(const Digital_surface& surface, const NP& np) {
 
 template <class NormalMap, class MeasureMap>
 double compute_surfel_measures(const Digital_surface& surface, const NormalMap& normals, MeasureMap measures) {
-  const double h = surface.h();
+  const Grid_geometry& grid = surface.grid();
+  const std::array<double, 3> surfel_area{grid.surfel_area(0), grid.surfel_area(1), grid.surfel_area(2)};
   const auto trivial = surface.trivial_normal_map();
+  const auto surfels = surface.surfel_map();
   double area = 0.0;
   for (Face_index f : surface.mesh().faces()) {
-    const double mu = h * h * std::abs(get(normals, f) * trivial[f]);
+    const double mu = surfel_area[surfels[f].axis] * std::abs(get(normals, f) * trivial[f]);
     put(measures, f, mu);
     area += mu;
   }

@@ -2,8 +2,9 @@
 /// A binary voxel volume: the set D_h(M) of METHOD §1 restricted to a box of the lattice.
 ///
 /// Lattice point z (integer coordinates) is the voxel centred at `origin + h z`, a cube of
-/// side h. The volume stores a box [lower, lower + dims) of the lattice; every voxel outside
-/// the box is outside the object. Storage is one byte per voxel (Byte_storage, the default,
+/// side h; or, for anisotropic voxels (images), at `origin + spacing ∘ z` (component-wise), a
+/// box of sides spacing[0] x spacing[1] x spacing[2]. The volume stores a box
+/// [lower, lower + dims) of the lattice; every voxel outside the box is outside the object. Storage is one byte per voxel (Byte_storage, the default,
 /// fast and safe to write in parallel) or one bit per voxel (Bit_storage, 8 times smaller).
 #ifndef DLAP_BINARY_VOLUME_H
 #define DLAP_BINARY_VOLUME_H
@@ -78,9 +79,13 @@ class Binary_volume {
   /// a non-positive dimension, Resource_error when the storage would exceed the memory limit.
   Binary_volume(const Lattice_point& lower, const std::array<int, 3>& dims, double h,
                 const std::array<double, 3>& origin = {0.0, 0.0, 0.0})
-      : lower_(lower), dims_(dims), h_(h), origin_(origin) {
-    if (!(h > 0.0) || !std::isfinite(h))
-      throw Input_error("grid step h must be a positive finite number (got " + std::to_string(h) + ")");
+      : Binary_volume(lower, dims, std::array<double, 3>{h, h, h}, origin) {}
+
+  /// An empty volume of anisotropic voxels: voxel z is centred at origin + spacing ∘ z.
+  Binary_volume(const Lattice_point& lower, const std::array<int, 3>& dims, const std::array<double, 3>& spacing,
+                const std::array<double, 3>& origin = {0.0, 0.0, 0.0})
+      : lower_(lower), dims_(dims), spacing_(spacing), origin_(origin) {
+    check_spacing(spacing);
     for (int a = 0; a < 3; ++a) {
       if (dims[a] <= 0) throw Input_error("volume dimensions must be positive");
       if (!std::isfinite(origin[a])) throw Input_error("volume origin must be finite");
@@ -104,8 +109,17 @@ class Binary_volume {
   }
   /// Number of voxels of the box along x, y, z.
   const std::array<int, 3>& dims() const { return dims_; }
-  /// Grid step h.
-  double h() const { return h_; }
+  /// Grid step h of cubic voxels. Throws Input_error for anisotropic ones (see spacing()).
+  double h() const {
+    if (!is_isotropic())
+      throw Input_error("anisotropic voxels (" + std::to_string(spacing_[0]) + " x " + std::to_string(spacing_[1]) +
+                        " x " + std::to_string(spacing_[2]) + ") have no single grid step h");
+    return spacing_[0];
+  }
+  /// Voxel size along x, y, z (all h for cubic voxels).
+  const std::array<double, 3>& spacing() const { return spacing_; }
+  /// True when the voxels are cubes (the three sizes are equal).
+  bool is_isotropic() const { return spacing_[0] == spacing_[1] && spacing_[1] == spacing_[2]; }
   /// World position of the centre of lattice point (0, 0, 0).
   const std::array<double, 3>& origin() const { return origin_; }
   /// Number of voxels of the box.
@@ -137,9 +151,9 @@ class Binary_volume {
   /// Marks the voxel of linear index `index` inside or outside.
   void set_at(std::size_t index, bool inside) { storage_.set(index, inside); }
 
-  /// Centre `origin + h z` of the voxel z.
+  /// Centre `origin + spacing ∘ z` of the voxel z (`origin + h z` for cubes).
   std::array<double, 3> center(const Lattice_point& z) const {
-    return {origin_[0] + h_ * z[0], origin_[1] + h_ * z[1], origin_[2] + h_ * z[2]};
+    return {origin_[0] + spacing_[0] * z[0], origin_[1] + spacing_[1] * z[1], origin_[2] + spacing_[2] * z[2]};
   }
 
   /// Number of inside voxels.
@@ -152,11 +166,14 @@ class Binary_volume {
   /// Changes the geometry (not the voxels): voxel z is then centred at `origin + h z`.
   /// Used to put an image read in voxel units at its physical scale.
   void set_geometry(double h, const std::array<double, 3>& origin = {0.0, 0.0, 0.0}) {
-    if (!(h > 0.0) || !std::isfinite(h))
-      throw Input_error("grid step h must be a positive finite number (got " + std::to_string(h) + ")");
+    set_geometry(std::array<double, 3>{h, h, h}, origin);
+  }
+  /// Changes the geometry to anisotropic voxels centred at `origin + spacing ∘ z`.
+  void set_geometry(const std::array<double, 3>& spacing, const std::array<double, 3>& origin) {
+    check_spacing(spacing);
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(origin[a])) throw Input_error("volume origin must be finite");
-    h_ = h;
+    spacing_ = spacing;
     origin_ = origin;
   }
 
@@ -166,9 +183,17 @@ class Binary_volume {
   const Storage& storage() const { return storage_; }
 
  private:
+  static void check_spacing(const std::array<double, 3>& spacing) {
+    for (double s : spacing)
+      if (!(s > 0.0) || !std::isfinite(s))
+        throw Input_error(spacing[0] == spacing[1] && spacing[1] == spacing[2]
+                              ? "grid step h must be a positive finite number (got " + std::to_string(s) + ")"
+                              : "voxel sizes must be positive finite numbers (got " + std::to_string(s) + ")");
+  }
+
   Lattice_point lower_{0, 0, 0};
   std::array<int, 3> dims_{0, 0, 0};
-  double h_ = 1.0;
+  std::array<double, 3> spacing_{1.0, 1.0, 1.0};
   std::array<double, 3> origin_{0.0, 0.0, 0.0};
   Storage storage_;
 };

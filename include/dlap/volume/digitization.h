@@ -1,5 +1,6 @@
 /// \file
-/// Gauss digitization (METHOD §1): D_h(M) = { z in Z^3 : h z in M }.
+/// Gauss digitization (METHOD §1): D_h(M) = { z in Z^3 : h z in M } (or spacing ∘ z for
+/// anisotropic voxels).
 ///
 /// Works with any `Shape` that models the concept
 ///
@@ -15,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,42 +35,62 @@ struct Digitization_options {
   bool parallel = true;
 };
 
-/// Lattice box [lower, lower + dims) covering `box` at step h plus `margin` voxels on each side.
-/// Throws Input_error for a bad h or box, Resource_error when the box has too many voxels.
+/// Lattice box [lower, lower + dims) covering `box` with voxels of sizes `spacing` (lattice
+/// point z at spacing ∘ z) plus `margin` voxels on each side. Throws Input_error for a bad
+/// spacing or box, Resource_error when the box has too many voxels.
 template <class Storage = Byte_storage>
-Binary_volume<Storage> make_empty_volume(const Bounding_box& box, double h, int margin = 1) {
-  if (!(h > 0.0) || !std::isfinite(h))
-    throw Input_error("grid step h must be a positive finite number (got " + std::to_string(h) + ")");
+Binary_volume<Storage> make_empty_volume(const Bounding_box& box, const std::array<double, 3>& spacing, int margin = 1) {
+  const bool cubes = spacing[0] == spacing[1] && spacing[1] == spacing[2];
+  const std::string step = cubes ? "h = " + std::to_string(spacing[0])
+                                 : "voxels " + std::to_string(spacing[0]) + " x " + std::to_string(spacing[1]) + " x " +
+                                       std::to_string(spacing[2]);
+  for (double h : spacing)
+    if (!(h > 0.0) || !std::isfinite(h))
+      throw Input_error((cubes ? "grid step h" : "a voxel size") + std::string(" must be a positive finite number (got ") +
+                        std::to_string(h) + ")");
   if (!box.is_valid()) throw Input_error("the shape's bounding box is empty or not finite");
   if (margin < 0) throw Input_error("digitization margin must be >= 0");
   Lattice_point lower;
   std::array<int, 3> dims;
   double voxels = 1.0;
   for (int a = 0; a < 3; ++a) {
-    const double lo = std::floor(box.min[a] / h) - margin;
-    const double hi = std::ceil(box.max[a] / h) + margin;
+    const double lo = std::floor(box.min[a] / spacing[a]) - margin;
+    const double hi = std::ceil(box.max[a] / spacing[a]) + margin;
     if (!(lo > -2e9 && hi < 2e9 && hi - lo + 1 < 2e9))
-      throw Resource_error("the grid of step h = " + std::to_string(h) + " has too many voxels along an axis");
+      throw Resource_error("the grid of " + std::string(cubes ? "step " : "") + step + " has too many voxels along an axis");
     lower[a] = int(lo);
     dims[a] = int(hi - lo + 1);
     voxels *= double(dims[a]);
   }
   // Voxel count grows as h^-3: tell the user which step would fit.
   const double limit_voxels = double(memory_limit_bytes()) / Storage::bytes_per_voxel;
+  const double factor = std::cbrt(voxels / limit_voxels) * 1.01;
   char hint[128];
-  std::snprintf(hint, sizeof hint, "a step h >= %.3g would fit", h * std::cbrt(voxels / limit_voxels) * 1.01);
+  if (cubes)
+    std::snprintf(hint, sizeof hint, "a step h >= %.3g would fit", spacing[0] * factor);
+  else
+    std::snprintf(hint, sizeof hint, "voxels %.3g times larger would fit", factor);
   check_memory(voxels * Storage::bytes_per_voxel,
-               "digitizing at h = " + std::to_string(h) + " (" + std::to_string(dims[0]) + " x " +
-                   std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " voxels)",
+               "digitizing at " + step + " (" + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                   std::to_string(dims[2]) + " voxels)",
                hint);
-  return Binary_volume<Storage>(lower, dims, h);
+  return Binary_volume<Storage>(lower, dims, spacing);
 }
 
-/// Gauss digitization of `shape` at step h: voxel z is inside iff shape.contains(h z).
-/// The result covers the shape's bounding box plus options.margin empty voxels.
+/// Lattice box [lower, lower + dims) covering `box` at step h plus `margin` voxels on each side.
+/// Throws Input_error for a bad h or box, Resource_error when the box has too many voxels.
+template <class Storage = Byte_storage>
+Binary_volume<Storage> make_empty_volume(const Bounding_box& box, double h, int margin = 1) {
+  return make_empty_volume<Storage>(box, std::array<double, 3>{h, h, h}, margin);
+}
+
+/// Gauss digitization of `shape` with voxels of sizes `spacing`: voxel z is inside iff
+/// shape.contains(spacing ∘ z). The result covers the shape's bounding box plus
+/// options.margin empty voxels.
 template <class Storage = Byte_storage, class Shape>
-Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digitization_options& options = {}) {
-  Binary_volume<Storage> volume = make_empty_volume<Storage>(shape.bounding_box(), h, options.margin);
+Binary_volume<Storage> gauss_digitize(const Shape& shape, const std::array<double, 3>& spacing,
+                                      const Digitization_options& options = {}) {
+  Binary_volume<Storage> volume = make_empty_volume<Storage>(shape.bounding_box(), spacing, options.margin);
   const std::size_t n = volume.size();
   // Chunks are multiples of the storage's write granularity so that threads never share a word.
   const std::size_t chunk = std::size_t(64) * 1024;
@@ -79,7 +101,7 @@ Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digiti
       Lattice_point z = volume.point(begin);
       const Lattice_point lo = volume.lower(), hi = volume.upper();
       for (std::size_t i = begin; i < end; ++i) {
-        volume.set_at(i, shape.contains(Eigen::Vector3d(h * z[0], h * z[1], h * z[2])));
+        volume.set_at(i, shape.contains(Eigen::Vector3d(spacing[0] * z[0], spacing[1] * z[1], spacing[2] * z[2])));
         if (++z[0] > hi[0]) {
           z[0] = lo[0];
           if (++z[1] > hi[1]) {
@@ -96,6 +118,13 @@ Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digiti
   else
     digitize_chunks(0, chunks);
   return volume;
+}
+
+/// Gauss digitization of `shape` at step h: voxel z is inside iff shape.contains(h z).
+/// The result covers the shape's bounding box plus options.margin empty voxels.
+template <class Storage = Byte_storage, class Shape>
+Binary_volume<Storage> gauss_digitize(const Shape& shape, double h, const Digitization_options& options = {}) {
+  return gauss_digitize<Storage>(shape, std::array<double, 3>{h, h, h}, options);
 }
 
 }  // namespace dlap
