@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dlap/estimation/normal_estimation.h"
+#include "dlap/operators/heat_laplacian.h"
 #include "dlap/surface/dual_triangulation.h"
 #include "fixtures.h"
 
@@ -509,8 +510,8 @@ TEST(AnisotropicSurface, ABoxOfAnisotropicVoxelsHasItsExactAreaAndPlace) {
   EXPECT_EQ(hi, (std::array<double, 3>{11.75, 24.5, 41}));
   // L = 3V/A with A = (2/3) of the digital area: 4.5 V / 122 for V = 60 voxels of 1 unit^3.
   EXPECT_DOUBLE_EQ(surface.length_scale(), 4.5 * 60.0 / 122.0);
-  // What still needs cubes says so instead of using a wrong h.
-  EXPECT_THROW(estimate_normals(surface, Normal_estimator::ii), Input_error);
+  // What still needs cubes (L_h) says so instead of using a wrong h.
+  EXPECT_THROW(Heat_laplacian{surface}, Input_error);
 }
 
 TEST(AnisotropicSurface, TheMeasuresOfTrueNormalsConvergeToTheSpheresArea) {

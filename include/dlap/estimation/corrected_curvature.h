@@ -240,7 +240,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   const Surface_mesh& mesh = surface.mesh();
   internal::check_measure_input(mesh, "corrected curvature");
   Corrected_curvature_summary summary;
-  const double R = corrected_curvature_radius(surface.h(), with_length_scale_of(surface, np));
+  const double R = corrected_curvature_radius(surface.sampling_step(), with_length_scale_of(surface, np));
   summary.radius = R;
   const std::size_t n = mesh.number_of_faces();
   // Flat copies: the walk below touches each face many times.

@@ -58,7 +58,7 @@ inline II_principal ii_principal_from_covariance(const Eigen::Matrix3d& J_voxels
 template <class K1Map, class K2Map, class D1Map, class D2Map>
 II_summary estimate_ii_principal_curvatures(const Digital_surface& surface, K1Map k1, K2Map k2, D1Map d1, D2Map d2,
                                             const Named_parameters& np = {}) {
-  const double h = surface.h();
+  const double h = internal::ii_length_unit(surface);  // the largest voxel size for anisotropic voxels
   const double R = ii_radius(h, with_length_scale_of(surface, np));
   std::vector<internal::II_principal> estimates(surface.number_of_surfels());
   II_summary summary;

@@ -62,6 +62,10 @@ inline double ii_radius(double h, const Named_parameters& np = {}, double defaul
 
 namespace internal {
 
+// The h of the II radius rule and of the moments: Digital_surface::sampling_step() (the grid
+// step of cubes, the largest voxel size of anisotropic voxels).
+inline double ii_length_unit(const Digital_surface& surface) { return surface.sampling_step(); }
+
 // Integer moments of X_R about the voxel m (the inside/outside voxel of the surfel with the
 // lower coordinate along its axis), in voxel units: count, Σ d, Σ d d^T (xx, xy, xz, yy, yz, zz).
 struct Ball_moments {
@@ -82,21 +86,38 @@ struct Ball_rows {
   std::vector<Row> rows;
   std::array<int, 3> e{0, 0, 0};
   double rho = 0.0;
-  int reach = 0;  // max |d| component
+  std::array<double, 3> scale{1.0, 1.0, 1.0};  // voxel size / h along each axis (anisotropic voxels)
+  bool anisotropic = false;
+  std::array<int, 3> reach{0, 0, 0};  // max |d| component along each axis
 
+  // Cubes: the ball of radius rho voxels.
   Ball_rows(double radius, const std::array<int, 3>& offset) : e(offset), rho(radius) {
-    reach = int(std::ceil(rho)) + 1;
-    for (int dz = -reach; dz <= reach; ++dz)
-      for (int dy = -reach; dy <= reach; ++dy) {
-        int x0 = -reach, x1 = reach;
+    const int r = int(std::ceil(rho)) + 1;
+    reach = {r, r, r};
+    build();
+  }
+  // Voxels of sizes scale[a] (in units of a length g): the ball of radius rho g, an ellipsoid
+  // of semi-axes rho / scale[a] in voxels.
+  Ball_rows(double radius, const std::array<int, 3>& offset, const std::array<double, 3>& voxel_scale)
+      : e(offset), rho(radius), scale(voxel_scale), anisotropic(true) {
+    for (int a = 0; a < 3; ++a) reach[a] = int(std::ceil(rho / scale[a])) + 1;
+    build();
+  }
+  bool contains(int dx, int dy, int dz) const {
+    double rx = 2.0 * dx - e[0], ry = 2.0 * dy - e[1], rz = 2.0 * dz - e[2];
+    if (anisotropic) rx *= scale[0], ry *= scale[1], rz *= scale[2];
+    return rx * rx + ry * ry + rz * rz <= 4.0 * rho * rho;
+  }
+
+ private:
+  void build() {
+    for (int dz = -reach[2]; dz <= reach[2]; ++dz)
+      for (int dy = -reach[1]; dy <= reach[1]; ++dy) {
+        int x0 = -reach[0], x1 = reach[0];
         while (x0 <= x1 && !contains(x0, dy, dz)) ++x0;
         while (x1 >= x0 && !contains(x1, dy, dz)) --x1;
         if (x0 <= x1) rows.push_back({dy, dz, x0, x1});
       }
-  }
-  bool contains(int dx, int dy, int dz) const {
-    const double rx = 2.0 * dx - e[0], ry = 2.0 * dy - e[1], rz = 2.0 * dz - e[2];
-    return rx * rx + ry * ry + rz * rz <= 4.0 * rho * rho;
   }
 };
 
@@ -221,8 +242,15 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
 template <bool brute_force, class Visit>
 void for_each_ii_covariance(const Digital_surface& surface, double R, const Named_parameters& np, const char* what,
                             Visit&& visit) {
-  const double h = surface.h();
+  const double h = ii_length_unit(surface);
   const double rho = R / h;
+  // Anisotropic voxels: the moments are summed in voxels and mapped to units of h, J' = (v / h^3)
+  // S J S / h^2 with S = diag(spacing) / h and v the voxel volume, so that the callers' h^5 J'
+  // and h^3 |X_R| are the physical covariance and volume, as for cubes.
+  const bool anisotropic = !surface.grid().is_isotropic();
+  const std::array<double, 3>& spacing = surface.grid().spacing;
+  const std::array<double, 3> scale{spacing[0] / h, spacing[1] / h, spacing[2] / h};
+  const double volume_scale = scale[0] * scale[1] * scale[2];
   const Binary_volume<>& volume = surface.volume();
   const auto cells = surface.surfel_map();
   const std::size_t n = surface.number_of_surfels();
@@ -234,24 +262,37 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
       const Lattice_point& z = cells[Digital_surface::face(i)].voxel;
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], z[a]), hi[a] = std::max(hi[a], z[a]);
     }
-    const int extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) + 1;
-    if (rho > double(extent))
+    double across = 0;  // the largest extent, in voxels of side h (in units of h when anisotropic)
+    for (int a = 0; a < 3; ++a) across = std::max(across, double(hi[a] - lo[a] + 1) * (anisotropic ? scale[a] : 1.0));
+    if (rho > across)
       throw Input_error("the II radius R = " + std::to_string(R) + " is larger than the shape (" +
-                        std::to_string(extent * h) + " across); use a smaller R");
+                        std::to_string(across * h) + " across); use a smaller R");
   }
   const II_kernel kernel = np.ii_kernel_or(II_kernel::centroid);
-  const Ball_rows centroid_balls[3] = {Ball_rows(rho, {1, 0, 0}), Ball_rows(rho, {0, 1, 0}), Ball_rows(rho, {0, 0, 1})};
-  const Ball_rows voxel_ball(rho, {0, 0, 0});
+  auto ball = [&](const std::array<int, 3>& offset) {
+    return anisotropic ? Ball_rows(rho, offset, scale) : Ball_rows(rho, offset);
+  };
+  const Ball_rows centroid_balls[3] = {ball({1, 0, 0}), ball({0, 1, 0}), ball({0, 0, 1})};
+  const Ball_rows voxel_ball = ball({0, 0, 0});
+  const Eigen::DiagonalMatrix<double, 3> S(scale[0], scale[1], scale[2]);
+  // The covariance, orientation and count in units of h (identity for cubes).
+  auto visit_in_units_of_h = [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward,
+                                 double count) {
+    if (!anisotropic) return visit(i, s, J, outward, count);
+    const Eigen::Matrix3d J_h = volume_scale * (S * J * S);
+    visit(i, s, J_h, Eigen::Vector3d(S * outward), volume_scale * count);
+  };
   std::unique_ptr<Row_runs> runs;
   if constexpr (!brute_force) runs = std::make_unique<Row_runs>(volume);
   const Lattice_point lower = volume.lower();
   // Moments of X_R for the ball `ball` placed at voxel c, about c.
-  auto moments_at = [&](const Lattice_point& c, const Ball_rows& ball) {
+  auto moments_at = [&](const Lattice_point& c, const Ball_rows& b) {
+    const Ball_rows& ball = b;
     Ball_moments moments;
     if constexpr (brute_force) {
-      for (int dz = -ball.reach; dz <= ball.reach; ++dz)
-        for (int dy = -ball.reach; dy <= ball.reach; ++dy)
-          for (int dx = -ball.reach; dx <= ball.reach; ++dx) {
+      for (int dz = -ball.reach[2]; dz <= ball.reach[2]; ++dz)
+        for (int dy = -ball.reach[1]; dy <= ball.reach[1]; ++dy)
+          for (int dx = -ball.reach[0]; dx <= ball.reach[0]; ++dx) {
             if (!ball.contains(dx, dy, dz) || !volume.contains({c[0] + dx, c[1] + dy, c[2] + dz})) continue;
             moments.count += 1;
             moments.first[0] += dx, moments.first[1] += dy, moments.first[2] += dz;
@@ -276,7 +317,7 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
         const Eigen::Matrix3d J = centred_covariance(m, mean);
         Eigen::Vector3d towards_centroid = -mean;  // ṡ - b, about the lower voxel
         towards_centroid[s.axis] += 0.5;
-        visit(i, s, J, towards_centroid, double(m.count));
+        visit_in_units_of_h(i, s, J, towards_centroid, double(m.count));
       } else {
         Lattice_point outer = s.voxel;
         outer[s.axis] += s.sign;
@@ -285,7 +326,7 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
         const Eigen::Matrix3d J = 0.5 * (centred_covariance(in, mean) + centred_covariance(out, mean_out));
         Eigen::Vector3d trivial = Eigen::Vector3d::Zero();
         trivial[s.axis] = s.sign;
-        visit(i, s, J, trivial, 0.5 * double(in.count + out.count));
+        visit_in_units_of_h(i, s, J, trivial, 0.5 * double(in.count + out.count));
       }
     }
     const std::size_t total = done += last - first;
@@ -301,7 +342,7 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
 // II normals and Ĥ_II (METHOD §3) from the covariances.
 template <bool brute_force, class NormalMap, class CurvatureMap>
 II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
-  const double h = surface.h();
+  const double h = ii_length_unit(surface);
   // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius.
   const double R = ii_radius(h, with_length_scale_of(surface, np), Scale_rule_defaults::ii_normal_radius_k);
   std::vector<II_estimate> estimates(surface.number_of_surfels());

@@ -433,6 +433,12 @@ class Digital_surface {
   const Grid_geometry& grid() const { return grid_; }
   /// The grid step h (isotropic voxels; Input_error otherwise).
   double h() const { return grid_.step(); }
+  /// The step of the rules of radii and times (R = k L^(2/3) h^(1/3)): h for cubes, the largest
+  /// voxel size for anisotropic voxels (the coarsest sampling bounds what an estimator sees).
+  double sampling_step() const {
+    const std::array<double, 3>& s = grid_.spacing;
+    return grid_.is_isotropic() ? h() : std::max({s[0], s[1], s[2]});
+  }
   /// The shape's length L = 3V/A (volume_to_area_length(): the radius for a ball), in the
   /// units of h: the L of the default radii and times (scale_rules.h).
   double length_scale() const { return length_scale_; }
