@@ -148,7 +148,16 @@ TEST_F(Image_formats, NrrdEncodingsByteOrdersAndDetachedData) {
   write_file(file("ascii.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\n" + sizes + "encoding: ascii\n\n" + ascii);
   write_file(file("split.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\n" + sizes + "encoding: raw\ndata file: split.raw\n\n");
   write_file(file("split.raw"), payload());
+  write_file(file("slicer.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\n" + sizes + "encoding: gzip\ndata file: slicer.raw.gz\n");
+  write_file(file("slicer.raw.gz"), gzip(payload()));
+  // Header lines ended by \r\n (Windows) and by a lone \r: the data starts after the blank line.
+  write_file(file("crlf.nrrd"), "NRRD0004\r\ntype: uchar\r\ndimension: 3\r\n" + sizes.substr(0, sizes.size() - 1) +
+                                    "\r\nencoding: gzip\r\n\r\n" + gzip(payload()));
+  write_file(file("cr.nrrd"), "NRRD0004\rtype: uchar\rdimension: 3\r" + sizes.substr(0, sizes.size() - 1) +
+                                  "\rencoding: raw\r\r" + payload());
   Image_info info;
+  expect_image(read_voxel_image(file("crlf.nrrd"), {}, &info));
+  expect_image(read_voxel_image(file("cr.nrrd"), {}, &info));
   expect_image(read_voxel_image(file("big.nrrd"), {257}, &info));
   EXPECT_EQ(info.min_value, 256);
   EXPECT_EQ(info.max_value, 259);
@@ -156,6 +165,8 @@ TEST_F(Image_formats, NrrdEncodingsByteOrdersAndDetachedData) {
   EXPECT_EQ(info.format, "NRRD ASCII");  // teem's name of the encoding
   expect_image(read_voxel_image(file("split.nhdr"), {}, &info));
   EXPECT_EQ(info.format, "NRRD raw");
+  expect_image(read_voxel_image(file("slicer.nhdr"), {}, &info));  // as Slicer writes: .nhdr + .raw.gz
+  EXPECT_EQ(info.format, "NRRD gzip");
 }
 
 TEST_F(Image_formats, LabelsSelectTheirUnion) {
@@ -428,7 +439,10 @@ TEST_F(Image_formats, BadFilesGiveErrorsThatNameTheProblem) {
   write_file(file("short.nhdr"), std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 13 11 9\n"
                                  "encoding: raw\ndata file: short.raw\n\n"));
   write_file(file("short.raw"), payload().substr(0, 100));
-  expect_input_error([&] { read_voxel_image(file("short.nhdr")); }, "short.nhdr: cannot read the voxel data");
+  expect_input_error([&] { read_voxel_image(file("short.nhdr")); }, "short.raw: truncated payload");
+  write_file(file("skip.nrrd"), std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 13 11 9\nbyte skip: 4\n"
+                                "encoding: gzip\n\n") + gzip(payload()));
+  expect_input_error([&] { read_voxel_image(file("skip.nrrd")); }, "byte skip are not supported with gzip data");
   write_file(file("bad.nrrd"), "NRRD0004\ntype: banana\n\n");
   expect_input_error([&] { read_voxel_image(file("bad.nrrd")); }, "not a readable NRRD file");
   write_file(file("text.nrrd"), "0\n\n");  // teem alone would read a plain-text image

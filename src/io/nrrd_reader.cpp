@@ -4,11 +4,12 @@
 // has a space, else the per-axis `spacings`. Raw and gzip data attached to the header (the
 // common case) are decoded here, streamed into the volume like a .vol payload: no buffer of
 // the image's size, and teem's error path for a corrupt gzip stream (which leaks it) is
-// never taken.
+// never taken. Raw and gzip data in one detached file are streamed the same way.
 #include <teem/nrrd.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -47,22 +48,62 @@ Value_kind kind_of(int type, std::size_t& bytes) {
   }
 }
 
-/// Where the attached data starts when dlap can stream it itself (raw or gzip encoding, data
-/// after the header's blank line, no line or byte skip); -1 otherwise (teem reads it).
-long long attached_data_offset(const std::string& path, const std::string& encoding) {
-  if (encoding != "raw" && encoding != "gzip") return -1;
+/// Where dlap streams the data from itself (raw and gzip encodings, attached or in one
+/// detached file, no line or byte skip), or why teem reads it, or why it is refused.
+struct Data_location {
+  enum Kind { own, teem, refused } kind = teem;
+  std::string file;       // own: the file holding the data
+  long long offset = 0;   // own: where the data starts in it
+  std::string reason;     // refused: why
+};
+
+std::string trimmed_value(const std::string& line) {
+  std::size_t b = line.find(':') + 1, e = line.size();
+  while (b < e && (line[b] == ' ' || line[b] == '\t')) ++b;
+  while (e > b && (line[e - 1] == ' ' || line[e - 1] == '\t')) --e;
+  return line.substr(b, e - b);
+}
+
+Data_location data_location(const std::string& path, const std::string& encoding) {
+  const bool gzip = encoding == "gzip";
+  if (encoding != "raw" && !gzip) return {};
   std::ifstream in;
   open_input(path, in);
-  std::string header, line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) return static_cast<long long>(in.tellg());
-    for (const char* key : {"data file:", "datafile:", "line skip:", "lineskip:", "byte skip:", "byteskip:"})
-      if (line.rfind(key, 0) == 0) return -1;
-    if (header.size() + line.size() > (std::size_t(1) << 20)) return -1;
-    header += line;
+  // Lines end at \n, \r\n or a lone \r, as teem reads them; the header ends at an empty line
+  // (for teem, a C string: a line that starts with a NUL byte is empty too) or, for a detached
+  // header, at the end of the file.
+  std::string line, data_file;
+  bool skips = false, ended = false;
+  std::size_t header_bytes = 0;
+  for (int c; !ended && (c = in.get()) != std::char_traits<char>::eof();) {
+    if (++header_bytes > (std::size_t(1) << 20)) break;
+    if (c != '\n' && c != '\r') {
+      line.push_back(char(c));
+      continue;
+    }
+    if (c == '\r' && in.peek() == '\n') in.get();
+    if (line.empty() || line[0] == '\0') ended = true;
+    for (const char* key : {"line skip:", "lineskip:", "byte skip:", "byteskip:"})
+      if (line.rfind(key, 0) == 0) skips = true;
+    for (const char* key : {"data file:", "datafile:"})
+      if (line.rfind(key, 0) == 0) data_file = trimmed_value(line);
+    line.clear();
   }
-  return -1;
+  Data_location where;
+  // teem's gzip decoder leaks its stream on a corrupt payload: it is never given gzip data.
+  auto refuse_gzip = [&](const std::string& why) {
+    if (gzip) where = {Data_location::refused, "", 0, why};
+    return where;
+  };
+  if (skips) return refuse_gzip("line skip and byte skip are not supported with gzip data");
+  if (data_file.empty()) {
+    if (!ended) return refuse_gzip("no blank line ends the header before the gzip data");
+    return {Data_location::own, path, static_cast<long long>(in.tellg()), ""};
+  }
+  if (data_file == "LIST" || data_file.find_first_of(" \t%") != std::string::npos)
+    return refuse_gzip("lists and patterns of gzip data files are not supported (one data file)");
+  const std::filesystem::path name(data_file);
+  return {Data_location::own, (name.is_absolute() ? name : std::filesystem::path(path).parent_path() / name).string(), 0, ""};
 }
 
 using Nrrd_ptr = std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)>;
@@ -128,22 +169,23 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
 
   Volume_builder builder(path, dims, sel, map);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
-  const long long offset = attached_data_offset(path, encoding);
-  if (offset >= 0) {
+  const Data_location where = data_location(path, encoding);
+  if (where.kind == Data_location::refused) fail(path, where.reason);
+  if (where.kind == Data_location::own) {
     const bool big_endian = bytes > 1 && io->endian == airEndianBig;
+    const std::uintmax_t size = regular_file_size(where.file);
     std::ifstream in;
-    open_input(path, in);
-    in.seekg(std::streamoff(offset));
-    const std::uintmax_t size = regular_file_size(path);
-    check_payload_fits(path, size > std::uintmax_t(offset) ? size - std::uintmax_t(offset) : 0,
+    open_input(where.file, in);
+    in.seekg(std::streamoff(where.offset));
+    check_payload_fits(where.file, size > std::uintmax_t(where.offset) ? size - std::uintmax_t(where.offset) : 0,
                        double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels");
     const Word_decoder decode = pick_word_decoder(kind, bytes, big_endian);
     if (encoding == "gzip") {
-      Zlib_source src(in, path);
-      decode_payload(path, src, count, bytes, decode, builder);
+      Zlib_source src(in, where.file);
+      decode_payload(where.file, src, count, bytes, decode, builder);
     } else {
-      File_source src(in, path);
-      decode_payload(path, src, count, bytes, decode, builder);
+      File_source src(in, where.file);
+      decode_payload(where.file, src, count, bytes, decode, builder);
     }
     return builder.finish("NRRD " + encoding, info);
   }
