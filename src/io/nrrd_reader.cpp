@@ -123,6 +123,18 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     const bool known = in.gcount() == 9 && std::string(magic, 7) == "NRRD000" && magic[7] >= '1' && magic[7] <= '5' &&
                        (magic[8] == '\n' || magic[8] == '\r');
     if (!known) fail(path, "not a NRRD file (its first line must be NRRD0001 ... NRRD0005)");
+    // teem leaks when a per-axis field comes before `dimension` (the format requires this
+    // order): refused here first.
+    std::string line;
+    if (magic[8] == '\r' && in.peek() == '\n') in.get();  // a CRLF magic line
+    for (int n = 0; n < 4096 && std::getline(in, line); ++n) {
+      if (line.rfind("dimension:", 0) == 0 || line.empty() || line == "\r") break;
+      for (const char* field : {"sizes:", "spacings:", "thicknesses:", "axis mins:", "axismins:", "axis maxs:", "axismaxs:",
+                                "centers:", "centerings:", "labels:", "units:", "kinds:", "space directions:"})
+        if (line.rfind(field, 0) == 0)
+          fail(path, std::string("the per-axis field '") + field +
+                         "' comes before 'dimension:' (the format requires dimension first)");
+    }
   }
   std::lock_guard<std::mutex> lock(teem_mutex);
   nrrdStateVerboseIO = 0;
