@@ -238,6 +238,14 @@ void check_input_kind(const Input_options& o) {
   if (o.shape.empty() || o.shape == "goursat") reject_flags(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
 }
 
+/// The image of --input: a raw file with --raw-dims, else by its name (read_voxel_image).
+Binary_volume<> read_image(const Input_options& o, const Voxel_selection& selection, Image_info& info) {
+  if (!o.raw_dims.empty())
+    return read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type), o.big_endian,
+                           selection, &info);
+  return read_voxel_image(o.input, selection, &info);
+}
+
 std::string size_text(const std::array<double, 3>& s) {
   if (s[0] == s[1] && s[1] == s[2]) return shorten(s[0]);
   return shorten(s[0]) + " x " + shorten(s[1]) + " x " + shorten(s[2]);
@@ -293,10 +301,7 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
 std::vector<double> image_labels(const Input_options& o) {
   check_input_kind(o);
   Image_info info;
-  if (!o.raw_dims.empty())
-    read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type), o.big_endian, {}, &info);
-  else
-    read_voxel_image(o.input, {}, &info);
+  read_image(o, {}, info);
   if (info.values.empty())
     throw Input_error(o.input + ": --each-label needs a label image (integer values, at most " +
                       std::to_string(Image_info::max_listed_values) + " distinct ones); its values range over [" +
@@ -350,11 +355,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
     } else {
       Voxel_selection selection{o.lower, o.upper, o.labels};
       Image_info info;
-      if (!o.raw_dims.empty())
-        in.volume = read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type),
-                                    o.big_endian, selection, &info);
-      else
-        in.volume = read_voxel_image(o.input, selection, &info);
+      in.volume = read_image(o, selection, info);
       progress.step("read " + o.input + ": " + std::to_string(info.dims[0]) + " x " + std::to_string(info.dims[1]) +
                     " x " + std::to_string(info.dims[2]) + ", " + std::to_string(info.selected_voxels) +
                     " voxels selected");
