@@ -44,7 +44,7 @@ struct Curvature_command {
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
-    const double h = surface.h();
+    const double h = surface.sampling_step();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
     report_input_geometry(summary, in);

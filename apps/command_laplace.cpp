@@ -70,7 +70,7 @@ struct Laplace_command {
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
-    const double h = surface.h();
+    const double h = surface.sampling_step();
 
     // μ = h^2 |n̂ · n_s| from the chosen normals (METHOD §3).
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"function", u->name()},

@@ -44,7 +44,7 @@ struct Normals_command {
     Digital_surface surface(std::move(in.volume), surface_options(input));
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     progress.step("built the digital surface: " + std::to_string(surface.number_of_surfels()) + " surfels");
-    const double h = surface.h();
+    const double h = surface.sampling_step();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", surface.number_of_surfels()},
                               {"estimator", estimator}};
     report_input_geometry(summary, in);

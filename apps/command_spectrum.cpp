@@ -96,7 +96,7 @@ struct Spectrum_command {
     if (std::size_t(count) >= n)
       throw Input_error("--count " + std::to_string(count) + ": the surface has " + std::to_string(n) +
                         " surfels, so at most " + std::to_string(n - 1) + " eigenpairs");
-    const double h = surface.h();
+    const double h = surface.sampling_step();
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"operator", operator_name}, {"count", count}};
     report_input_geometry(summary, in);
     const double L = report_length_scale(summary, input, surface);

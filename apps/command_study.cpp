@@ -70,6 +70,10 @@ Command add_curvature_study(CLI::App& study) {
       ->capture_default_str();
   sub->add_option("--goursat-radius-k", e3->goursat_radius_k, "II radius K on the Goursat surface (DGtal's reference: 3)")
       ->capture_default_str();
+  sub->add_option("--voxel-shape", e3->voxel_shape,
+                  "anisotropic voxels A:B:C (e.g. 1:1:2): h A/m x h B/m x h C/m, m = max(A, B, C), so that h is the "
+                  "largest voxel size")
+      ->capture_default_str();
   sub->add_option("--picture-h", e3->picture_h, "h of the Goursat PLY goursat_lh.ply (Ĥ_{L_h})")->capture_default_str();
   sub->add_option("--out", e3->out, "output directory (e3.csv, e3.json, gamma.csv, e3_*.png)")->capture_default_str();
   sub->add_option("--plot-script", e3->plot_script, "the plotting script (default: scripts/plot_e3.py of the source tree)");

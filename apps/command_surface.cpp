@@ -64,7 +64,7 @@ struct Surface_command {
     const double seconds = progress.seconds();
     progress.step("built the digital surface: " + std::to_string(mesh.number_of_faces()) + " surfels");
 
-    const double h = surface.h();
+    const double h = surface.sampling_step();
     nlohmann::json summary = {
         {"input", in.description},
         {"h", h},
@@ -75,7 +75,7 @@ struct Surface_command {
         {"edges", mesh.number_of_edges()},
         {"euler_characteristic", euler_characteristic(mesh)},
         {"components", components},
-        {"trivial_area", double(mesh.number_of_faces()) * h * h},
+        {"trivial_area", surface.digital_area()},
         {"seconds", seconds},
     };
     report_input_geometry(summary, in);

@@ -68,10 +68,12 @@ void add_input_options(CLI::App& command, Input_options& o) {
                    ->group("Image");
   each->excludes(label)->excludes(labels);
   command.add_option("--spacing", o.spacing,
-                     "image: voxel size S or SX,SY,SZ, replacing the file's (default: the file's, else 1 = voxel units)")
+                     "voxel size S or SX,SY,SZ: of an image, replacing the file's (default: the file's, else 1 = voxel "
+                     "units); of the digitization of a shape, formula or mesh (anisotropic voxels; instead of --h)")
       ->expected(1, 3)->delimiter(',')->group("Image");
   command.add_flag("--resample", o.resample,
-                   "image: interpolate anisotropic voxels to cubes of the smallest voxel size (trilinear "
+                   "image: interpolate anisotropic voxels to cubes of the smallest voxel size instead of working "
+                   "on the anisotropic lattice (trilinear "
                    "interpolation of the object, reported in the summary)")
       ->group("Image");
   command.add_option("--origin", o.origin, "image: position X,Y,Z of the centre of the first voxel (default: the file's, else 0)")
@@ -148,7 +150,7 @@ double chosen_length_scale(const Input_options& o, const Digital_surface& surfac
   const std::string rule = length_scale_rule(o);
   if (rule == "auto") return surface.length_scale();
   if (rule == "article") return 1.0;
-  return *Length_flag{"--length-scale", 1, o.length_scale}.value(surface.h());
+  return *Length_flag{"--length-scale", 1, o.length_scale}.value(surface.sampling_step());
 }
 
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
@@ -222,12 +224,12 @@ void check_input_kind(const Input_options& o) {
   }
   const bool image = !o.input.empty() && !is_mesh_file(o.input);
   if (!image)
-    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--each-label", "--spacing", "--origin", "--resample"},
+    reject_flags(o, {"--lower", "--upper", "--label", "--labels", "--each-label", "--origin", "--resample"},
                  "it applies to a voxel image (--input with an image file)");
   if (!o.labels.empty() || o.each_label)
     reject_flags(o, {"--lower", "--upper"}, "--label/--labels/--each-label select the voxels already");
   if (o.spacing.size() == 2) throw Input_error("--spacing: give one voxel size S or three, SX,SY,SZ");
-  if (image && o.h && !o.spacing.empty()) throw Input_error("--h and --spacing both give the voxel size: give one");
+  if (o.h && !o.spacing.empty()) throw Input_error("--h and --spacing both give the voxel size: give one");
   if (!image || o.raw_dims.empty())
     reject_flags(o, {"--raw-dims", "--raw-type", "--big-endian"}, "it describes a raw image (--input FILE --raw-dims X,Y,Z)");
   if (o.formula.empty()) reject_flags(o, {"--bbox"}, "it bounds a --formula shape");
@@ -251,18 +253,24 @@ std::string size_text(const std::array<double, 3>& s) {
   return shorten(s[0]) + " x " + shorten(s[1]) + " x " + shorten(s[2]);
 }
 
+/// The voxel size given by --spacing, else h in every direction (h checked by check_step).
+std::array<double, 3> digitization_spacing(const Input_options& o, double h) {
+  if (o.spacing.empty()) return {h, h, h};
+  for (double s : o.spacing)
+    if (!(s > 0) || !std::isfinite(s)) throw Input_error("--spacing: a voxel size must be a positive finite number");
+  if (o.spacing.size() == 1) return {o.spacing[0], o.spacing[0], o.spacing[0]};
+  return {o.spacing[0], o.spacing[1], o.spacing[2]};
+}
+
 /// Puts an image read in voxel units at its physical place: the voxel size and origin of the
-/// flags, else of the file. dlap's digital surfaces have cubic voxels (one h): anisotropic
-/// voxels and oblique grids are refused with what to do instead.
+/// flags, else of the file. Anisotropic voxels stay as they are (the digital surface, μ and the
+/// estimators work on that lattice) unless --resample asks for cubes; oblique grids are refused
+/// with what to do instead.
 void place_image(Loaded_input& in, const Input_options& o, const Image_info& info, const Progress& progress) {
   std::array<double, 3> spacing = info.spacing;
   std::string source = info.geometry_source.empty() ? "none in the file: voxel units" : "the file's " + info.geometry_source;
   if (o.h || !o.spacing.empty()) {
-    const std::vector<double> given = o.h ? std::vector<double>{*o.h} : o.spacing;
-    for (double s : given)
-      if (!(s > 0) || !std::isfinite(s)) throw Input_error("--spacing: a voxel size must be a positive finite number");
-    spacing = given.size() == 1 ? std::array<double, 3>{given[0], given[0], given[0]}
-                                : std::array<double, 3>{given[0], given[1], given[2]};
+    spacing = digitization_spacing(o, o.h ? *o.h : 1.0);
     source = o.h ? "--h" : "--spacing";
   } else if (!info.axis_aligned) {
     throw Input_error(o.input + ": the voxel axes are oblique (" + shorten(info.largest_axis_angle) +
@@ -273,18 +281,13 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
   const double smallest = std::min({spacing[0], spacing[1], spacing[2]});
   const double largest = std::max({spacing[0], spacing[1], spacing[2]});
   const bool anisotropic = largest > smallest * (1 + 1e-6);
-  if (anisotropic && !o.resample)
-    throw Input_error(o.input + ": anisotropic voxels " + size_text(spacing) + " (" + source +
-                      "): dlap's digital surfaces need cubic voxels for now; give --resample to interpolate the "
-                      "object to cubes of side " + shorten(smallest) + ", or --spacing S to treat the voxels as "
-                      "cubes of side S (which stretches the shape)");
   if (!anisotropic) reject_flags(o, {"--resample"}, "the voxels are cubes already (" + size_text(spacing) + ")");
   std::array<double, 3> origin = info.axis_aligned ? info.origin : std::array<double, 3>{0, 0, 0};
   if (!o.origin.empty()) origin = {o.origin[0], o.origin[1], o.origin[2]};
   in.length_unit = source == "--h" || source == "--spacing" ? "" : info.length_unit;
   const std::string unit = in.length_unit.empty() ? "" : " " + in.length_unit;
   progress.step("voxel size " + size_text(spacing) + unit + " (" + source + ")");
-  if (anisotropic) {
+  if (anisotropic && o.resample) {
     in.volume = resample_to_cubes(in.volume, spacing, smallest, origin);
     in.resampled_from = {spacing[0], spacing[1], spacing[2]};
     const std::array<int, 3>& d = in.volume.dims();
@@ -293,7 +296,7 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
                   std::to_string(in.volume.count()) + " voxels inside");
     return;
   }
-  in.volume.set_geometry(spacing[0], origin);
+  in.volume.set_geometry(spacing, origin);
 }
 
 }  // namespace
@@ -315,6 +318,8 @@ std::vector<double> image_labels(const Input_options& o) {
 
 void report_input_geometry(nlohmann::json& summary, const Loaded_input& in) {
   summary["length_unit"] = in.length_unit.empty() ? "unknown" : in.length_unit;
+  const std::array<double, 3>& s = in.volume.spacing();
+  summary["spacing"] = {s[0], s[1], s[2]};
   if (!in.resampled_from.empty()) {
     summary["resampled_from"] = in.resampled_from;
     add_warning(summary, "the image's anisotropic voxels (" +
@@ -350,7 +355,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
       const Bounding_box box = in.mesh->bounding_box();
       const double h = o.h ? *o.h : box.extent().maxCoeff() / 64.0;
       check_step(h);
-      in.volume = gauss_digitize(*in.mesh, h);
+      in.volume = gauss_digitize(*in.mesh, digitization_spacing(o, h));
       in.description = "mesh " + o.input;
     } else {
       Voxel_selection selection{o.lower, o.upper, o.labels};
@@ -389,8 +394,9 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
     if (name == "sphere") in.description += " radius " + shorten(o.radius);
   }
   const double h = o.h ? *o.h : 0.1;
-  in.volume = gauss_digitize(*in.shape, h);
-  progress.step("digitized " + in.description + " at h = " + shorten(h) + ": " + std::to_string(in.volume.dims()[0]) +
+  in.volume = gauss_digitize(*in.shape, digitization_spacing(o, h));
+  progress.step("digitized " + in.description + " at h = " + size_text(in.volume.spacing()) + ": " +
+                std::to_string(in.volume.dims()[0]) +
                 " x " + std::to_string(in.volume.dims()[1]) + " x " + std::to_string(in.volume.dims()[2]) + " voxels");
   return in;
 }

@@ -61,7 +61,8 @@ void forget_registered_inputs();
 std::vector<double> image_labels(const Input_options& options);
 
 /// A length (power 1) or an area, such as t (power 2), given on the command line as NUMBER (in
-/// the input's units) or NUMBERvox (power 1) / NUMBERvox2 (power 2): in voxels of side h.
+/// the input's units) or NUMBERvox (power 1) / NUMBERvox2 (power 2): in voxels of side h (the
+/// largest voxel size for anisotropic voxels: the h of the rules).
 struct Length_flag {
   Length_flag(const char* name, int exponent, std::optional<std::string> given = {})
       : flag(name), power(exponent), text(std::move(given)) {}

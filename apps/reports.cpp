@@ -79,7 +79,7 @@ void report_heat_kernel(nlohmann::json& summary, const std::string& what, double
 }
 
 void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface) {
-  const double h = surface.h();
+  const double h = surface.sampling_step();
   if (radius < 2.0 * h)
     add_warning(summary, what + " " + format(radius) + " is " + format(radius / h) +
                              " grid steps (below 2): too few surfels to average the staircase");

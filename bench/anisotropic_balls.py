@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Balls sampled with anisotropic voxels, through `dlap --resample` (issue #17 item 3's fallback).
+"""Balls sampled with anisotropic voxels: dlap on the anisotropic lattice and with --resample.
 
 For each radius and voxel size, writes a NIfTI-1 file by hand (Gauss digitization of the ball
 of radius r centred at 0 with voxels sx x sy x sz), runs `dlap normals` (II normals: the area
 sum of mu) and `dlap curvature` (L_h, the default estimator; mean of H over the surfels from the
-ASCII PLY), and prints a Markdown table of the errors against 4 pi r^2 and 1/r. Cubic voxels
-run without --resample, as the reference.
+ASCII PLY), and prints a Markdown table of the errors against 4 pi r^2 and 1/r: on the
+anisotropic lattice itself (the default) and, for anisotropic voxels, resampled to cubes of the
+smallest size (--resample, the fallback).
 
     /usr/bin/python3 bench/anisotropic_balls.py [--dlap build/dlap] [--radii 10,20]
 """
@@ -16,6 +17,7 @@ import os
 import struct
 import subprocess
 import tempfile
+import time
 
 
 def write_ball_nifti(path, r, s, margin=2):
@@ -77,20 +79,22 @@ def main():
     a = p.parse_args()
     spacings = [(0.5, 0.5, 0.5), (0.5, 0.5, 1.0), (0.5, 0.5, 2.0), (0.5, 1.0, 2.0), (1.0, 1.0, 1.0), (1.0, 1.0, 2.0),
                 (1.0, 1.0, 4.0)]
-    print('| r | voxels | h | surfels | area error | mean H error |')
-    print('|---|---|---|---|---|---|')
+    print('| r | voxels | path | h | surfels | area error | mean H error | seconds |')
+    print('|---|---|---|---|---|---|---|---|')
     with tempfile.TemporaryDirectory() as tmp:
         nii, ply = os.path.join(tmp, 'ball.nii'), os.path.join(tmp, 'ball.ply')
         for r in [float(v) for v in a.radii.split(',')]:
             for s in spacings:
                 write_ball_nifti(nii, r, s)
-                extra = [] if len(set(s)) == 1 else ['--resample']
-                normals = run(a.dlap, ['normals', '--input', nii] + extra)
-                curvature = run(a.dlap, ['curvature', '--input', nii, '--ascii', '-o', ply] + extra)
-                area = normals['area'] / (4 * math.pi * r * r) - 1
-                H = mean_face_property(ply, 'mean_curvature') * r - 1
-                print(f"| {r:g} | {' x '.join(f'{v:g}' for v in s)} | {curvature['h']:g} | {curvature['surfels']} | "
-                      f"{100 * area:+.2f} % | {100 * H:+.2f} % |", flush=True)
+                for path, extra in [('native', [])] + ([('resampled', ['--resample'])] if len(set(s)) > 1 else []):
+                    start = time.time()
+                    normals = run(a.dlap, ['normals', '--input', nii] + extra)
+                    curvature = run(a.dlap, ['curvature', '--input', nii, '--ascii', '-o', ply] + extra)
+                    seconds = time.time() - start
+                    area = normals['area'] / (4 * math.pi * r * r) - 1
+                    H = mean_face_property(ply, 'mean_curvature') * r - 1
+                    print(f"| {r:g} | {' x '.join(f'{v:g}' for v in s)} | {path} | {curvature['h']:g} | "
+                          f"{curvature['surfels']} | {100 * area:+.2f} % | {100 * H:+.2f} % | {seconds:.1f} |", flush=True)
 
 
 if __name__ == '__main__':

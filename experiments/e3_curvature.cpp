@@ -71,6 +71,28 @@ void write_picture(const fs::path& dir, const Surface_mesh& mesh, double h) {
 
 }  // namespace
 
+std::array<double, 3> Curvature_study::spacing(double h) const {
+  std::array<double, 3> ratio{};
+  std::size_t at = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t end = voxel_shape.find(':', at);
+    if ((a < 2) != (end != std::string::npos)) throw Input_error("--voxel-shape: give A:B:C (e.g. 1:1:2), not '" + voxel_shape + "'");
+    try {
+      std::size_t used = 0;
+      const std::string part = voxel_shape.substr(at, a < 2 ? end - at : std::string::npos);
+      ratio[std::size_t(a)] = std::stod(part, &used);
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::logic_error&) {
+      throw Input_error("--voxel-shape: '" + voxel_shape + "' is not three numbers A:B:C");
+    }
+    if (!(ratio[std::size_t(a)] > 0) || !std::isfinite(ratio[std::size_t(a)]))
+      throw Input_error("--voxel-shape: the ratios must be positive finite numbers");
+    at = end + 1;
+  }
+  const double largest = std::max({ratio[0], ratio[1], ratio[2]});
+  return {h * ratio[0] / largest, h * ratio[1] / largest, h * ratio[2] / largest};
+}
+
 std::vector<std::string> Curvature_study::chosen_estimators() const {
   return estimators.empty() ? mean_curvature_estimator_names() : estimators;
 }
@@ -82,6 +104,7 @@ void Curvature_study::check() const {
   if (!(goursat_radius_k > 0) || !std::isfinite(goursat_radius_k))
     throw Input_error("--goursat-radius-k must be a positive finite number");
   for (const std::string& e : chosen_estimators()) check_mean_curvature_parameters(e, {});
+  spacing(1.0);
   for (const Shape_plan& plan : plans(*this))
     check_steps(plan.steps, 1.0, plan.name == "goursat" ? "--goursat-h" : "--h-list");
 }
@@ -111,7 +134,7 @@ E3_result Curvature_study::compute(const Progress& progress, const std::function
     parameters.radius_k = plan.name == "goursat" ? goursat_radius_k : radius_k;
     parameters.c = plan.name == "goursat" ? goursat_c : c;
     for (double h : plan.steps) {
-      Digital_surface surface(gauss_digitize(*plan.shape, h));
+      Digital_surface surface(gauss_digitize(*plan.shape, spacing(h)));
       Surface_mesh& mesh = surface.mesh();  // carries Ĥ_II and the estimates
       const std::size_t n = surface.number_of_surfels();
       auto normal_map = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
@@ -172,6 +195,8 @@ void Curvature_study::write(const std::string& out_dir, const E3_result& result)
   nlohmann::json j = {{"experiment", "E3"},
                       {"description", "mean curvature estimators (METHOD §7) against H(ξ(ṡ))"},
                       {"normals", "ii"},
+                      {"voxel_shape", voxel_shape},
+                      {"h", "the largest voxel size (voxels of h a/m x h b/m x h c/m for the voxel shape a:b:c, m = max)"},
                       {"radius_k", radius_k},
                       {"goursat_radius_k", goursat_radius_k},
                       {"c", c},

@@ -4,6 +4,7 @@
 #ifndef DLAP_EXPERIMENTS_E3_CURVATURE_H
 #define DLAP_EXPERIMENTS_E3_CURVATURE_H
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -41,6 +42,9 @@ struct Curvature_study {
   double radius_k = 2.0, goursat_radius_k = 3.0;
   double c = 0.5, goursat_c = 1.5;
   double picture_h = 0.2;
+  /// Voxel shape a:b:c: voxels of h a/m x h b/m x h c/m with m = max(a, b, c), so that h is
+  /// the largest voxel size (the h of the rules); 1:1:1 (the default) for cubes.
+  std::string voxel_shape = "1:1:1";
   std::string out = "doc/results/e3";
   std::string plot_script;
   bool no_plot = false;
@@ -48,6 +52,8 @@ struct Curvature_study {
   bool quiet = false;
 
   std::vector<std::string> chosen_estimators() const;
+  /// The voxel size at step h (voxel_shape; Input_error when it is not three positive numbers).
+  std::array<double, 3> spacing(double h) const;
   /// Throws Input_error for bad options (before any heavy work).
   void check() const;
   /// The rows and rates; `checkpoint` is called after each step with what is done so far.

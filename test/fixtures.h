@@ -9,6 +9,9 @@
 #ifndef DLAP_TEST_FIXTURES_H
 #define DLAP_TEST_FIXTURES_H
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "dlap/estimation/normal_estimation.h"
@@ -72,6 +75,25 @@ inline Scalar_map add_scalar_map(Digital_surface& surface, const char* name, dou
 /// A new face property `name` of the surface's mesh, filled with the zero vector.
 inline Vector_map add_vector_map(Digital_surface& surface, const char* name) {
   return surface.mesh().add_property_map<Face_index, Vector_3>(name, Vector_3(0, 0, 0)).first;
+}
+
+/// Three functions of the centroids, as columns: z, x^2 and exp(x) + 0.3 y.
+inline Eigen::MatrixXd centroid_test_functions(const Digital_surface& surface) {
+  const auto centroids = surface.centroid_map();
+  Eigen::MatrixXd f(Eigen::Index(surface.number_of_surfels()), 3);
+  for (auto face : surface.mesh().faces()) {
+    const Point_3& p = centroids[face];
+    const Eigen::Index i = Eigen::Index(std::size_t(face));
+    f(i, 0) = p.z();
+    f(i, 1) = p.x() * p.x();
+    f(i, 2) = std::exp(p.x()) + 0.3 * p.y();
+  }
+  return f;
+}
+
+/// max |a - b| / max |b|.
+inline double max_relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
 }  // namespace dlap::test

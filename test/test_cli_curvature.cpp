@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -24,6 +25,28 @@ nlohmann::json json(const std::string& args) {
   const Result r = run(args + " --json", &err);
   EXPECT_EQ(r.code, 0) << args << "\n" << err;
   return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
+// #17's check on the command line: a ball of radius 10 digitized with 0.5 x 0.5 x 1 voxels,
+// the estimators at their defaults, on the anisotropic lattice itself (no resampling). jet and
+// rloc are further off per surfel, with cubes too (test_anisotropic_voxels).
+TEST(CliCurvature, AnisotropicVoxelsOfAShape) {
+  const std::string ball = "curvature --shape sphere --sphere-radius 10 --spacing 0.5,0.5,1 --estimator ";
+  for (const char* e : {"lh", "ii", "cnc", "icnc"}) {
+    const nlohmann::json j = json(ball + e);
+    EXPECT_EQ(j["spacing"], nlohmann::json::array({0.5, 0.5, 1.0})) << e;
+    EXPECT_EQ(j["h"], 1.0) << e;
+    EXPECT_LT(j["relative_mean_error"].get<double>(), 0.05) << e;
+  }
+  const nlohmann::json normals = json("normals --shape sphere --sphere-radius 10 --spacing 0.5,0.5,1");
+  EXPECT_NEAR(normals["area"].get<double>() / (400 * M_PI), 1.0, 0.03);
+  std::string err;
+  EXPECT_EQ(run("curvature --shape sphere --spacing 0.1,0.1,0 --json", &err).code, 2);
+  EXPECT_NE(err.find("--spacing: a voxel size must be a positive finite number"), std::string::npos) << err;
+  EXPECT_EQ(run("curvature --shape sphere --spacing 0.1 --h 0.1 --json", &err).code, 2);
+  EXPECT_NE(err.find("--h and --spacing both give the voxel size"), std::string::npos) << err;
+  EXPECT_EQ(run("study curvature --voxel-shape 1:2 --no-plot", &err).code, 2);
+  EXPECT_NE(err.find("--voxel-shape: give A:B:C"), std::string::npos) << err;
 }
 
 TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {

@@ -126,14 +126,21 @@ TEST_F(Cli_images, EachLabelRunsOncePerLabelWithItsOwnOutput) {
   EXPECT_NE(err.find("--lower does not apply here"), std::string::npos) << err;
 }
 
-TEST_F(Cli_images, AnisotropicAndObliqueGridsAreRefusedWithWhatToDo) {
+TEST_F(Cli_images, AnisotropicGridsStayAnisotropicObliqueOnesAreRefused) {
   std::string err;
   const std::string aniso = nifti("aniso.nii", {0.5f, 0.5f, 1.0f});
-  const Result r = run("surface --input " + aniso, &err);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(err.find("anisotropic voxels 0.5 x 0.5 x 1 (the file's pixdim)"), std::string::npos) << err;
-  EXPECT_NE(err.find("give --resample to interpolate the object to cubes of side 0.5"), std::string::npos) << err;
-  EXPECT_EQ(surface("--input " + aniso + " --label 1 --spacing 1")["surfels"], 94);  // the user's choice
+  // The 3 x 4 x 5 box of 0.5 x 0.5 x 1 voxels: faces normal to x (2 x 4 x 5, area 0.5), to y
+  // (2 x 3 x 5, area 0.5) and to z (2 x 3 x 4, area 0.25).
+  const nlohmann::json native = surface("--input " + aniso + " --label 1");
+  EXPECT_EQ(native["surfels"], 94);
+  EXPECT_EQ(native["trivial_area"], 40 * 0.5 + 30 * 0.5 + 24 * 0.25);
+  EXPECT_EQ(native["spacing"], nlohmann::json::array({0.5, 0.5, 1.0}));
+  EXPECT_EQ(native["h"], 1.0);  // the rules' h: the largest voxel size
+  EXPECT_FALSE(native.contains("resampled_from"));
+  EXPECT_EQ(surface("--input " + aniso + " --label 1 --spacing 1")["trivial_area"], 94);  // the user's choice
+  const Result combi = run("laplace --input " + aniso + " --label 1 --operator combi", &err);
+  EXPECT_EQ(combi.code, 2);
+  EXPECT_NE(err.find("operator combi (L_COMBI / h^2) needs cubic voxels"), std::string::npos) << err;
   // --resample: the 3 x 4 x 5 box of 0.5 x 0.5 x 1 voxels spans 4 along z: 9 cubes of 0.5, and
   // one more at each end, where trilinear interpolation reaches 1/2 halfway: 3 x 4 x 11 cubes.
   const nlohmann::json cubes = surface("--input " + aniso + " --label 1 --resample");

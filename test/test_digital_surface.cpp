@@ -510,8 +510,8 @@ TEST(AnisotropicSurface, ABoxOfAnisotropicVoxelsHasItsExactAreaAndPlace) {
   EXPECT_EQ(hi, (std::array<double, 3>{11.75, 24.5, 41}));
   // L = 3V/A with A = (2/3) of the digital area: 4.5 V / 122 for V = 60 voxels of 1 unit^3.
   EXPECT_DOUBLE_EQ(surface.length_scale(), 4.5 * 60.0 / 122.0);
-  // What still needs cubes (L_h) says so instead of using a wrong h.
-  EXPECT_THROW(Heat_laplacian{surface}, Input_error);
+  EXPECT_DOUBLE_EQ(surface.digital_area(), 122.0);
+  EXPECT_EQ(surface.sampling_step(), 2.0);  // the rules' h: the largest voxel size
 }
 
 TEST(AnisotropicSurface, TheMeasuresOfTrueNormalsConvergeToTheSpheresArea) {

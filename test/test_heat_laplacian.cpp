@@ -19,22 +19,8 @@ using namespace dlap;
 using test::sphere_surface;
 using test::surface_with_normals;
 
-Eigen::MatrixXd test_functions(const Digital_surface& surface) {
-  const auto centroids = surface.centroid_map();
-  Eigen::MatrixXd f(Eigen::Index(surface.number_of_surfels()), 3);
-  for (auto face : surface.mesh().faces()) {
-    const Point_3& p = centroids[face];
-    const Eigen::Index i = Eigen::Index(std::size_t(face));
-    f(i, 0) = p.z();
-    f(i, 1) = p.x() * p.x();
-    f(i, 2) = std::exp(p.x()) + 0.3 * p.y();
-  }
-  return f;
-}
-
-double max_relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
-}
+Eigen::MatrixXd test_functions(const Digital_surface& surface) { return test::centroid_test_functions(surface); }
+using test::max_relative_difference;
 
 void expect_fast_equals_dense(const Digital_surface& s, const Named_parameters& np) {
   const Heat_laplacian L(s, np);

@@ -243,13 +243,21 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& A, const Eigen
   return e;
 }
 
+namespace {
+// The voxel size of the cost model: h, or the geometric mean of the three sizes.
+double mean_step(const Heat_laplacian& L) {
+  const auto& s = L.spacing();
+  return L.is_isotropic() ? s[0] : std::cbrt(s[0] * s[1] * s[2]);
+}
+}  // namespace
+
 Heat_laplacian_evaluation_choice choose_heat_laplacian_evaluation(const Heat_laplacian& L, int count, double epsilon) {
   std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
   for (const auto& q : L.half_lattice())
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
   double box = 1;
   for (int a = 0; a < 3; ++a) box *= double(hi[a] - lo[a] + 1);
-  const double n = double(L.size()), rho = heat_kernel_cutoff(L.t(), epsilon) / L.h();
+  const double n = double(L.size()), rho = heat_kernel_cutoff(L.t(), epsilon) / mean_step(L);
   Heat_laplacian_evaluation_choice c;
   c.nonzeros = n * std::min(n, 1.5 * M_PI * rho * rho);
   const double products = 50.0 * std::max(count, 1);

@@ -42,7 +42,7 @@ Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parame
   const std::size_t n = surface.number_of_surfels();
   if (n == 0) throw Input_error("jet fitting: the digital surface is empty");
   const auto normals = surface.normal_map();
-  const double h = surface.h();
+  const double h = surface.sampling_step();
   if (options.degree < 1 || options.degree > 4 || options.monge_degree < 2 || options.monge_degree > options.degree)
     throw Input_error("jet fitting: the degrees must satisfy 2 <= monge_degree <= degree <= 4");
   const double R = jet_radius(h, with_length_scale_of(surface, np));

@@ -73,7 +73,7 @@ Report jet_estimate(const Digital_surface& surface, const Mean_curvature_paramet
 }
 
 Report rloc_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {
-  const double r = p.radius ? *p.radius : rloc_radius(surface.h(), length_scale(surface, p));
+  const double r = p.radius ? *p.radius : rloc_radius(surface.sampling_step(), length_scale(surface, p));
   const Rloc_laplacian L(make_dual_triangulation(surface), parameters::radius(r));
   mean_curvature_from_laplacian_of_embedding(surface, L.apply(centroid_coordinates(surface)), H);
   return Report().set("r", r);

@@ -62,7 +62,15 @@ void store_oriented(const Digital_surface& digital_surface, const std::vector<Po
 void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
-  const int k = np.neighbors_or(np.radius_value() ? 0 : 48);
+  // 48 neighbours on cubes; on anisotropic voxels, as many as cover the same area as 48 cubes'
+  // faces of the largest voxel size (the rules' h): a count alone would shrink the
+  // neighbourhood where the sampling is finer.
+  int default_k = 48;
+  if (!surface.grid().is_isotropic()) {
+    const double h = surface.sampling_step();
+    default_k = int(std::lround(48.0 * h * h * double(surface.number_of_surfels()) / surface.digital_area()));
+  }
+  const int k = np.neighbors_or(np.radius_value() ? 0 : default_k);
   if (k < 6 && !(np.radius_value() && k == 0)) throw Input_error("jet fitting needs at least 6 neighbours");
   const auto maps = CGAL::parameters::point_map(Point_map()).normal_map(Normal_map());
   if (np.radius_value())
@@ -83,7 +91,7 @@ void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Norma
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
-  const double R = ii_radius(surface.h(), with_length_scale_of(surface, np));
+  const double R = ii_radius(surface.sampling_step(), with_length_scale_of(surface, np));
   const double r = R / 2;  // convolution radius
   std::vector<std::array<double, 6>> covariances;
   CGAL::compute_vcm(points, covariances, R, 0.0, CGAL::parameters::point_map(Point_map()));

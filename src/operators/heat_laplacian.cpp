@@ -17,9 +17,14 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   for (const auto& q : q_)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
   const int Lx = hi[0] - lo[0] + 1, Ly = hi[1] - lo[1] + 1, Lz = hi[2] - lo[2] + 1;
-  const int Lmax = std::max({Lx, Ly, Lz});
-  std::vector<double> k1(static_cast<std::size_t>(Lmax));
-  for (int d = 0; d < Lmax; ++d) k1[std::size_t(d)] = kernel_1d(d);
+  // One 1-D kernel per axis (the same three for cubic voxels).
+  const std::array<int, 3> extent{Lx, Ly, Lz};
+  std::array<std::vector<double>, 3> kernels;
+  for (int a = 0; a < 3; ++a) {
+    kernels[std::size_t(a)].resize(std::size_t(extent[std::size_t(a)]));
+    for (int d = 0; d < extent[std::size_t(a)]; ++d) kernels[std::size_t(a)][std::size_t(d)] = kernel_1d(a, d);
+  }
+  const std::vector<double>&kx = kernels[0], &ky = kernels[1], &kz = kernels[2];
   // Per-thread buffers: the x-pass (rows with sources x (x, signal)) and the y-pass result.
   check_memory(2.0 * 2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(n) * double(signals) * 8.0 * 3.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
@@ -67,21 +72,21 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
           const Eigen::Index c1 = std::min(m, c0 + chunk);
           for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
           for (int x = 0; x < Lx; ++x) {
-            const double k = k1[std::size_t(std::abs(x - xr))] * mu;
+            const double k = kx[std::size_t(std::abs(x - xr))] * mu;
             double* cell = out + Eigen::Index(x) * signals;
             for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k * g[c - c0];
           }
         }
-        for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += k1[std::size_t(std::abs(x - xr))] * mu;
+        for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += kx[std::size_t(std::abs(x - xr))] * mu;
       }
       // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]).
       w.kernel_y.resize(Ly, R);
       for (Eigen::Index j = 0; j < R; ++j)
-        for (int y = 0; y < Ly; ++y) w.kernel_y(y, j) = k1[std::size_t(std::abs(y - rows[std::size_t(j)]))];
+        for (int y = 0; y < Ly; ++y) w.kernel_y(y, j) = ky[std::size_t(std::abs(y - rows[std::size_t(j)]))];
       w.y_pass.noalias() = w.kernel_y * w.x_pass;
       // z-pass at the targets.
       for (std::size_t s = 0; s < n; ++s) {
-        const double k = k1[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
+        const double k = kz[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
         if (k == 0.0) continue;
         const double* in = w.y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
         double* acc = w.accumulated.row(Eigen::Index(s)).data();
@@ -103,7 +108,8 @@ Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
   const std::size_t n = size();
   const Eigen::Index m = f.cols();
   Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(n), m);
-  const double scale = 0.25 * h_ * h_ / (4.0 * t_);  // |ṙ - ṡ|^2 / 4t from half-lattice units
+  const double scale = 0.25 * spacing_[0] * spacing_[0] / (4.0 * t_);  // |ṙ - ṡ|^2 / 4t from half-lattice units
+  const double wy = axis_weight(1), wz = axis_weight(2);
   const double C = normalization();
   internal::parallel_for_ranges(n, 64, [&](std::size_t range_begin, std::size_t range_end) {
     Eigen::VectorXd sum(m);
@@ -112,7 +118,7 @@ Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
       for (std::size_t r = 0; r < n; ++r) {
         if (r == s) continue;
         const double dx = q_[r][0] - q_[s][0], dy = q_[r][1] - q_[s][1], dz = q_[r][2] - q_[s][2];
-        const double w = std::exp(-(dx * dx + dy * dy + dz * dz) * scale) * mu_[Eigen::Index(r)];
+        const double w = std::exp(-(dx * dx + dy * dy * wy + dz * dz * wz) * scale) * mu_[Eigen::Index(r)];
         for (Eigen::Index c = 0; c < m; ++c) sum[c] += w * (f(Eigen::Index(r), c) - f(Eigen::Index(s), c));
       }
       result.row(Eigen::Index(s)) = C * sum.transpose();
@@ -124,19 +130,23 @@ Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
 Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmetric) const {
   const double rho = heat_kernel_cutoff(t_, epsilon);
   const std::size_t n = size();
-  // Cells of side ρ on the half lattice; pairs are looked for in the 27 neighbouring cells.
-  const double cell = std::max(rho / (0.5 * h_), 1.0);
+  // Cells of side ρ (per axis, in half steps of that axis); pairs are looked for in the 27
+  // neighbouring cells.
+  std::array<double, 3> cell;
+  for (int a = 0; a < 3; ++a) cell[std::size_t(a)] = std::max(rho / (0.5 * spacing_[std::size_t(a)]), 1.0);
   auto cell_of = [&](const std::array<int, 3>& q) {
-    return internal::Cell_grid::Cell{long(std::floor(q[0] / cell)), long(std::floor(q[1] / cell)), long(std::floor(q[2] / cell))};
+    return internal::Cell_grid::Cell{long(std::floor(q[0] / cell[0])), long(std::floor(q[1] / cell[1])),
+                                     long(std::floor(q[2] / cell[2]))};
   };
   const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(q_[i]); });
-  const double rho2 = (rho / (0.5 * h_)) * (rho / (0.5 * h_));
-  const double scale = 0.25 * h_ * h_ / (4.0 * t_);
+  const double rho2 = (rho / (0.5 * spacing_[0])) * (rho / (0.5 * spacing_[0]));  // in half steps along x
+  const double scale = 0.25 * spacing_[0] * spacing_[0] / (4.0 * t_);
+  const double wy = axis_weight(1), wz = axis_weight(2);
   auto for_neighbours = [&](std::size_t s, auto&& visit) {
     grid.for_each_around(cell_of(q_[s]), [&](std::size_t r) {
       if (r == s) return;
       const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
-      const double d2 = ex * ex + ey * ey + ez * ez;
+      const double d2 = ex * ex + ey * ey * wy + ez * ez * wz;
       if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
     });
   };

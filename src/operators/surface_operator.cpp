@@ -61,7 +61,6 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
                                    const Surface_projection& xi, const Surface_operator_parameters& parameters)
     : name_(name) {
   const Surface_mesh& surface = digital_surface.mesh();
-  const double h = digital_surface.h();
   const auto& names = surface_operator_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw Input_error("unknown operator '" + name + "'");
@@ -96,6 +95,9 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
       throw Input_error("operator lh: unknown method '" + parameters.method + "' (fast, dense or sparse)");
     }
   } else if (name == "combi") {
+    if (!digital_surface.grid().is_isotropic())
+      throw Input_error("operator combi (L_COMBI / h^2) needs cubic voxels: these are anisotropic");
+    const double h = digital_surface.h();
     auto L = std::make_shared<Eigen::SparseMatrix<double>>(combinatorial_laplacian(surface) / (h * h));
     report_.set("nonzeros", L->nonZeros()).set("scale", "1/h^2");
     apply_ = [L](const Eigen::MatrixXd& f) { return Eigen::MatrixXd(*L * f); };

@@ -62,7 +62,7 @@ void estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, cons
 template <class CurvatureMap>
 double estimate_heat_laplacian_mean_curvature(const Digital_surface& surface, CurvatureMap mean_curvatures,
                                               const Named_parameters& np = {}) {
-  const double t = heat_kernel_time(surface.h(), with_length_scale_of(surface, np));
+  const double t = heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np));
   const Heat_laplacian L(surface, parameters::t(t));
   estimate_heat_laplacian_mean_curvature(surface, L, mean_curvatures);
   return t;

@@ -426,7 +426,8 @@ II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, Norma
 }
 
 /// CGAL's jet_estimate_normals (degree 2) on the surfel centroids: the `neighbors` nearest
-/// (default 48), or all centroids within `radius` if given (then `neighbors` caps their
+/// (default 48; on anisotropic voxels 48 h² n / Σ a(s), the count covering the area of 48 faces
+/// of cubes of the largest size h), or all centroids within `radius` if given (then `neighbors` caps their
 /// number, 0 = no cap); oriented outward (towards the trivial normal).
 void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
@@ -482,7 +483,7 @@ inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator 
         return {"jet", np.radius_value() ? *np.radius_value() : 0.0, 0, 0.0};
       case Normal_estimator::vcm:
         estimate_vcm_normals(surface, normals, np);
-        return {"vcm", ii_radius(surface.h(), with_length_scale_of(surface, np)), 0, 0.0};
+        return {"vcm", ii_radius(surface.sampling_step(), with_length_scale_of(surface, np)), 0, 0.0};
     }
     throw Input_error("estimate_normals: unknown estimator");
   });

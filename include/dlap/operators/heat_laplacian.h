@@ -56,15 +56,22 @@ inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
   return scaled_time(c, alpha, h, np.length_scale_or(1.0));
 }
 
-/// L_h on surfel centroids (points of (h/2) Z^3).
+/// L_h on surfel centroids: points of (s_x/2) Z × (s_y/2) Z × (s_z/2) Z for voxels of size
+/// s_x × s_y × s_z ((h/2) Z^3 for cubes). The Gaussian stays separable on that lattice, with
+/// one 1-D kernel per axis, so the exact evaluation holds for anisotropic voxels too.
 class Heat_laplacian {
  public:
   /// `half_lattice[i]` = 2 (ṡ_i - origin) / h (integers), `measures[i]` = μ(s_i).
   Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures, double h, double t)
-      : q_(std::move(half_lattice)), mu_(measures.size()), h_(h), t_(t) {
+      : Heat_laplacian(std::move(half_lattice), std::move(measures), std::array<double, 3>{h, h, h}, t) {}
+  /// The same on voxels of size `spacing` (x, y, z): `half_lattice[i][a]` = 2 (ṡ_i - origin)_a / spacing[a].
+  Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures,
+                 const std::array<double, 3>& spacing, double t)
+      : q_(std::move(half_lattice)), mu_(measures.size()), spacing_(spacing), t_(t) {
     if (q_.empty()) throw Input_error("L_h: the surface is empty");
     if (q_.size() != measures.size()) throw Input_error("L_h: one measure per surfel is needed");
-    if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_h: h must be a positive finite number");
+    for (double h : spacing_)
+      if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_h: h (the voxel size) must be a positive finite number");
     if (!(t > 0) || !std::isfinite(t)) throw Input_error("L_h: t must be a positive finite number");
     for (std::size_t i = 0; i < measures.size(); ++i) {
       if (!(measures[i] >= 0) || !std::isfinite(measures[i])) throw Input_error("L_h: surfel measures must be finite and >= 0");
@@ -73,26 +80,35 @@ class Heat_laplacian {
   }
 
   /// L_h of a digital surface with its measures μ (estimate_normals() first); t from the
-  /// named parameters t, or t_coefficient and alpha (heat_kernel_time).
+  /// named parameters t, or t_coefficient and alpha (heat_kernel_time, with h the surface's
+  /// sampling_step(): the largest voxel size for anisotropic voxels).
   explicit Heat_laplacian(const Digital_surface& surface, const Named_parameters& np = {})
-      : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.h(), heat_kernel_time(surface.h(), with_length_scale_of(surface, np))) {}
+      : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.grid().spacing,
+                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np))) {}
   /// The same with other measures: a readable Face_index -> double map of μ.
   template <class MeasureMap>
   Heat_laplacian(const Digital_surface& surface, const MeasureMap& measures, const Named_parameters& np = {})
-      : Heat_laplacian(surface.half_lattice(), measures_of(surface, measures), surface.h(),
-                       heat_kernel_time(surface.h(), with_length_scale_of(surface, np))) {}
+      : Heat_laplacian(surface.half_lattice(), measures_of(surface, measures), surface.grid().spacing,
+                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np))) {}
 
   /// Number of surfels n.
   std::size_t size() const { return q_.size(); }
   /// Heat-kernel time t.
   double t() const { return t_; }
-  /// Grid step h.
-  double h() const { return h_; }
+  /// Grid step h (cubic voxels; Input_error for anisotropic ones: see spacing()).
+  double h() const {
+    if (!is_isotropic()) throw Input_error("L_h: the voxels are anisotropic: there is no single grid step h");
+    return spacing_[0];
+  }
+  /// Voxel size along x, y and z.
+  const std::array<double, 3>& spacing() const { return spacing_; }
+  /// True for cubic voxels.
+  bool is_isotropic() const { return spacing_[0] == spacing_[1] && spacing_[1] == spacing_[2]; }
   /// 1 / (4 π t^2).
   double normalization() const { return 1.0 / (4.0 * M_PI * t_ * t_); }
   /// μ(s_i), the diagonal of M.
   const Eigen::VectorXd& measures() const { return mu_; }
-  /// 2 (ṡ_i - origin) / h of every surfel.
+  /// 2 (ṡ_i - origin) / h of every surfel (per axis: / spacing()[a]).
   const std::vector<std::array<int, 3>>& half_lattice() const { return q_; }
 
   /// L_h applied to each column of `f` (n x m): exact separable convolution (see the top).
@@ -129,15 +145,23 @@ class Heat_laplacian {
                         " surfels");
     if (!f.allFinite()) throw Input_error("L_h: the function has non-finite values");
   }
-  double kernel_1d(int d) const {
-    const double x = 0.5 * h_ * d;
+  // exp(-x^2 / 4t) at x = d half-steps along `axis`.
+  double kernel_1d(int axis, int d) const {
+    const double x = 0.5 * spacing_[std::size_t(axis)] * d;
     return std::exp(-x * x / (4.0 * t_));
+  }
+  // |ṙ - ṡ|^2 = (h_x / 2)^2 Σ_a axis_weight(a) d_a^2 in half-lattice differences d; the weights
+  // (h_a / h_x)^2 are exactly 1 for cubes, which keeps the isotropic arithmetic unchanged.
+  double axis_weight(int axis) const {
+    const double r = spacing_[std::size_t(axis)] / spacing_[0];
+    return r * r;
   }
   Eigen::SparseMatrix<double> assemble(double epsilon, bool symmetric) const;
 
   std::vector<std::array<int, 3>> q_;
   Eigen::VectorXd mu_;
-  double h_, t_;
+  std::array<double, 3> spacing_;
+  double t_;
 };
 
 }  // namespace dlap

@@ -442,6 +442,15 @@ class Digital_surface {
   /// The shape's length L = 3V/A (volume_to_area_length(): the radius for a ball), in the
   /// units of h: the L of the default radii and times (scale_rules.h).
   double length_scale() const { return length_scale_; }
+  /// The area of the voxel faces, Σ a(s) (n h^2 for cubes): the staircase's area, not the
+  /// surface's (Σ μ estimates that: Normals_info::area).
+  double digital_area() const {
+    if (grid_.is_isotropic()) return double(number_of_surfels()) * h() * h();
+    const auto surfels = surfel_map();
+    double area = 0;
+    for (Face_index f : mesh_.faces()) area += grid_.surfel_area(surfels[f].axis);
+    return area;
+  }
   /// Number of surfels n (= faces of mesh()).
   std::size_t number_of_surfels() const { return std::size_t(mesh_.number_of_faces()); }
   /// The face of surfel i.
@@ -508,12 +517,10 @@ class Digital_surface {
  private:
   // 3V/A with A = (2/3) of the digital area, as volume_to_area_length() for cubes.
   double anisotropic_length_scale() const {
-    const auto surfels = surfel_map();
-    double digital_area = 0;
-    for (Face_index f : mesh_.faces()) digital_area += grid_.surfel_area(surfels[f].axis);
+    const double area = digital_area();
     const std::array<double, 3>& s = grid_.spacing;
-    if (digital_area <= 0) throw Input_error("the length scale of an empty surface is undefined");
-    return 4.5 * double(volume_.count()) * s[0] * s[1] * s[2] / digital_area;
+    if (area <= 0) throw Input_error("the length scale of an empty surface is undefined");
+    return 4.5 * double(volume_.count()) * s[0] * s[1] * s[2] / area;
   }
 
   template <class T>
