@@ -67,9 +67,30 @@ set(DLAP_IMAGE_LIBRARIES ${TIFF_LIBRARIES} ${DLAP_HDF5_LINK_LIBRARIES} ${DLAP_NI
                          ${DLAP_TEEM_LIBRARY})
 set(DLAP_IMAGE_INCLUDE_DIRS ${TIFF_INCLUDE_DIRS} ${DLAP_HDF5_INCLUDE_DIRS} ${DLAP_NIFTI_INCLUDE_DIR} ${DLAP_TEEM_INCLUDE_DIR})
 
+# The optional ITK backend: DICOM series and a few more formats (src/io/itk_reader.cpp). Only
+# the modules it registers are linked: ITK's NIfTI module would put a second NIfTI library
+# (same symbol names as libnifti2) into the program.
+option(DLAP_WITH_ITK "Read DICOM series (and .vtk, .gipl, .mrc) through ITK when it is found" ON)
+set(DLAP_ITK_MODULES ITKCommon ITKIOImageBase ITKGDCM ITKIOGDCM ITKIOVTK ITKIOGIPL ITKIOMRC)
+if(DLAP_WITH_ITK)
+  enable_language(C)  # ITK's config runs FindHDF5, which compiles a C test
+  find_package(ITK 5 QUIET COMPONENTS ${DLAP_ITK_MODULES})
+endif()
+if(ITK_FOUND)
+  message(STATUS "dlap: ITK ${ITK_VERSION}: DICOM series, .vtk, .gipl, .mrc")
+else()
+  message(STATUS "dlap: ITK off or not found: no DICOM (libinsighttoolkit5-dev brings it)")
+endif()
+
 # ---------------------------------------------------------------- the library
 # Templates live in include/dlap; what needs no template (IO, formulas) is compiled here.
 file(GLOB_RECURSE DLAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER DLAP_SOURCES EXCLUDE REGEX "/src/io/itk_(reader|absent)\\.cpp$")
+if(ITK_FOUND)
+  list(APPEND DLAP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io/itk_reader.cpp)
+else()
+  list(APPEND DLAP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io/itk_absent.cpp)
+endif()
 add_library(dlap ${DLAP_SOURCES})
 add_library(dlap::dlap ALIAS dlap)
 target_include_directories(dlap PUBLIC
@@ -79,6 +100,17 @@ target_compile_features(dlap PUBLIC cxx_std_17)
 target_link_libraries(dlap PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen ${DLAP_TBB_TARGET}
                            PRIVATE ZLIB::ZLIB muparser::muparser ${DLAP_IMAGE_LIBRARIES})
 target_include_directories(dlap SYSTEM PRIVATE ${DLAP_IMAGE_INCLUDE_DIRS})
+if(ITK_FOUND)
+  target_link_libraries(dlap PRIVATE ${ITK_LIBRARIES})
+  # ITK's include directories for its one file only: the rest builds the same with or without it.
+  set(DLAP_ITK_FLAGS)
+  foreach(dir ${ITK_INCLUDE_DIRS})
+    if(NOT dir STREQUAL "/usr/include")  # a system directory already; -isystem would reorder it
+      list(APPEND DLAP_ITK_FLAGS "-isystem${dir}")
+    endif()
+  endforeach()
+  set_source_files_properties(src/io/itk_reader.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON COMPILE_OPTIONS "${DLAP_ITK_FLAGS}")
+endif()
 target_compile_options(dlap PRIVATE -Wall -Wextra)
 if(DLAP_TBB_TARGET)
   target_compile_definitions(dlap PUBLIC DLAP_HAS_TBB=1)
@@ -110,6 +142,11 @@ if(DLAP_TBB_TARGET)
   set(DLAP_HAS_TBB_CONFIG TRUE)
 else()
   set(DLAP_HAS_TBB_CONFIG FALSE)
+endif()
+if(ITK_FOUND)
+  set(DLAP_HAS_ITK_CONFIG TRUE)
+else()
+  set(DLAP_HAS_ITK_CONFIG FALSE)
 endif()
 configure_package_config_file(cmake/dlapConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dlapConfig.cmake

@@ -475,6 +475,17 @@ TEST_F(Image_formats, BadFilesGiveErrorsThatNameTheProblem) {
   expect_input_error([&] { read_voxel_image(file("fake.h5") + ":/x"); }, "not an HDF5 file");
 }
 
+// DICOM goes through the optional ITK backend (test_itk_reader.cpp when it is built): without
+// it, a DICOM file or folder is refused with how to get it; with it, a broken file is refused.
+TEST_F(Image_formats, DicomNeedsTheItkBackend) {
+  fs::create_directories(dir_ / "series");
+  write_file((dir_ / "series" / "IM0001").string(), std::string(128, '\0') + "DICM" + std::string(20, 'x'));
+  const std::string folder = (dir_ / "series").string(), file = (dir_ / "series" / "IM0001").string();
+  const std::string without = ": DICOM is read through ITK, and this dlap was built without it";
+  expect_input_error([&] { read_voxel_image(folder); }, folder + (reads_dicom() ? ": no DICOM series in this folder" : without));
+  expect_input_error([&] { read_voxel_image(file); }, file + (reads_dicom() ? ": ITK: " : without));
+}
+
 TEST_F(Image_formats, HugeHeadersAreRefusedBeforeAllocating) {
   std::string nii = nifti1_bytes({1, 1, 1});
   const std::int16_t big = 32000;

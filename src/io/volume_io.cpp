@@ -294,6 +294,8 @@ Word_decoder pick_decoder(bool big_endian) {
 
 }  // namespace
 
+bool reads_dicom() { return itk_backend_available(); }
+
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info) {
   check_selection(path, sel);
   Image_info scratch;
@@ -312,9 +314,34 @@ Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection&
     fail(path, "an HDF5 file holds many datasets: name one as FILE:/DATASET (e.g. " + path + ":/volume)");
   if (has_suffix_nocase(path, ".raw"))
     fail(path, "a raw file has no header: read it with read_raw_volume() giving its dimensions and value type");
+  if (is_dicom(path)) return read_itk(path, sel, info);
   if (std::filesystem::is_directory(path)) return read_tiff_stack(tiff_slices(path), sel, info);
+  for (const char* suffix : {".vtk", ".gipl", ".gipl.gz", ".mrc"})
+    if (has_suffix_nocase(path, suffix)) return read_itk(path, sel, info);
   return read_with_imageio(path, sel, info);
 }
+
+namespace volume_detail {
+
+bool is_dicom(const std::string& path) {
+  auto dicom_file = [](const std::filesystem::path& p) {
+    if (has_suffix_nocase(p.string(), ".dcm")) return true;
+    std::ifstream in(p, std::ios::binary);
+    char magic[132] = {};
+    return in.read(magic, sizeof magic) && std::memcmp(magic + 128, "DICM", 4) == 0;
+  };
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) return std::filesystem::is_regular_file(path, ec) && dicom_file(path);
+  int looked = 0;  // the first few files say what the folder holds
+  for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
+    if (!entry.is_regular_file(ec)) continue;
+    if (dicom_file(entry.path())) return true;
+    if (++looked == 8) break;
+  }
+  return false;
+}
+
+}  // namespace volume_detail
 
 Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims, Raw_type type, bool big_endian,
                                 const Voxel_selection& sel, Image_info* info) {

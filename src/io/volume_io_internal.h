@@ -181,6 +181,14 @@ Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, I
 /// (the files it matches), in natural name order (slice2 before slice10).
 std::vector<std::string> tiff_slices(const std::string& folder_or_pattern);
 
+/// Whether dlap was built with the ITK backend (itk_reader.cpp).
+bool itk_backend_available();
+/// Through ITK: a folder of one DICOM series, a DICOM file, .vtk, .gipl, .mrc. Built
+/// without ITK, an Input_error that says how to get it.
+Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Image_info* info);
+/// A DICOM file (.dcm or "DICM" at byte 128), or a folder holding one.
+bool is_dicom(const std::string& path);
+
 }  // namespace dlap::volume_detail
 
 #endif

@@ -18,6 +18,9 @@
 ///     .vol      DGtal/simplevol 8-bit volume, versions 2 (raw payload) and 3 (zlib payload),
 ///               and the older version-less layout;
 ///     .longvol  DGtal 64-bit volume (little-endian words), versions 2 and 3;
+///     DICOM     a folder of one DICOM series, or a DICOM file (.dcm or the "DICM" mark), and
+///               .vtk .gipl .mrc: through ITK, when dlap is built with it (reads_dicom());
+///               otherwise an Input_error that says how to get it;
 ///     anything else goes to CGAL's ImageIO (what CGAL::Image_3 reads): Inrimage .inr / .inr.gz,
 ///               Analyze .hdr/.img, GIS .dim/.ima, ... Scalar images only.
 ///     Headerless raw files: read_raw_volume() with explicit dims and type.
@@ -105,6 +108,10 @@ struct Image_info {
 /// Throws Input_error (bad file, bad selection) or Resource_error (too large for memory).
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel = {},
                                  Image_info* info = nullptr);
+
+/// True when dlap was built with its optional ITK backend (CMake DLAP_WITH_ITK, on when ITK
+/// is found): DICOM series and files, .vtk, .gipl and .mrc.
+bool reads_dicom();
 
 /// A box of voxels of an image: `lower` (first voxel) and `dims` along x, y, z of the file.
 struct Voxel_box {
