@@ -250,6 +250,35 @@ TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
   }
 }
 
+// Jet normals within a radius: the jet is fitted at the surfel itself (CGAL 5.5's radius search
+// fitted it at an arbitrary point of the ball: 0.16-0.48 rad mean error here), so a wider ball
+// gives better normals on the sphere, and one holding more centroids than the 48 nearest
+// (R = 0.2: about 75) gives better normals than they do.
+TEST(PointSetNormals, JetNormalsWithinARadiusImproveWithTheRadius) {
+  const Sphere_shape sphere;
+  Digital_surface s(gauss_digitize(sphere, 0.05));
+  const Normal_map nearest = test::add_vector_map(s, "f:nearest");
+  estimate_jet_normals(s, nearest);
+  const double knn = angle_errors(s, nearest, sphere).first;
+  double previous = M_PI;
+  for (double R : {0.1, 0.2, 0.3, 0.55}) {
+    const Normal_map n = test::add_vector_map(s, ("f:jet" + std::to_string(R)).c_str());
+    estimate_jet_normals(s, n, parameters::radius(R));
+    const auto [mean, max] = angle_errors(s, n, sphere);
+    EXPECT_LT(mean, previous) << R;
+    EXPECT_LT(max, M_PI / 2) << R;  // outward everywhere
+    if (R >= 0.2) {
+      EXPECT_LT(mean, knn) << R;
+    }
+    previous = mean;
+  }
+  // A cap keeps the nearest of the centroids within R: 48 of them equal the 48 nearest.
+  const Normal_map capped = test::add_vector_map(s, "f:capped");
+  estimate_jet_normals(s, capped, parameters::radius(0.55).neighbors(48));
+  EXPECT_NEAR(angle_errors(s, capped, sphere).first, knn, 0.05 * knn);
+  EXPECT_THROW(estimate_jet_normals(s, capped, parameters::radius(-1.0)), Input_error);
+}
+
 TEST(TrueNormals, AreTheShapeNormalsAtTheProjection) {
   const Torus_shape torus(Eigen::Vector3d::Zero(), 1.0, 0.4);
   Digital_surface s(gauss_digitize(torus, 0.1));

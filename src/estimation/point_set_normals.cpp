@@ -1,5 +1,6 @@
 // CGAL's point-set normal estimators on surfel centroids (kept in one translation unit:
 // these headers are slow to compile).
+#include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/property_map.h>
 #include <CGAL/vcm_estimate_normals.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "dlap/internal/cell_grid.h"
+#include "dlap/support/parallel.h"
 #include "dlap/estimation/normal_estimation.h"
 
 namespace dlap {
@@ -57,6 +59,54 @@ void store_oriented(const Digital_surface& digital_surface, const std::vector<Po
   }
 }
 
+// Degree-2 jets at every point from its neighbours within R (at most `cap` of them, the
+// nearest, when cap > 0; the 6 nearest of the 27 cells when fewer are within R). CGAL 5.5's
+// jet_estimate_normals with a neighbor_radius fits the Monge form at the first point of its
+// sphere search, in tree order, not at the query (its k-nearest search returns the query
+// first): the normal of another point of the ball. Here the query always comes first.
+void jet_normals_within_radius(std::vector<Point_with_normal>& points, double R, int cap) {
+  if (!(R > 0) || !std::isfinite(R)) throw Input_error("jet fitting: the radius must be a positive finite number");
+  auto cell_of = [R](const Point_3& p) {
+    return internal::Cell_grid::Cell{long(std::floor(p.x() / R)), long(std::floor(p.y() / R)), long(std::floor(p.z() / R))};
+  };
+  const internal::Cell_grid grid(points.size(), [&](std::size_t i) { return cell_of(std::get<0>(points[i])); });
+  constexpr std::size_t fewest = 6;  // the coefficients of a degree-2 jet
+  internal::parallel_for_ranges(points.size(), 256, [&](std::size_t first, std::size_t last) {
+    std::vector<std::pair<double, std::size_t>> within, others;
+    std::vector<Point_3> fit;
+    for (std::size_t i = first; i < last; ++i) {
+      const Point_3& p = std::get<0>(points[i]);
+      within.clear();
+      others.clear();
+      grid.for_each_around(cell_of(p), [&](std::size_t j) {
+        if (j == i) return;
+        const double d2 = CGAL::squared_distance(p, std::get<0>(points[j]));
+        (d2 <= R * R ? within : others).emplace_back(d2, j);
+      });
+      std::size_t take = within.size();
+      if (cap > 0 && take > std::size_t(cap)) {
+        std::nth_element(within.begin(), within.begin() + cap, within.end());
+        take = std::size_t(cap);
+      }
+      if (take + 1 < fewest) {
+        const std::size_t more = std::min(fewest - 1 - take, others.size());
+        std::partial_sort(others.begin(), others.begin() + long(more), others.end());
+        within.resize(take);
+        within.insert(within.end(), others.begin(), others.begin() + long(more));
+        take = within.size();
+      }
+      fit.assign(1, p);
+      for (std::size_t k = 0; k < take; ++k) fit.push_back(std::get<0>(points[within[k].second]));
+      if (fit.size() < fewest) {
+        std::get<1>(points[i]) = Vector_3(0, 0, 0);  // store_oriented falls back to the trivial normal
+        continue;
+      }
+      CGAL::Monge_via_jet_fitting<Kernel> jet;
+      std::get<1>(points[i]) = jet(fit.begin(), fit.end(), 2, 1).normal_direction();
+    }
+  });
+}
+
 }  // namespace
 
 void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
@@ -72,12 +122,12 @@ void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Norma
   }
   const int k = np.neighbors_or(np.radius_value() ? 0 : default_k);
   if (k < 6 && !(np.radius_value() && k == 0)) throw Input_error("jet fitting needs at least 6 neighbours");
-  const auto maps = CGAL::parameters::point_map(Point_map()).normal_map(Normal_map());
-  if (np.radius_value())
-    CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(points, unsigned(k),
-                                                                maps.neighbor_radius(*np.radius_value()));
-  else
+  if (np.radius_value()) {
+    jet_normals_within_radius(points, *np.radius_value(), k);
+  } else {
+    const auto maps = CGAL::parameters::point_map(Point_map()).normal_map(Normal_map());
     CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(points, unsigned(k), maps);
+  }
   store_oriented(surface, points, normals);
 }
 
