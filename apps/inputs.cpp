@@ -325,7 +325,8 @@ void report_input_geometry(nlohmann::json& summary, const Loaded_input& in) {
     add_warning(summary, "the image's anisotropic voxels (" +
                              size_text({in.resampled_from[0], in.resampled_from[1], in.resampled_from[2]}) +
                              ") were resampled to cubes of side h by trilinear interpolation of the object "
-                             "(--resample): a fallback, not the anisotropic lattice of the method");
+                             "(--resample): a cross-check; without it dlap works on the anisotropic voxels "
+                             "themselves, which keep the area better (doc/benchmarks.md)");
   }
 }
 
