@@ -206,6 +206,26 @@ if(DLAP_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
+# The Python module (python/): on when pybind11 and numpy are found for the interpreter
+# (Python3_EXECUTABLE, by default Debian's /usr/bin/python3 when it exists: the python3 first on
+# PATH may be another interpreter without numpy).
+option(DLAP_BUILD_PYTHON "Build the Python module dlap when pybind11 and numpy are found" ${PROJECT_IS_TOP_LEVEL})
+if(DLAP_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "dlap: Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, numpy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+    add_subdirectory(python)
+  else()
+    message(STATUS "dlap: no Python module (needs pybind11-dev and python3-numpy for ${Python3_EXECUTABLE})")
+  endif()
+endif()
+
 if(DLAP_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()

@@ -354,7 +354,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
       progress.step("read " + o.input + ": " + std::to_string(report.output_faces) + " triangles");
       in.mesh = std::make_shared<const Mesh_shape>(std::move(mesh));
       const Bounding_box box = in.mesh->bounding_box();
-      const double h = o.h ? *o.h : box.extent().maxCoeff() / 64.0;
+      const double h = o.h ? *o.h : default_mesh_step(box);
       check_step(h);
       in.volume = gauss_digitize(*in.mesh, digitization_spacing(o, h));
       in.description = "mesh " + o.input;
@@ -394,7 +394,7 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
     in.description = name;
     if (name == "sphere") in.description += " radius " + shorten(o.radius);
   }
-  const double h = o.h ? *o.h : 0.1;
+  const double h = o.h ? *o.h : default_shape_step;
   in.volume = gauss_digitize(*in.shape, digitization_spacing(o, h));
   progress.step("digitized " + in.description + " at h = " + size_text(in.volume.spacing()) + ": " +
                 std::to_string(in.volume.dims()[0]) +

@@ -11,6 +11,7 @@ packages=(
   libnifti2-dev libtiff-dev libhdf5-dev libteem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-meshio
   doxygen povray
 )
 

@@ -669,3 +669,33 @@ TEST_F(Mesh_input, zero_area_faces_are_removed_or_rejected) {
     EXPECT_NE(std::string(e.what()).find("degenerate faces"), std::string::npos) << e.what();
   }
 }
+
+// make_closed_mesh: the repair of a file on polygons given in memory (the Python module's
+// from_mesh): the inward cube is reoriented into the file's closed cube; bad indices and open
+// soups are refused with the given name.
+TEST(Mesh_input_arrays, repairs_like_the_file_reader) {
+  std::vector<Point_3> points;
+  for (int v = 0; v < 8; ++v) points.emplace_back(v & 1, (v >> 1) & 1, (v >> 2) & 1);
+  std::vector<std::vector<std::size_t>> inward;
+  for (const auto& q : cube_quads) inward.push_back({std::size_t(q[3]), std::size_t(q[2]), std::size_t(q[1]), std::size_t(q[0])});
+  Mesh_repair_report report;
+  const Surface_mesh m = make_closed_mesh(points, inward, "cube arrays", &report);
+  EXPECT_TRUE(report.reoriented);
+  EXPECT_EQ(report.output_vertices, 8u);
+  EXPECT_EQ(report.output_faces, 12u);
+  EXPECT_NEAR(PMP::volume(m), 1.0, 1e-12);
+  std::vector<std::vector<std::size_t>> bad = inward;
+  bad[0][0] = 8;
+  EXPECT_THROW(
+      {
+        try {
+          make_closed_mesh(points, bad, "cube arrays");
+        } catch (const Input_error& e) {
+          EXPECT_NE(std::string(e.what()).find("cube arrays: polygon 0 refers to point 8 of 8"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Input_error);
+  inward.pop_back();
+  EXPECT_THROW(make_closed_mesh(points, inward, "open cube"), Input_error);
+}

@@ -81,10 +81,12 @@ void check_polygon_soup(const std::string& path, const Polygon_soup& soup) {
 }  // namespace mesh_input
 }  // namespace internal
 
-Surface_mesh read_closed_mesh(const std::string& path, Mesh_repair_report* report) {
+namespace {
+
+Surface_mesh repair_into_closed_mesh(const std::string& path, internal::mesh_input::Polygon_soup soup,
+                                     Mesh_repair_report* report) {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using namespace internal::mesh_input;
-  Polygon_soup soup = read_polygon_soup(path, readable_file_size(path));
   Mesh_repair_report rep;
   rep.input_points = soup.points.size();
   rep.input_polygons = soup.polygons.size();
@@ -102,6 +104,21 @@ Surface_mesh read_closed_mesh(const std::string& path, Mesh_repair_report* repor
   rep.output_faces = mesh.number_of_faces();
   if (report) *report = rep;
   return mesh;
+}
+
+}  // namespace
+
+Surface_mesh read_closed_mesh(const std::string& path, Mesh_repair_report* report) {
+  using namespace internal::mesh_input;
+  return repair_into_closed_mesh(path, read_polygon_soup(path, readable_file_size(path)), report);
+}
+
+Surface_mesh make_closed_mesh(std::vector<Point_3> points, std::vector<std::vector<std::size_t>> polygons,
+                              const std::string& name, Mesh_repair_report* report) {
+  // The soup is copied into the repair's own type; the memory check covers both.
+  check_memory(2.0 * (double(points.size()) * 24.0 + double(polygons.size()) * 64.0), name + ": a polygon soup");
+  internal::mesh_input::Polygon_soup soup{std::move(points), std::move(polygons)};
+  return repair_into_closed_mesh(name, std::move(soup), report);
 }
 
 }  // namespace dlap

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -65,6 +66,17 @@ struct Mesh_repair_report {
 /// faces that cannot be removed, or a mesh that is not closed ("<file>: mesh is not closed (N border edges)"). Throws Resource_error when
 /// the file is too large for the memory limit (dlap/support/resources.h).
 Surface_mesh read_closed_mesh(const std::string& path, Mesh_repair_report* report = nullptr);
+
+/// The repair of read_closed_mesh() on a polygon soup in memory (points, and polygons as
+/// indices into them, e.g. from numpy arrays): checks, welding, orientation, triangulation,
+/// seam closing, outward orientation. `name` stands for the file in the error messages. Throws
+/// as read_closed_mesh().
+Surface_mesh make_closed_mesh(std::vector<Point_3> points, std::vector<std::vector<std::size_t>> polygons,
+                              const std::string& name = "the mesh", Mesh_repair_report* report = nullptr);
+
+/// The default voxel size of a mesh input (dlap's tool and Python module): the longest side of
+/// its bounding box / 64, so that a mesh in any unit gets the same voxels.
+inline double default_mesh_step(const Bounding_box& box) { return box.extent().maxCoeff() / 64.0; }
 
 /// A closed triangle mesh as a shape: inside test, closest point, normal.
 ///

@@ -21,6 +21,10 @@
 
 namespace dlap {
 
+/// The default voxel size of the built-in shapes and formulas (dlap's tool and Python module):
+/// 0.1, for shapes of unit size.
+inline constexpr double default_shape_step = 0.1;
+
 /// A shape M = { p : F(p) <= 0 } given by a smooth function F.
 class Implicit_shape {
  public:

@@ -1,0 +1,167 @@
+// Normals, measures and mean curvature of a DigitalSurface: the library's estimators and its
+// registry of mean-curvature estimators, with the CLI's defaults (the library's own).
+#include <cmath>
+
+#include "bindings.h"
+#include "dlap/estimation/mean_curvature_estimators.h"
+#include "dlap/estimation/normal_estimation.h"
+
+namespace dlap::python {
+
+namespace {
+
+void warn(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 2) != 0) throw py::error_already_set();
+}
+
+/// Warnings for what the normals could not do well: II fallbacks and massless surfels.
+void warn_about(const Normals_info& info, std::size_t n) {
+  if (info.fallbacks > 0)
+    warn(std::to_string(info.fallbacks) + " of " + std::to_string(n) + " surfels kept their trivial normal (" +
+         info.estimator + ": the covariance had no clear smallest direction)");
+  if (info.massless > 0)
+    warn(std::to_string(info.massless) + " surfels have measure 0 (estimated normal orthogonal to the surfel's)");
+}
+
+Normals_info estimate(Surface& s, const std::string& estimator, const std::optional<double>& radius,
+                      const std::optional<double>& radius_k, const std::optional<int>& neighbors, const py::object& callback) {
+  if (estimator != "ii" && estimator != "vcm" && radius_k) throw Input_error("radius_k applies to the ii and vcm normals");
+  if ((estimator == "trivial" || estimator == "true") && radius) throw Input_error("radius applies to the ii, vcm and jet normals");
+  if (estimator != "jet" && neighbors) throw Input_error("neighbors applies to the jet normals");
+  Named_parameters np = s.with_length_scale(Named_parameters());
+  if (radius) np = np.radius(*radius);
+  if (radius_k) np = np.radius_k(*radius_k);
+  if (neighbors) np = np.neighbors(*neighbors);
+  Python_progress progress(callback);
+  Normals_info info;
+  if (estimator == "true") {
+    if (!s.shape && !s.mesh) throw Input_error("true normals need a known surface (from_shape, from_formula, a mesh)");
+    info = run_released(progress, [&] {
+      return s.shape ? set_true_normals(s.surface, *s.shape, np) : set_true_normals(s.surface, *s.mesh, np);
+    });
+  } else {
+    Normal_estimator e;
+    if (estimator == "ii")
+      e = Normal_estimator::ii, np = np.callback(progress.callback("II normals"));
+    else if (estimator == "trivial")
+      e = Normal_estimator::trivial;
+    else if (estimator == "jet")
+      e = Normal_estimator::jet;
+    else if (estimator == "vcm")
+      e = Normal_estimator::vcm;
+    else
+      throw Input_error("unknown normal estimator '" + estimator + "' (ii, trivial, jet, vcm, true)");
+    info = run_released(progress, [&] { return estimate_normals(s.surface, e, np); });
+  }
+  warn_about(info, s.surface.number_of_surfels());
+  return info;
+}
+
+py::array_t<double> normals_array(const Surface& s) {
+  const std::size_t n = s.surface.number_of_surfels();
+  py::array_t<double> out({py::ssize_t(n), py::ssize_t(3)});
+  auto w = out.mutable_unchecked<2>();
+  const auto normals = s.surface.normal_map();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector_3& v = normals[Digital_surface::face(i)];
+    w(py::ssize_t(i), 0) = v.x(), w(py::ssize_t(i), 1) = v.y(), w(py::ssize_t(i), 2) = v.z();
+  }
+  return out;
+}
+
+py::object mean_curvature(Surface& s, const std::string& estimator, const std::optional<double>& t,
+                          const std::optional<double>& c, const std::optional<double>& alpha,
+                          const std::optional<double>& radius, const std::optional<double>& radius_k, bool return_report,
+                          const py::object& callback) {
+  const Surface_lock lock(s);
+  Mean_curvature_parameters p;
+  p.length_scale = s.length_scale;
+  p.t = t, p.c = c, p.alpha = alpha, p.radius = radius, p.radius_k = radius_k;
+  // A parameter the estimator does not read is an error, as in the CLI.
+  if (estimator != "lh" && (t || c || alpha)) throw Input_error("t, c and alpha apply to the lh estimator");
+  if (estimator != "ii" && radius_k) throw Input_error("radius_k applies to the ii estimator");
+  if ((estimator == "lh" || estimator == "ii") && radius) throw Input_error("radius applies to jet, rloc, cnc and icnc");
+  check_mean_curvature_parameters(estimator, p);
+  s.ensure_normals(callback);
+  Surface_mesh& mesh = s.surface.mesh();
+  auto H = mesh.add_property_map<Face_index, double>("dlap:python_mean_curvature", 0.0).first;
+  Python_progress progress(callback);
+  Report report;
+  try {
+    report = run_released(progress, [&] { return estimate_mean_curvature(estimator, s.surface, p, H); });
+  } catch (...) {
+    mesh.remove_property_map(H);
+    throw;
+  }
+  py::array_t<double> values = per_surfel(s.surface, H);
+  mesh.remove_property_map(H);
+  if (const Report::Value* small = report.find("small_area_balls"))
+    if (std::holds_alternative<long long>(*small) && std::get<long long>(*small) > 0)
+      warn(std::to_string(std::get<long long>(*small)) + " surfels have a ball of too small area μ0 for " + estimator +
+           ": their H is set to 0");
+  if (!return_report) return values;
+  return py::make_tuple(values, to_dict(report));
+}
+
+}  // namespace
+
+void Surface::ensure_normals(const py::object& progress) {
+  if (!surface.has_normals()) estimate(*this, "ii", {}, {}, {}, progress);
+}
+
+void bind_estimation(py::module_& m, Surface_class& c) {
+  c.def(
+      "normals",
+      [](Surface& s, const std::string& estimator, std::optional<double> radius, std::optional<double> radius_k,
+         std::optional<int> neighbors, const py::object& progress) {
+        const Surface_lock lock(s);
+        estimate(s, estimator, radius, radius_k, neighbors, progress);
+        return normals_array(s);
+      },
+      py::arg("estimator") = "ii", py::arg("radius") = py::none(), py::arg("radius_k") = py::none(),
+      py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), R"doc(
+Estimates unit normals (n, 3), keeps them in the surface with the measures μ = a(s) |n̂ · n_s|
+that the operators use, and returns them.
+
+estimator: 'ii' (Integral Invariants, the default), 'trivial' (the surfel's own), 'jet' (CGAL jet
+fitting), 'vcm' (Voronoi covariance measure) or 'true' (the known surface's, at its closest point).
+radius (a length): of ii, vcm, jet; default R = K L^(2/3) h^(1/3) with K = radius_k (1.5 for ii).
+neighbors: jet's neighbour count. progress: callable(what, fraction) for the II pass.
+Ctrl-C stops the II pass (KeyboardInterrupt). Warns about fallbacks and massless surfels.
+)doc");
+  c.def(
+      "measures",
+      [](Surface& s) {
+        const Surface_lock lock(s);
+        s.ensure_normals(py::none());
+        return per_surfel(s.surface, s.surface.measure_map());
+      },
+      "The surfel measures μ (n,), areas in the input's units squared, from the current normals "
+      "(II normals with the defaults when none were estimated).");
+  c.def_property_readonly(
+      "normals_info",
+      [](const Surface& s) -> py::object {
+        const Surface_lock lock(s);
+        if (!s.surface.has_normals()) return py::none();
+        const Normals_info& i = s.surface.normals_info();
+        py::dict d;
+        d["estimator"] = i.estimator, d["radius"] = i.radius, d["fallbacks"] = i.fallbacks;
+        d["area"] = i.area, d["massless"] = i.massless;
+        return d;
+      },
+      "What produced the current normals (estimator, radius, fallbacks, area = Σ μ, massless), or None.");
+  c.def("mean_curvature", &mean_curvature, py::arg("estimator") = "lh", py::arg("t") = py::none(),
+        py::arg("c") = py::none(), py::arg("alpha") = py::none(), py::arg("radius") = py::none(),
+        py::arg("radius_k") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(), R"doc(
+Mean curvature Ĥ per surfel (n,), in 1 / the input's length unit, positive on a sphere.
+
+estimator: 'lh' (-1/2 n̂ · L_h x, the default), 'ii' (Integral Invariants), 'jet' (CGAL jet
+fitting), 'rloc' (R-LOC on Γ), 'cnc' and 'icnc' (corrected normal current). Defaults as in
+`dlap curvature`: t = c L^(2-α) h^α (c = 0.3, α = 1/3), radius L^(2/3) h^(1/3), ii radius
+K = 2. The current normals orient it (II normals first when none). return_report=True returns
+(H, dict of what the estimator used).
+)doc");
+  m.def("mean_curvature_estimators", &mean_curvature_estimator_names, "The estimator names of mean_curvature().");
+}
+
+}  // namespace dlap::python

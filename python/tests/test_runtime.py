@@ -1,0 +1,168 @@
+"""The module as a Python citizen: errors, progress, Ctrl-C, the GIL, reference counts."""
+import gc
+import os
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import dlap
+from conftest import cli_path
+
+
+def run_python(code, **env):
+    """Runs `code` in a fresh interpreter (the same one, with this module's path)."""
+    environment = dict(os.environ, **env)
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
+                          env=environment, timeout=300)
+
+
+def test_errors_are_python_exceptions_with_the_tool_messages():
+    assert issubclass(dlap.InputError, ValueError)
+    assert issubclass(dlap.ResourceError, MemoryError)
+    assert issubclass(dlap.Error, RuntimeError)
+    with pytest.raises(dlap.InputError) as python:
+        dlap.DigitalSurface.from_formula("x^2+y^2+z^2-", h=0.1)
+    tool = subprocess.run([cli_path(), "surface", "--formula", "x^2+y^2+z^2-", "--h", "0.1"], capture_output=True, text=True)
+    assert tool.returncode == 2
+    assert str(python.value) in tool.stderr
+
+
+def test_the_memory_limit_raises_memory_error():
+    done = run_python("""
+        import dlap
+        try:
+            dlap.DigitalSurface.from_shape("sphere", h=0.002)
+        except MemoryError as e:
+            print("MemoryError:", type(e).__name__, e)
+    """, DLAP_MEMORY_LIMIT="10M")
+    assert "MemoryError: ResourceError" in done.stdout, done.stderr
+    assert "memory limit" in done.stdout
+
+
+def test_progress_reports_increasing_fractions():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.05)
+    seen = []
+    s.normals("ii", progress=lambda what, fraction: seen.append((what, fraction)))
+    assert seen and all(what == "II normals" for what, _ in seen)
+    fractions = [f for _, f in seen]
+    assert fractions[-1] == pytest.approx(1.0)
+    assert all(0 < f <= 1 for f in fractions)
+    lanczos = []
+    s.eigenpairs(4, progress=lambda what, fraction: lanczos.append(what))
+    assert lanczos and lanczos[0].startswith("Lanczos")
+
+
+def test_an_exception_in_the_callback_stops_the_computation_and_propagates():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.05)
+
+    def stop(what, fraction):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        s.normals("ii", progress=stop)
+    assert s.normals_info is None  # the surface kept no half-estimated normals
+
+    def fail(what, fraction):
+        raise ZeroDivisionError("from the callback")
+
+    with pytest.raises(ZeroDivisionError, match="from the callback"):
+        s.eigenpairs(4, progress=fail)
+    with pytest.raises(TypeError):
+        s.normals("ii", progress=lambda: None)  # a callback of the wrong signature
+
+
+# Each takes more than 5 s on 2 cores; the checks for Ctrl-C come every 256 surfels (II) or
+# after each product with L_h (Lanczos, ~0.15 s at h = 0.02).
+@pytest.mark.parametrize("call, h", [("s.normals('ii')", 0.006), ("s.eigenpairs(16, evaluation='exact')", 0.02)])
+def test_ctrl_c_interrupts_a_long_computation(call, h):
+    done = run_python(f"""
+        import os, signal, threading, time, dlap
+        s = dlap.DigitalSurface.from_shape("sphere", h={h})
+        s.normals("trivial")
+        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        start = time.time()
+        try:
+            {call}
+            print("finished", time.time() - start)
+        except KeyboardInterrupt:
+            print("interrupted after", time.time() - start)
+    """)
+    assert "interrupted after" in done.stdout, done.stdout + done.stderr
+    assert float(done.stdout.split()[-1]) < 2.5
+
+
+def test_long_calls_release_the_gil():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.02)
+    L = s.heat_laplacian()
+    f = s.centroids()
+    ticks = []
+    running = threading.Event()
+    finished = threading.Event()
+
+    def work():
+        running.set()
+        start = time.perf_counter()
+        while time.perf_counter() - start < 1.0:
+            L.apply(f)
+        finished.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    running.wait()
+    while not finished.is_set():
+        ticks.append(time.perf_counter())
+    worker.join()
+    gaps = np.diff(ticks)
+    # One apply takes ~0.4 s here; holding the GIL through it would stall this loop as long.
+    assert len(ticks) > 1000 and gaps.max() < 0.1
+
+
+def test_no_reference_or_memory_leak_over_1000_calls():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.2)
+    L = s.heat_laplacian()
+    f = np.ascontiguousarray(s.centroids()[:, 2])
+    for _ in range(10):  # warm-up: caches, interned strings
+        L.apply(f), s.measures(), s.centroids(), s.faces
+    gc.collect()
+    before_refs, before_objects = sys.getrefcount(f), len(gc.get_objects())
+    tracemalloc.start()
+    start = tracemalloc.get_traced_memory()[0]
+    for _ in range(1000):
+        L.apply(f)
+        s.measures()
+        s.centroids()
+        s.faces
+        s.mean_curvature("cnc")
+        try:
+            L.apply(f[:-1])
+        except ValueError:
+            pass
+    gc.collect()
+    grown = tracemalloc.get_traced_memory()[0] - start
+    tracemalloc.stop()
+    assert sys.getrefcount(f) == before_refs
+    assert len(gc.get_objects()) - before_objects < 50
+    # 1000 leaked results would be 1000 x 6 arrays of 222 to 666 values: > 5 MB.
+    assert grown < 500_000
+
+
+def test_threads_sharing_a_surface_get_the_sequential_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    def work(s):
+        s.normals("ii")
+        return s.mean_curvature("cnc"), s.heat_laplacian().apply(s.centroids()), s.measures()
+
+    reference = work(dlap.DigitalSurface.from_shape("sphere", h=0.05))
+    shared = dlap.DigitalSurface.from_shape("sphere", h=0.05)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        results = list(pool.map(lambda _: work(shared), range(8)))
+    for result in results:
+        for got, expected in zip(result, reference):
+            np.testing.assert_array_equal(got, expected)
