@@ -3,8 +3,11 @@
 // (see doc/errors.md).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -43,6 +46,47 @@ std::vector<std::string> label_arguments(const std::vector<std::string>& args, c
   out.push_back("--label");
   out.push_back(label);
   return out;
+}
+
+/// The parsed subcommands, nested ones included.
+void parsed_commands(const CLI::App& app, std::vector<const CLI::App*>& out) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    out.push_back(sub);
+    parsed_commands(*sub, out);
+  }
+}
+
+/// Throws Input_error for an empty value (--input '', -o '', --h '': never a silent default)
+/// and for an output file that is the input file itself (same device and inode, whatever the
+/// name): dlap never overwrites what it reads.
+void check_arguments(const CLI::App& app) {
+  std::vector<const CLI::App*> commands;
+  parsed_commands(app, commands);
+  for (const CLI::App* command : commands) {
+    std::string input;
+    for (const CLI::Option* option : command->get_options()) {
+      if (option->count() == 0 || option->get_type_size() == 0) continue;  // absent, or a flag
+      for (const std::string& value : option->results())
+        if (value.empty()) throw dlap::Input_error(option->get_name() + " was given an empty value");
+      if (option->check_lname("input")) input = option->results().front();
+    }
+    if (input.empty()) continue;
+    for (const CLI::Option* option : command->get_options()) {
+      if (option->count() == 0 || option->get_type_size() == 0 || option->get_group() != "Output") continue;
+      const std::string& output = option->results().front();
+      std::error_code ec;
+      if (std::filesystem::equivalent(output, input, ec))
+        throw dlap::Input_error(option->get_name() + " " + output + " is the input file " + input +
+                                ": dlap does not overwrite its input; choose another output file");
+    }
+  }
+}
+
+/// Standard output after the command: an error (full disk, closed pipe) must not pass as
+/// success.
+bool standard_output_written() {
+  std::cout.flush();
+  return std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout);
 }
 
 std::string label_text(double v) {
@@ -88,6 +132,7 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
     return 1;
   }
   try {
+    check_arguments(app);
     if (const dlap::cli::Input_options* each = allow_each_label ? dlap::cli::each_label_request() : nullptr) {
       const std::vector<double> labels = dlap::cli::image_labels(*each);
       for (std::size_t k = 0; k < labels.size(); ++k) {
@@ -101,7 +146,12 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
     }
     for (const auto& command : commands) {
       const int code = command();
-      if (code >= 0) return code;
+      if (code < 0) continue;
+      if (!standard_output_written()) {
+        std::cerr << "dlap: error: cannot write to the standard output (" << std::strerror(errno) << ")" << std::endl;
+        return 2;
+      }
+      return code;
     }
     return 1;
   } catch (const dlap::Resource_error& e) {

@@ -54,4 +54,12 @@ if(DLAP_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DLAP_CLI=$<$<TARGET_EXISTS:dlap_cli>:$<TARGET_FILE:dlap_cli>>;DLAP_DATA=${PROJECT_SOURCE_DIR}/data;MPLBACKEND=Agg"
     TIMEOUT 900)
+  if(DLAP_SANITIZE)
+    # The interpreter is not instrumented: the sanitizer runtimes must be loaded first, and
+    # CPython's own allocations at exit are not leaks of ours.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE DLAP_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE DLAP_LIBUBSAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_property(TEST python.pytest APPEND PROPERTY ENVIRONMENT
+                 "LD_PRELOAD=${DLAP_LIBASAN}:${DLAP_LIBUBSAN}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endif()

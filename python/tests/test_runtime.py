@@ -45,14 +45,16 @@ def test_the_memory_limit_raises_memory_error():
     assert "memory limit" in done.stdout
 
 
-def test_progress_reports_increasing_fractions():
+def test_progress_reports_fractions_up_to_one():
     s = dlap.DigitalSurface.from_shape("sphere", h=0.05)
     seen = []
     s.normals("ii", progress=lambda what, fraction: seen.append((what, fraction)))
     assert seen and all(what == "II normals" for what, _ in seen)
+    # Worker threads report as they finish their ranges: in any order, the last one at 1.
     fractions = [f for _, f in seen]
-    assert fractions[-1] == pytest.approx(1.0)
+    assert max(fractions) == pytest.approx(1.0)
     assert all(0 < f <= 1 for f in fractions)
+    assert len(set(fractions)) == len(fractions)  # each range counted once
     lanczos = []
     s.eigenpairs(4, progress=lambda what, fraction: lanczos.append(what))
     assert lanczos and lanczos[0].startswith("Lanczos")

@@ -6,6 +6,7 @@
 #include <CGAL/Surface_mesh/IO/PLY.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -14,11 +15,30 @@
 
 namespace dlap {
 namespace {
+using Vertex_index = Surface_mesh::Vertex_index;
+using Face_index = Surface_mesh::Face_index;
+
 bool ends_with(const std::string& s, const std::string& suffix) {
   if (s.size() < suffix.size()) return false;
   for (std::size_t i = 0; i < suffix.size(); ++i)
     if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
   return true;
+}
+
+// A file never holds NaN or infinity: a value that is not finite is an error of the computation
+// before it (an underflowing kernel, a degenerate estimate), reported instead of written.
+template <class Index, class Range>
+void check_finite_values(const Surface_mesh& mesh, const Range& elements, const std::string& prefix, const std::string& path) {
+  for (const std::string& name : mesh.template properties<Index>()) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    const auto [values, found] = mesh.template property_map<Index, double>(name);
+    if (!found) continue;
+    std::size_t bad = 0;
+    for (Index i : elements) bad += std::isfinite(values[i]) ? 0 : 1;
+    if (bad > 0)
+      throw Input_error(path + ": not written: " + std::to_string(bad) + " values of '" + name.substr(prefix.size()) +
+                        "' are not finite (NaN or infinite)");
+  }
 }
 }  // namespace
 
@@ -38,6 +58,15 @@ void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_pl
   const bool ply = ends_with(path, ".ply");
   if (!ply && !ends_with(path, ".off"))
     throw Input_error(path + ": unknown output format (use a .off or .ply file name)");
+  for (Vertex_index v : mesh.vertices()) {
+    const Point_3& p = mesh.point(v);
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw Input_error(path + ": not written: a vertex has a non-finite coordinate");
+  }
+  if (ply) {
+    check_finite_values<Vertex_index>(mesh, mesh.vertices(), "v:", path);
+    check_finite_values<Face_index>(mesh, mesh.faces(), "f:", path);
+  }
   write_atomically(path, [&](const std::string& temporary) {
     std::ofstream out(temporary, std::ios::binary);
     if (!out) throw Input_error(path + ": cannot open the output file for writing");

@@ -1,7 +1,9 @@
 #include "dlap/support/resources.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,18 +15,51 @@ namespace dlap {
 namespace {
 std::size_t g_memory_limit = 0;  // 0: use the default
 
-std::size_t parse_size(const char* text) {
+// Strict: a number (digits, optionally a fraction or an exponent) and an optional unit, K, M,
+// G or T (powers of 1024, also written KB/KiB ...; case-insensitive), nothing else; at least one
+// byte and at most 2^62. Anything else is an error, not the default.
+std::size_t parse_size(const std::string& text) {
+  auto fail = [&]() -> std::size_t {
+    throw Input_error("DLAP_MEMORY_LIMIT=" + text + ": not a memory size: give bytes or a number with K, M, G or T "
+                      "(powers of 1024), e.g. 512M or 8G");
+  };
+  const char* begin = text.c_str();
+  if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) return fail();
   char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || !(value > 0)) return 0;
+  const double value = std::strtod(begin, &end);
+  std::string unit(end);
+  for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
   double scale = 1;
-  switch (*end) {
-    case 'k': case 'K': scale = 1024.0; break;
-    case 'm': case 'M': scale = 1024.0 * 1024.0; break;
-    case 'g': case 'G': scale = 1024.0 * 1024.0 * 1024.0; break;
-    default: break;
+  const std::string units = "KMGT";
+  if (!unit.empty() && unit != "B") {
+    const std::size_t power = units.find(unit[0]);
+    if (power == std::string::npos) return fail();
+    const std::string rest = unit.substr(1);
+    if (!rest.empty() && rest != "B" && rest != "IB") return fail();
+    scale = std::pow(1024.0, double(power + 1));
   }
-  return static_cast<std::size_t>(value * scale);
+  const double bytes = value * scale;
+  if (!std::isfinite(bytes) || bytes < 1 || bytes > 4.6e18) return fail();
+  return static_cast<std::size_t>(bytes);
+}
+
+// The memory this process may use: physical memory, the cgroup's limit (v2 memory.max, v1
+// memory.limit_in_bytes) and RLIMIT_AS, whichever is smallest (0 when none is known).
+std::size_t available_memory_bytes() {
+  std::size_t available = physical_memory_bytes();
+  auto lower = [&](double bytes) {
+    if (bytes > 0 && std::isfinite(bytes) && (available == 0 || bytes < double(available))) available = std::size_t(bytes);
+  };
+  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    if (FILE* f = std::fopen(path, "r")) {
+      char line[64] = {0};
+      if (std::fgets(line, sizeof line, f)) lower(std::strtod(line, nullptr));  // "max" reads as 0: no limit
+      std::fclose(f);
+    }
+  }
+  struct rlimit address_space {};
+  if (getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY) lower(double(address_space.rlim_cur));
+  return available;
 }
 }  // namespace
 
@@ -37,11 +72,9 @@ std::size_t physical_memory_bytes() {
 
 std::size_t memory_limit_bytes() {
   if (g_memory_limit != 0) return g_memory_limit;
-  if (const char* env = std::getenv("DLAP_MEMORY_LIMIT")) {
-    if (const std::size_t parsed = parse_size(env)) return parsed;
-  }
-  const std::size_t physical = physical_memory_bytes();
-  return physical == 0 ? std::size_t(8) << 30 : physical / 4 * 3;
+  if (const char* env = std::getenv("DLAP_MEMORY_LIMIT")) return parse_size(env);
+  static const std::size_t available = available_memory_bytes();
+  return available == 0 ? std::size_t(8) << 30 : available / 4 * 3;
 }
 
 void set_memory_limit_bytes(std::size_t bytes) { g_memory_limit = bytes; }

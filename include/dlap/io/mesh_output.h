@@ -19,8 +19,9 @@ namespace dlap {
 ///    property "mean_curvature"), readable by MeshLab and ParaView.
 ///
 /// The file is written to a temporary next to `path` and renamed at the end, so an error or
-/// an interruption never leaves a partial file. Throws Input_error for an unknown suffix
-/// or an unwritable path.
+/// an interruption never leaves a partial file. Throws Input_error for an unknown suffix,
+/// an unwritable path, or a value that is not finite (a NaN or infinite coordinate or property:
+/// nothing is written).
 void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_ply = false,
                 const std::string& comment = "");
 

@@ -13,8 +13,11 @@ namespace dlap {
 /// Physical memory of this machine in bytes (0 if unknown).
 std::size_t physical_memory_bytes();
 
-/// The limit checked by check_memory(). Default: 3/4 of physical memory, or the value of
-/// the environment variable DLAP_MEMORY_LIMIT (bytes, suffixes K, M, G accepted).
+/// The limit checked by check_memory(): the value of the environment variable DLAP_MEMORY_LIMIT
+/// (bytes, or a number with K, M, G or T, powers of 1024: "512M", "8G", "1.5T"), else 3/4 of
+/// the memory this process may use (the least of physical memory, the cgroup's memory.max and
+/// RLIMIT_AS). Throws Input_error when DLAP_MEMORY_LIMIT is set to anything else ("abc", "0",
+/// "-1", "inf").
 std::size_t memory_limit_bytes();
 
 /// Overrides the limit for this process (0 restores the default).

@@ -1,0 +1,103 @@
+// The tool's reliability on bad environments and arguments (issue #16): the memory limit's
+// parsing, empty values, outputs that are the input, a full standard output, non-finite results.
+// Each case failed before its fix (exit 0 with a silent default, a destroyed input, NaN written).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using dlap_test::Result;
+using dlap_test::run;
+
+class CliReliability : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("dlap_cli_reliability_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string contents(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliReliability, MemoryLimitIsParsedStrictly) {
+  const std::string command = std::string(DLAP_CLI) + " surface --shape sphere --h 0.2 -q > /dev/null 2> " + path("err");
+  for (const char* good : {"1T", "64M", "65536K", "0.5G", "2GiB", "1073741824"}) {
+    const std::string env = std::string("DLAP_MEMORY_LIMIT=") + good + " ";
+    EXPECT_EQ(std::system((env + command).c_str()), 0) << good << ": " << contents(path("err"));
+  }
+  for (const char* bad : {"abc", "0", "-1", "inf", "1e30", "12Q", "", "1.5 G"}) {
+    const std::string env = std::string("DLAP_MEMORY_LIMIT='") + bad + "' ";
+    const int status = std::system((env + command).c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << "'" << bad << "'";
+    EXPECT_NE(contents(path("err")).find("not a memory size"), std::string::npos) << contents(path("err"));
+  }
+  // A limit in the suffixes is applied, not read as bytes: 1K stops the digitization.
+  const int status = std::system(("DLAP_MEMORY_LIMIT=1K " + command).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 3) << contents(path("err"));
+  EXPECT_NE(contents(path("err")).find("memory limit of 1.0 KiB"), std::string::npos) << contents(path("err"));
+}
+
+TEST_F(CliReliability, EmptyValuesAreErrors) {
+  for (const std::string args : {"surface --input ''", "surface --formula ''", "surface --shape sphere -o ''",
+                                 "surface --shape sphere --h ''", "laplace --shape sphere --function ''"}) {
+    std::string err;
+    const Result r = run(args + " -q", &err);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(err.find("was given an empty value"), std::string::npos) << args << ": " << err;
+  }
+}
+
+TEST_F(CliReliability, AnOutputThatIsTheInputIsRefused) {
+  const std::string input = path("tref.off");
+  fs::copy_file(std::string(DLAP_DATA_DIR) + "/tref.off", input);
+  const std::string before = contents(input);
+  fs::create_symlink(input, path("alias.off"));
+  for (const std::string& output : {input, path("alias.off"), path("./tref.off")}) {
+    std::string err;
+    const Result r = run("surface --input " + input + " --h 0.5 -q -o " + output, &err);
+    EXPECT_EQ(r.code, 2) << output;
+    EXPECT_NE(err.find("is the input file"), std::string::npos) << err;
+  }
+  std::string err;
+  EXPECT_EQ(run("surface --input " + input + " --h 0.5 -q --dual " + path("alias.off"), &err).code, 2) << err;
+  EXPECT_EQ(contents(input), before);  // untouched
+  EXPECT_EQ(run("surface --input " + input + " --h 0.5 -q -o " + path("other.off")).code, 0);
+}
+
+TEST_F(CliReliability, AFailedStandardOutputIsAnError) {
+  const std::string command = std::string(DLAP_CLI) + " surface --shape sphere --h 0.2 --json -q > /dev/full 2> " + path("err");
+  const int status = std::system(command.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(contents(path("err")).find("cannot write to the standard output"), std::string::npos) << contents(path("err"));
+}
+
+TEST_F(CliReliability, AnUnderflowingKernelIsAnErrorNotNaN) {
+  for (const std::string op : {"lh", "mesh"}) {
+    std::string err;
+    const Result r = run("laplace --shape sphere --h 0.2 --t 1e-300 --operator " + op + " -q -o " + path("l.ply"), &err);
+    EXPECT_EQ(r.code, 2) << op << ": " << err;
+    EXPECT_NE(err.find("too small"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(path("l.ply")));
+  }
+}
+
+}  // namespace
