@@ -101,3 +101,17 @@ TEST_F(CliReliability, AnUnderflowingKernelIsAnErrorNotNaN) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(CliReliability, FarShapesAreBadInputAndNumbersReadNaturally) {
+  std::string err;
+  const Result far = run("surface --shape sphere --center 1e300,0,0 -q", &err);
+  EXPECT_EQ(far.code, 2) << err;  // was 3 (not enough memory)
+  EXPECT_NE(err.find("beyond the lattice's range at h = 0.1 (coordinates up to 1e+300)"), std::string::npos) << err;
+  const std::string command = "DLAP_MEMORY_LIMIT=1K " + std::string(DLAP_CLI) + " surface --shape sphere --h 0.25 -q 2> " + path("err");
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 3);
+  EXPECT_NE(contents(path("err")).find("digitizing at h = 0.25 ("), std::string::npos) << contents(path("err"));  // not 0.250000
+}
+
+}  // namespace

@@ -66,33 +66,26 @@ Built by DigitalSurface.heat_laplacian(); it keeps copies of the centroids and m
   lh.def_property_readonly("spacing", &Heat_laplacian::spacing, "Voxel sizes (sx, sy, sz).");
   lh.def_property_readonly("measures", [](const Heat_laplacian& L) { return Eigen::VectorXd(L.measures()); },
                            "μ (n,), the diagonal of M.");
+  // f of shape (n,) or (n, k) in, L f in the same shape out, computed with the GIL released.
+  auto product = [](auto method) {
+    return [method](const Heat_laplacian& L, const py::array_t<double, py::array::forcecast>& f) {
+      Eigen::MatrixXd values = matrix_of(f, L.size(), "f");
+      Eigen::MatrixXd out;
+      {
+        py::gil_scoped_release release;
+        out = (L.*method)(values);
+      }
+      return shaped_like(std::move(out), f);
+    };
+  };
   lh.def(
-      "apply",
-      [](const Heat_laplacian& L, const py::array_t<double, py::array::forcecast>& f) {
-        Eigen::MatrixXd values = matrix_of(f, L.size(), "f");
-        Eigen::MatrixXd out;
-        {
-          py::gil_scoped_release release;
-          out = L.apply(values);
-        }
-        return shaped_like(std::move(out), f);
-      },
+      "apply", product(static_cast<Eigen::MatrixXd (Heat_laplacian::*)(const Eigen::MatrixXd&) const>(&Heat_laplacian::apply)),
       py::arg("f"), R"doc(
 L_h f for f of shape (n,) or (n, k) (one function per column): the exact separable
 convolution (no truncation), in 1 / length² times f's unit. Runs with the GIL released.
 )doc");
-  lh.def(
-      "apply_dense",
-      [](const Heat_laplacian& L, const py::array_t<double, py::array::forcecast>& f) {
-        Eigen::MatrixXd values = matrix_of(f, L.size(), "f");
-        Eigen::MatrixXd out;
-        {
-          py::gil_scoped_release release;
-          out = L.apply_dense(values);
-        }
-        return shaped_like(std::move(out), f);
-      },
-      py::arg("f"), "The same as apply() by the pairwise O(n²) sum: the reference.");
+  lh.def("apply_dense", product(&Heat_laplacian::apply_dense), py::arg("f"),
+         "The same as apply() by the pairwise O(n²) sum: the reference.");
   lh.def(
       "matrix",
       [](const Heat_laplacian& L, double epsilon, bool symmetric) {

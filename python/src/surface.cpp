@@ -159,17 +159,32 @@ bool is_mesh_file(std::string path) {
   return false;
 }
 
-Surface_ptr from_closed_mesh(Surface_mesh closed, const py::object& h, const py::object& spacing, int adjacency,
-                             const py::object& length_scale, const std::string& description) {
-  auto shape = std::make_shared<const Mesh_shape>(std::move(closed));
-  const std::array<double, 3> s = digitization_spacing(h, spacing, default_mesh_step(shape->bounding_box()));
+// The surface of a shape's Gauss digitization (GIL released); the caller records the shape.
+template <class Shape>
+Surface_ptr digitized_surface(const Shape& shape, const std::array<double, 3>& spacing, int adjacency,
+                              const py::object& length_scale, const std::string& description) {
   Binary_volume<> volume;
   {
     py::gil_scoped_release release;
-    volume = gauss_digitize(*shape, s);
+    volume = gauss_digitize(shape, spacing);
   }
-  Surface_ptr surface = make_surface(std::move(volume), adjacency, length_scale, description);
-  surface->mesh = shape;
+  return make_surface(std::move(volume), adjacency, length_scale, description);
+}
+
+Surface_ptr from_implicit_shape(std::shared_ptr<const Implicit_shape> shape, const py::object& h, const py::object& spacing,
+                                int adjacency, const py::object& length_scale, const std::string& description) {
+  Surface_ptr surface = digitized_surface(*shape, digitization_spacing(h, spacing, default_shape_step), adjacency,
+                                          length_scale, description);
+  surface->shape = std::move(shape);
+  return surface;
+}
+
+Surface_ptr from_closed_mesh(Surface_mesh closed, const py::object& h, const py::object& spacing, int adjacency,
+                             const py::object& length_scale, const std::string& description) {
+  auto shape = std::make_shared<const Mesh_shape>(std::move(closed));
+  Surface_ptr surface = digitized_surface(*shape, digitization_spacing(h, spacing, default_mesh_step(shape->bounding_box())),
+                                          adjacency, length_scale, description);
+  surface->mesh = std::move(shape);
   return surface;
 }
 
@@ -331,16 +346,7 @@ article's rules in the input's units) or a length.
   c.def_static("from_shape",
                [](const std::string& name, const py::object& h, const std::vector<double>& params, const py::object& spacing,
                   int adjacency, const py::object& length_scale) {
-                 std::shared_ptr<const Implicit_shape> shape = make_shape(name, params);
-                 const std::array<double, 3> s = digitization_spacing(h, spacing, default_shape_step);
-                 Binary_volume<> volume;
-                 {
-                   py::gil_scoped_release release;
-                   volume = gauss_digitize(*shape, s);
-                 }
-                 Surface_ptr surface = make_surface(std::move(volume), adjacency, length_scale, name);
-                 surface->shape = shape;
-                 return surface;
+                 return from_implicit_shape(make_shape(name, params), h, spacing, adjacency, length_scale, name);
                },
                py::arg("name"), py::arg("h") = py::none(), py::arg("params") = std::vector<double>{},
                py::arg("spacing") = py::none(), py::arg("adjacency") = 6, py::arg("length_scale") = "auto", R"doc(
@@ -361,16 +367,8 @@ The true surface is known: normals('true'), the projected operators and errors u
                    b.max = Eigen::Vector3d((*bbox)[3], (*bbox)[4], (*bbox)[5]);
                    box = b;
                  }
-                 std::shared_ptr<const Implicit_shape> shape = std::make_shared<const Formula_shape>(formula, box);
-                 const std::array<double, 3> s = digitization_spacing(h, spacing, default_shape_step);
-                 Binary_volume<> volume;
-                 {
-                   py::gil_scoped_release release;
-                   volume = gauss_digitize(*shape, s);
-                 }
-                 Surface_ptr surface = make_surface(std::move(volume), adjacency, length_scale, "formula " + formula);
-                 surface->shape = shape;
-                 return surface;
+                 return from_implicit_shape(std::make_shared<const Formula_shape>(formula, box), h, spacing, adjacency,
+                                            length_scale, "formula " + formula);
                },
                py::arg("formula"), py::arg("h") = py::none(), py::arg("bbox") = py::none(), py::arg("spacing") = py::none(),
                py::arg("adjacency") = 6, py::arg("length_scale") = "auto", R"doc(

@@ -79,30 +79,39 @@ def test_an_exception_in_the_callback_stops_the_computation_and_propagates():
         s.normals("ii", progress=lambda: None)  # a callback of the wrong signature
 
 
-# Each takes more than 5 s on 2 cores; the checks for Ctrl-C come every 256 surfels (II) or
-# after each product with L_h (Lanczos, ~0.15 s at h = 0.02).
-@pytest.mark.parametrize("call, h", [("s.normals('ii')", 0.006), ("s.eigenpairs(16, evaluation='exact')", 0.02)])
+# Ctrl-C is checked every 256 surfels (II normals) or after each product with L_h (Lanczos).
+# The call runs once to the end (T, seconds), then again with SIGINT after 0.3 s: it must stop
+# well before T (a call that ignored the signal would raise KeyboardInterrupt only at its end).
+@pytest.mark.parametrize("call, h", [("s.normals('ii')", 0.01), ("s.eigenpairs(16, evaluation='exact')", 0.04)])
 def test_ctrl_c_interrupts_a_long_computation(call, h):
     done = run_python(f"""
         import os, signal, threading, time, dlap
         s = dlap.DigitalSurface.from_shape("sphere", h={h})
         s.normals("trivial")
-        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        start = time.time()
+        {call}
+        full = time.time() - start
+        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         start = time.time()
         try:
             {call}
-            print("finished", time.time() - start)
+            print("finished", time.time() - start, full)
         except KeyboardInterrupt:
-            print("interrupted after", time.time() - start)
+            print("interrupted after", time.time() - start, full)
     """)
     assert "interrupted after" in done.stdout, done.stdout + done.stderr
-    assert float(done.stdout.split()[-1]) < 2.5
+    elapsed, full = (float(w) for w in done.stdout.split()[-2:])
+    assert full > 1.0, f"the call is too short to interrupt ({full:.2f} s): use a smaller h"
+    assert elapsed < 0.3 + 0.5 * (full - 0.3), done.stdout
 
 
 def test_long_calls_release_the_gil():
     s = dlap.DigitalSurface.from_shape("sphere", h=0.02)
     L = s.heat_laplacian()
     f = s.centroids()
+    start = time.perf_counter()
+    L.apply(f)
+    one_apply = time.perf_counter() - start
     ticks = []
     running = threading.Event()
     finished = threading.Event()
@@ -110,7 +119,7 @@ def test_long_calls_release_the_gil():
     def work():
         running.set()
         start = time.perf_counter()
-        while time.perf_counter() - start < 1.0:
+        while time.perf_counter() - start < max(1.0, 3 * one_apply):
             L.apply(f)
         finished.set()
 
@@ -121,8 +130,8 @@ def test_long_calls_release_the_gil():
         ticks.append(time.perf_counter())
     worker.join()
     gaps = np.diff(ticks)
-    # One apply takes ~0.4 s here; holding the GIL through it would stall this loop as long.
-    assert len(ticks) > 1000 and gaps.max() < 0.1
+    # Holding the GIL through an apply would stall this loop for a whole apply (~0.4 s here).
+    assert len(ticks) > 1000 and gaps.max() < 0.25 * one_apply, (gaps.max(), one_apply)
 
 
 def test_no_reference_or_memory_leak_over_1000_calls():

@@ -55,7 +55,7 @@ inline double ii_radius(double h, const Named_parameters& np = {}, double defaul
   const double R = radius_or_rule(np, h, default_k);
   if (!(R > 0.0) || !std::isfinite(R)) throw Input_error("the II radius must be a positive finite number");
   if (R < h)
-    throw Input_error("the II radius R = " + std::to_string(R) + " is smaller than the grid step h = " + std::to_string(h) +
+    throw Input_error("the II radius R = " + number_text(R) + " is smaller than the grid step h = " + number_text(h) +
                       "; use R >= h (for instance --radius-k with R = k L^(2/3) h^(1/3) >= h)");
   return R;
 }
@@ -265,8 +265,8 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
     double across = 0;  // the largest extent, in voxels of side h (in units of h when anisotropic)
     for (int a = 0; a < 3; ++a) across = std::max(across, double(hi[a] - lo[a] + 1) * (anisotropic ? scale[a] : 1.0));
     if (rho > across)
-      throw Input_error("the II radius R = " + std::to_string(R) + " is larger than the shape (" +
-                        std::to_string(across * h) + " across); use a smaller R");
+      throw Input_error("the II radius R = " + number_text(R) + " is larger than the shape (" +
+                        number_text(across * h) + " across); use a smaller R");
   }
   const II_kernel kernel = np.ii_kernel_or(II_kernel::centroid);
   auto ball = [&](const std::array<int, 3>& offset) {

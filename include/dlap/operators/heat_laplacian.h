@@ -74,12 +74,9 @@ class Heat_laplacian {
     for (double h : spacing_)
       if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_h: h (the voxel size) must be a positive finite number");
     if (!(t > 0) || !std::isfinite(t)) throw Input_error("L_h: t must be a positive finite number");
-    if (!std::isfinite(1.0 / (4.0 * M_PI * t * t))) {
-      char value[32];
-      std::snprintf(value, sizeof value, "%g", t);
-      throw Input_error("L_h: t = " + std::string(value) + " is too small: the kernel's normalisation 1/(4 pi t^2) overflows "
+    if (!std::isfinite(1.0 / (4.0 * M_PI * t * t)))
+      throw Input_error("L_h: t = " + number_text(t) + " is too small: the kernel's normalisation 1/(4 pi t^2) overflows "
                         "(t is a length squared: take at least a few voxel sizes squared)");
-    }
     for (std::size_t i = 0; i < measures.size(); ++i) {
       if (!(measures[i] >= 0) || !std::isfinite(measures[i])) throw Input_error("L_h: surfel measures must be finite and >= 0");
       mu_[Eigen::Index(i)] = measures[i];

@@ -40,12 +40,9 @@ class Point_heat_laplacian {
     if (p_.empty()) throw Input_error("heat kernel operator: no points");
     if (p_.size() != a_.size()) throw Input_error("heat kernel operator: one weight per point is needed");
     if (!(t > 0) || !std::isfinite(t)) throw Input_error("heat kernel operator: t must be a positive finite number");
-    if (!std::isfinite(1.0 / (4.0 * M_PI * t * t))) {
-      char value[32];
-      std::snprintf(value, sizeof value, "%g", t);
-      throw Input_error("heat kernel operator: t = " + std::string(value) + " is too small: the normalisation "
+    if (!std::isfinite(1.0 / (4.0 * M_PI * t * t)))
+      throw Input_error("heat kernel operator: t = " + number_text(t) + " is too small: the normalisation "
                         "1/(4 pi t^2) overflows");
-    }
     if (!(epsilon >= 0 && epsilon < 1)) throw Input_error("heat kernel operator: the tolerance must lie in [0, 1)");
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (!p_[i].allFinite() || !std::isfinite(a_[i])) throw Input_error("heat kernel operator: non-finite point or weight");

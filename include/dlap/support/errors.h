@@ -5,6 +5,7 @@
 #ifndef DLAP_ERRORS_H
 #define DLAP_ERRORS_H
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,14 @@ class Resource_error : public Error {
  public:
   using Error::Error;
 };
+
+/// A number as messages print it: "%g" (0.1, 2.5e-05, 1e+300), not std::to_string's fixed
+/// six decimals ("0.000025" or "0.000000").
+inline std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 }  // namespace dlap
 

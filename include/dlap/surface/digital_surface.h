@@ -354,8 +354,8 @@ struct Grid_geometry {
   /// The grid step h of isotropic voxels. Throws Input_error for anisotropic ones.
   double step() const {
     if (!is_isotropic())
-      throw Input_error("anisotropic voxels (spacing " + std::to_string(spacing[0]) + ", " + std::to_string(spacing[1]) +
-                        ", " + std::to_string(spacing[2]) + ") are not supported by this computation yet");
+      throw Input_error("anisotropic voxels (spacing " + number_text(spacing[0]) + ", " + number_text(spacing[1]) + ", " +
+                        number_text(spacing[2]) + ") are not supported by this computation yet");
     return spacing[0];
   }
   /// Area of a surfel orthogonal to `axis`: the product of the two other voxel sizes.

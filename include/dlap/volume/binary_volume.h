@@ -112,8 +112,8 @@ class Binary_volume {
   /// Grid step h of cubic voxels. Throws Input_error for anisotropic ones (see spacing()).
   double h() const {
     if (!is_isotropic())
-      throw Input_error("anisotropic voxels (" + std::to_string(spacing_[0]) + " x " + std::to_string(spacing_[1]) +
-                        " x " + std::to_string(spacing_[2]) + ") have no single grid step h");
+      throw Input_error("anisotropic voxels (" + number_text(spacing_[0]) + " x " + number_text(spacing_[1]) + " x " +
+                        number_text(spacing_[2]) + ") have no single grid step h");
     return spacing_[0];
   }
   /// Voxel size along x, y, z (all h for cubic voxels).

@@ -41,13 +41,13 @@ struct Digitization_options {
 template <class Storage = Byte_storage>
 Binary_volume<Storage> make_empty_volume(const Bounding_box& box, const std::array<double, 3>& spacing, int margin = 1) {
   const bool cubes = spacing[0] == spacing[1] && spacing[1] == spacing[2];
-  const std::string step = cubes ? "h = " + std::to_string(spacing[0])
-                                 : "voxels " + std::to_string(spacing[0]) + " x " + std::to_string(spacing[1]) + " x " +
-                                       std::to_string(spacing[2]);
+  const std::string step = cubes ? "h = " + number_text(spacing[0])
+                                 : "voxels " + number_text(spacing[0]) + " x " + number_text(spacing[1]) + " x " +
+                                       number_text(spacing[2]);
   for (double h : spacing)
     if (!(h > 0.0) || !std::isfinite(h))
       throw Input_error((cubes ? "grid step h" : "a voxel size") + std::string(" must be a positive finite number (got ") +
-                        std::to_string(h) + ")");
+                        number_text(h) + ")");
   if (!box.is_valid()) throw Input_error("the shape's bounding box is empty or not finite");
   if (margin < 0) throw Input_error("digitization margin must be >= 0");
   Lattice_point lower;
@@ -56,8 +56,14 @@ Binary_volume<Storage> make_empty_volume(const Bounding_box& box, const std::arr
   for (int a = 0; a < 3; ++a) {
     const double lo = std::floor(box.min[a] / spacing[a]) - margin;
     const double hi = std::ceil(box.max[a] / spacing[a]) + margin;
-    if (!(lo > -2e9 && hi < 2e9 && hi - lo + 1 < 2e9))
+    // A shape too wide for the step is a resource problem; a small shape far from the origin
+    // (its lattice coordinates overflow) a bad input.
+    if (!(hi - lo + 1 < 2e9))
       throw Resource_error("the grid of " + std::string(cubes ? "step " : "") + step + " has too many voxels along an axis");
+    if (!(lo > -2e9 && hi < 2e9))
+      throw Input_error("the shape lies beyond the lattice's range at " + step + " (coordinates up to " +
+                        number_text(std::max(std::abs(box.min[a]), std::abs(box.max[a]))) +
+                        "): move it nearer the origin or use a larger step");
     lower[a] = int(lo);
     dims[a] = int(hi - lo + 1);
     voxels *= double(dims[a]);
