@@ -3,6 +3,7 @@
 // Each case failed before its fix (exit 0 with a silent default, a destroyed input, NaN written).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -112,6 +113,46 @@ TEST_F(CliReliability, FarShapesAreBadInputAndNumbersReadNaturally) {
   const std::string command = "DLAP_MEMORY_LIMIT=1K " + std::string(DLAP_CLI) + " surface --shape sphere --h 0.25 -q 2> " + path("err");
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 3);
   EXPECT_NE(contents(path("err")).find("digitizing at h = 0.25 ("), std::string::npos) << contents(path("err"));  // not 0.250000
+}
+
+}  // namespace
+
+namespace {
+
+// The temporary was FILE.tmp<pid>, opened without O_EXCL: a link planted under that name (the
+// shell's pid is dlap's after exec) made dlap write through it into the link's target.
+TEST_F(CliReliability, APlantedTemporaryLinkIsNeverWrittenThrough) {
+  const std::string victim = path("victim.txt");
+  std::ofstream(victim) << "precious\n";
+  const std::string out = path("out.ply");
+  const std::string command = "sh -c 'ln -s " + victim + " " + out + ".tmp$$; exec " + std::string(DLAP_CLI) +
+                              " surface --shape sphere --h 0.25 -q -o " + out + "' > /dev/null 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(contents(victim), "precious\n");
+  EXPECT_EQ(contents(out).rfind("ply\n", 0), 0u);  // the output itself was written
+}
+
+TEST_F(CliReliability, OutputsKeepTheModeOfTheFileTheyReplaceAndLongNamesWork) {
+  const std::string out = path("kept.ply");
+  std::ofstream(out) << "old\n";
+  fs::permissions(out, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);  // 0640
+  ASSERT_EQ(run("surface --shape sphere --h 0.25 -q -o " + out).code, 0);
+  EXPECT_EQ(fs::status(out).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  EXPECT_EQ(contents(out).rfind("ply\n", 0), 0u);
+  // A new file gets 0666 minus the umask (dlap inherits this test's), not mkstemp's 0600.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  const std::string fresh = path("fresh.off");
+  ASSERT_EQ(run("surface --shape sphere --h 0.25 -q -o " + fresh).code, 0);
+  EXPECT_EQ(fs::status(fresh).permissions() & fs::perms::all, static_cast<fs::perms>(0666 & ~mask));
+  // A valid name of 252 bytes: FILE.tmp<pid> was too long for NAME_MAX.
+  const std::string long_name = path(std::string(248, 'n') + ".off");
+  std::string err;
+  EXPECT_EQ(run("surface --shape sphere --h 0.25 -q -o " + long_name, &err).code, 0) << err;
+  EXPECT_TRUE(fs::exists(long_name));
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "dlap/io/mesh_output.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CGAL/IO/OFF.h>
@@ -8,7 +9,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "dlap/support/errors.h"
@@ -40,13 +43,38 @@ void check_finite_values(const Surface_mesh& mesh, const Range& elements, const 
                         "' are not finite (NaN or infinite)");
   }
 }
+
+// The process's umask, read without changing it (umask(2) would race with other threads).
+mode_t current_umask() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
+  return 022;
+}
 }  // namespace
 
+// Created here by mkstemp in the destination's folder: an unpredictable name, opened with
+// O_EXCL, so a file or link planted under any name is never written through; the name keeps
+// at most 200 bytes of the target's, so that it stays within NAME_MAX (255) for any valid name.
 std::string temporary_path_for(const std::string& path) {
-  return path + ".tmp" + std::to_string(static_cast<long>(getpid()));
+  const std::filesystem::path target(path);
+  std::string base = target.filename().string();
+  if (base.size() > 200) base.resize(200);
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string pattern = (folder / (base + ".tmpXXXXXX")).string();
+  const int fd = ::mkstemp(pattern.data());
+  if (fd < 0) throw Input_error(path + ": cannot create the output file (" + std::strerror(errno) + ")");
+  ::close(fd);
+  return pattern;
 }
 
 void commit_temporary(const std::string& temporary, const std::string& path) {
+  // The output gets the mode of the file it replaces, else the usual 0666 & ~umask (mkstemp
+  // created the temporary 0600).
+  struct stat existing {};
+  const mode_t mode = ::stat(path.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : (0666 & ~current_umask());
+  ::chmod(temporary.c_str(), mode);
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(temporary.c_str());
