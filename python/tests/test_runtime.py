@@ -80,17 +80,23 @@ def test_an_exception_in_the_callback_stops_the_computation_and_propagates():
 
 
 # Ctrl-C is checked every 256 surfels (II normals) or after each product with L_h (Lanczos).
-# The call runs once to the end (T, seconds), then again with SIGINT after 0.3 s: it must stop
-# well before T (a call that ignored the signal would raise KeyboardInterrupt only at its end).
+# The call runs once to the end (T seconds; the surface is refined until T > 1 s, whatever the
+# machine's speed), then again with SIGINT after 0.3 s: it must stop well before T (a call that
+# ignored the signal would raise KeyboardInterrupt only at its end).
 @pytest.mark.parametrize("call, h", [("s.normals('ii')", 0.01), ("s.eigenpairs(16, evaluation='exact')", 0.04)])
 def test_ctrl_c_interrupts_a_long_computation(call, h):
     done = run_python(f"""
         import os, signal, threading, time, dlap
-        s = dlap.DigitalSurface.from_shape("sphere", h={h})
-        s.normals("trivial")
-        start = time.time()
-        {call}
-        full = time.time() - start
+        h = {h}
+        while True:
+            s = dlap.DigitalSurface.from_shape("sphere", h=h)
+            s.normals("trivial")
+            start = time.time()
+            {call}
+            full = time.time() - start
+            if full > 1.0 or h < 0.002:
+                break
+            h *= 0.7
         threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         start = time.time()
         try:
@@ -101,17 +107,23 @@ def test_ctrl_c_interrupts_a_long_computation(call, h):
     """)
     assert "interrupted after" in done.stdout, done.stdout + done.stderr
     elapsed, full = (float(w) for w in done.stdout.split()[-2:])
-    assert full > 1.0, f"the call is too short to interrupt ({full:.2f} s): use a smaller h"
+    assert full > 1.0, done.stdout
     assert elapsed < 0.3 + 0.5 * (full - 0.3), done.stdout
 
 
 def test_long_calls_release_the_gil():
     s = dlap.DigitalSurface.from_shape("sphere", h=0.02)
     L = s.heat_laplacian()
+    # Enough columns for one apply to last 0.3 s or more (GEMM cost grows with them), so that
+    # the bound below stays far above the scheduler's time slices on a loaded machine.
     f = s.centroids()
-    start = time.perf_counter()
-    L.apply(f)
-    one_apply = time.perf_counter() - start
+    while True:
+        start = time.perf_counter()
+        L.apply(f)
+        one_apply = time.perf_counter() - start
+        if one_apply > 0.3 or f.shape[1] >= 96:
+            break
+        f = np.hstack([f, f])
     ticks = []
     running = threading.Event()
     finished = threading.Event()
@@ -130,7 +142,7 @@ def test_long_calls_release_the_gil():
         ticks.append(time.perf_counter())
     worker.join()
     gaps = np.diff(ticks)
-    # Holding the GIL through an apply would stall this loop for a whole apply (~0.4 s here).
+    # Holding the GIL through an apply would stall this loop for a whole apply.
     assert len(ticks) > 1000 and gaps.max() < 0.25 * one_apply, (gaps.max(), one_apply)
 
 

@@ -31,10 +31,12 @@ void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_pl
 template <class Writer>
 void write_atomically(const std::string& path, Writer writer);
 
-/// The temporary name used by write_atomically for `path` (same directory).
+/// Creates the temporary of write_atomically for `path` (same directory, an unpredictable name
+/// made by mkstemp) and returns its name. Throws Input_error when the folder is not writable.
 std::string temporary_path_for(const std::string& path);
 
-/// Removes `temporary` and throws Input_error unless rename(temporary, path) succeeds.
+/// Gives `temporary` the mode of the file at `path` (else 0666 minus the umask) and renames it
+/// to `path`; removes it and throws Input_error when the rename fails.
 void commit_temporary(const std::string& temporary, const std::string& path);
 
 template <class Writer>
