@@ -129,6 +129,24 @@ py::array_t<double> per_surfel(const Digital_surface& surface, const Map& map) {
   return out;
 }
 
+/// Three coordinates per surfel, shape (n, 3) float64, from a face map of Point_3 or Vector_3.
+template <class Map>
+py::array_t<double> per_surfel_xyz(const Digital_surface& surface, const Map& map) {
+  const std::size_t n = surface.number_of_surfels();
+  py::array_t<double> out({py::ssize_t(n), py::ssize_t(3)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = map[Digital_surface::face(i)];
+    w(py::ssize_t(i), 0) = p.x(), w(py::ssize_t(i), 1) = p.y(), w(py::ssize_t(i), 2) = p.z();
+  }
+  return out;
+}
+
+/// The vertex positions of a mesh without removed elements, (nv, 3) float64 (row i: vertex i).
+py::array_t<double> vertex_array(const Surface_mesh& mesh);
+/// Its faces as vertex indices, (nf, corners) int64 (every face has `corners` vertices).
+py::array_t<std::int64_t> face_array(const Surface_mesh& mesh, int corners);
+
 /// A float64 array of shape (n,) or (n, k) as an n x k matrix; ValueError naming `what` for
 /// another first dimension or more than two dimensions.
 Eigen::MatrixXd matrix_of(const py::array_t<double, py::array::forcecast>& values, std::size_t n, const std::string& what);

@@ -57,18 +57,6 @@ Normals_info estimate(Surface& s, const std::string& estimator, const std::optio
   return info;
 }
 
-py::array_t<double> normals_array(const Surface& s) {
-  const std::size_t n = s.surface.number_of_surfels();
-  py::array_t<double> out({py::ssize_t(n), py::ssize_t(3)});
-  auto w = out.mutable_unchecked<2>();
-  const auto normals = s.surface.normal_map();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vector_3& v = normals[Digital_surface::face(i)];
-    w(py::ssize_t(i), 0) = v.x(), w(py::ssize_t(i), 1) = v.y(), w(py::ssize_t(i), 2) = v.z();
-  }
-  return out;
-}
-
 py::object mean_curvature(Surface& s, const std::string& estimator, const std::optional<double>& t,
                           const std::optional<double>& c, const std::optional<double>& alpha,
                           const std::optional<double>& radius, const std::optional<double>& radius_k, bool return_report,
@@ -116,7 +104,7 @@ void bind_estimation(py::module_& m, Surface_class& c) {
          std::optional<int> neighbors, const py::object& progress) {
         const Surface_lock lock(s);
         estimate(s, estimator, radius, radius_k, neighbors, progress);
-        return normals_array(s);
+        return per_surfel_xyz(s.surface, s.surface.normal_map());
       },
       py::arg("estimator") = "ii", py::arg("radius") = py::none(), py::arg("radius_k") = py::none(),
       py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), R"doc(

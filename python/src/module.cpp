@@ -43,6 +43,27 @@ void Python_progress::rethrow_if_cancelled() {
   throw std::move(*error);
 }
 
+py::array_t<double> vertex_array(const Surface_mesh& mesh) {
+  py::array_t<double> out({py::ssize_t(mesh.number_of_vertices()), py::ssize_t(3)});
+  auto w = out.mutable_unchecked<2>();
+  for (Vertex_index v : mesh.vertices()) {
+    const Point_3& p = mesh.point(v);
+    const py::ssize_t i = py::ssize_t(std::size_t(v));
+    w(i, 0) = p.x(), w(i, 1) = p.y(), w(i, 2) = p.z();
+  }
+  return out;
+}
+
+py::array_t<std::int64_t> face_array(const Surface_mesh& mesh, int corners) {
+  py::array_t<std::int64_t> out({py::ssize_t(mesh.number_of_faces()), py::ssize_t(corners)});
+  auto w = out.mutable_unchecked<2>();
+  for (Face_index f : mesh.faces()) {
+    int j = 0;
+    for (Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) w(py::ssize_t(std::size_t(f)), j++) = std::int64_t(std::size_t(v));
+  }
+  return out;
+}
+
 py::dict to_dict(const Report& report) {
   py::dict d;
   for (const Report::Entry& e : report.entries())

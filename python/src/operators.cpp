@@ -36,23 +36,6 @@ Surface_mesh dual_of(const Surface& s, bool projected) {
   });
 }
 
-py::tuple triangle_arrays(const Surface_mesh& mesh) {
-  py::array_t<double> V({py::ssize_t(mesh.number_of_vertices()), py::ssize_t(3)});
-  auto v = V.mutable_unchecked<2>();
-  for (Vertex_index i : mesh.vertices()) {
-    const Point_3& p = mesh.point(i);
-    const py::ssize_t r = py::ssize_t(std::size_t(i));
-    v(r, 0) = p.x(), v(r, 1) = p.y(), v(r, 2) = p.z();
-  }
-  py::array_t<std::int64_t> T({py::ssize_t(mesh.number_of_faces()), py::ssize_t(3)});
-  auto t = T.mutable_unchecked<2>();
-  for (Face_index f : mesh.faces()) {
-    int j = 0;
-    for (Vertex_index i : vertices_around_face(mesh.halfedge(f), mesh)) t(py::ssize_t(std::size_t(f)), j++) = std::int64_t(std::size_t(i));
-  }
-  return py::make_tuple(V, T);
-}
-
 }  // namespace
 
 void bind_operators(py::module_& m, Surface_class& c) {
@@ -196,7 +179,8 @@ The -p operators need a known surface.
       "dual_triangulation",
       [](const Surface& s, bool projected) {
         const Surface_lock lock(s);
-        return triangle_arrays(dual_of(s, projected));
+        const Surface_mesh gamma = dual_of(s, projected);
+        return py::make_tuple(vertex_array(gamma), face_array(gamma, 3));
       },
       py::arg("projected") = false,
       R"doc(

@@ -217,40 +217,17 @@ Surface_ptr from_image_file(const std::string& path, const py::object& h, const 
 
 py::array_t<double> centroids_of(const Surface& s) {
   const Surface_lock lock(s);
-  const std::size_t n = s.surface.number_of_surfels();
-  py::array_t<double> out({py::ssize_t(n), py::ssize_t(3)});
-  auto w = out.mutable_unchecked<2>();
-  const auto c = s.surface.centroid_map();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point_3& p = c[Digital_surface::face(i)];
-    w(py::ssize_t(i), 0) = p.x(), w(py::ssize_t(i), 1) = p.y(), w(py::ssize_t(i), 2) = p.z();
-  }
-  return out;
+  return per_surfel_xyz(s.surface, s.surface.centroid_map());
 }
 
 py::array_t<double> vertices_of(const Surface& s) {
   const Surface_lock lock(s);
-  const Surface_mesh& mesh = s.surface.mesh();
-  py::array_t<double> out({py::ssize_t(mesh.number_of_vertices()), py::ssize_t(3)});
-  auto w = out.mutable_unchecked<2>();
-  for (Vertex_index v : mesh.vertices()) {
-    const Point_3& p = mesh.point(v);
-    const py::ssize_t i = py::ssize_t(std::size_t(v));
-    w(i, 0) = p.x(), w(i, 1) = p.y(), w(i, 2) = p.z();
-  }
-  return out;
+  return vertex_array(s.surface.mesh());
 }
 
 py::array_t<std::int64_t> faces_of(const Surface& s) {
   const Surface_lock lock(s);
-  const Surface_mesh& mesh = s.surface.mesh();
-  py::array_t<std::int64_t> out({py::ssize_t(mesh.number_of_faces()), py::ssize_t(4)});
-  auto w = out.mutable_unchecked<2>();
-  for (Face_index f : mesh.faces()) {
-    int j = 0;
-    for (Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) w(py::ssize_t(std::size_t(f)), j++) = std::int64_t(std::size_t(v));
-  }
-  return out;
+  return face_array(s.surface.mesh(), 4);
 }
 
 py::array_t<std::int64_t> surfels_of(const Surface& s) {

@@ -10,7 +10,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
