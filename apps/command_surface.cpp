@@ -56,6 +56,8 @@ struct Surface_command {
   int run() const {
     const Progress progress(output.quiet);
     Loaded_input in = load_input(input, progress);
+    if (!dual_projected.empty() && !in.projection())
+      throw Input_error("--dual-projected needs a known surface (implicit shape, formula or mesh input)");
     Digital_surface surface(std::move(in.volume), surface_options(input));
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     std::vector<std::size_t> component_of(mesh.number_of_faces());
@@ -80,6 +82,7 @@ struct Surface_command {
     };
     report_input_geometry(summary, in);
 
+    Output_batch outputs;  // appear together at the end, or none of them
     if (!output.output.empty()) {
       // Face properties as plain numbers so that PLY readers see them.
       const auto cells = surface.surfel_map();
@@ -91,24 +94,25 @@ struct Surface_command {
         sign[f] = std::int8_t(cells[f].sign);
         component[f] = std::int32_t(component_of[std::size_t(f)]);
       }
-      write_mesh(output.output, mesh, ascii, "dlap surface: " + in.description);
+      outputs.write_mesh(output.output, mesh, ascii, "dlap surface: " + in.description);
       summary["output"] = output.output;
-      progress.step("wrote " + output.output);
     }
     if (!dual.empty()) {
-      write_mesh(dual, make_dual_triangulation(surface), ascii, "dlap: dual triangulation of " + in.description);
+      outputs.write_mesh(dual, make_dual_triangulation(surface), ascii, "dlap: dual triangulation of " + in.description);
       summary["dual"] = dual;
     }
     if (!dual_projected.empty()) {
       const auto xi = in.projection();
-      if (!xi) throw Input_error("--dual-projected needs a known surface (implicit shape, formula or mesh input)");
       const Surface_mesh gamma_p = make_projected_dual_triangulation(surface, [&](const Point_3& p) {
         const Eigen::Vector3d q = xi(Eigen::Vector3d(p.x(), p.y(), p.z()));
         return Point_3(q.x(), q.y(), q.z());
       });
-      write_mesh(dual_projected, gamma_p, ascii, "dlap: projected dual triangulation of " + in.description);
+      outputs.write_mesh(dual_projected, gamma_p, ascii, "dlap: projected dual triangulation of " + in.description);
       summary["dual_projected"] = dual_projected;
     }
+    outputs.commit();
+    for (const char* key : {"output", "dual", "dual_projected"})
+      if (summary.contains(key)) progress.step("wrote " + summary[key].get<std::string>());
 
     if (!summary.contains("warnings")) summary["warnings"] = nlohmann::json::array();
     if (components > 1)

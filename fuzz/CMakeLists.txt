@@ -12,7 +12,7 @@ endif()
 set(DLAP_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs for the 'fuzz' target")
 set(DLAP_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -g)
-set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula nii nrrd mha tif)
+set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula nii nrrd mha tif inr inrgz hdr)
 
 # The sources of the readers and what they use (no point-set normals, no output), and the
 # targets themselves (fuzz_entry.cpp); each program only adds its LLVMFuzzerTestOneInput.

@@ -226,6 +226,9 @@ inline bool run_by_name(const std::string& target, const std::uint8_t* data, std
   else if (target == "nrrd") run_image(data, size, ".nrrd");
   else if (target == "mha") run_image(data, size, ".mha");
   else if (target == "tif") run_image(data, size, ".tif");
+  else if (target == "inr") run_image(data, size, ".inr");
+  else if (target == "inrgz") run_image(data, size, ".inr.gz");
+  else if (target == "hdr") run_image(data, size, ".hdr");
   else return false;
   return true;
 }

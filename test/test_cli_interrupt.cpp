@@ -1,4 +1,4 @@
-// Interrupting the dlap tool (SIGINT, SIGTERM) leaves no output file and no temporary, and the
+// Interrupting the dlap tool (SIGINT, SIGTERM, SIGHUP, SIGQUIT) leaves no output file and no temporary, and the
 // tool exits with 128 + the signal number (dlap/support/interrupt.h). The tool is started with
 // fork/exec, the signal sent while it writes its output (the temporary is seen in the folder)
 // or while it computes.
@@ -11,6 +11,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,8 +34,7 @@ fs::path fresh_dir(const std::string& name) {
 pid_t spawn(const std::vector<std::string>& args, const std::string& err_file = "") {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::signal(SIGINT, SIG_DFL);  // a test runner may start us with SIGINT ignored
-    ::signal(SIGTERM, SIG_DFL);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) ::signal(sig, SIG_DFL);  // a test runner may ignore some
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 1);
     ::dup2(err_file.empty() ? null : ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
@@ -73,19 +74,23 @@ std::vector<std::string> listing(const fs::path& dir) {
   return names;
 }
 
-/// Runs a surface computation whose ASCII PLY output takes a while to write, sends `signal_number`
-/// as soon as the temporary of the output appears, and checks the folder is left empty.
-void interrupt_while_writing(int signal_number) {
-  const fs::path dir = fresh_dir("write_" + std::to_string(signal_number));
+/// Runs a surface computation whose ASCII PLY outputs take a while to write, sends
+/// `signal_number` as soon as the temporary of `watched` appears, and checks the folder is left
+/// as it was: empty, or with an earlier sphere.ply untouched when `earlier_output`.
+void interrupt_while_writing(int signal_number, const std::string& watched = "sphere.ply", bool earlier_output = false) {
+  const fs::path dir = fresh_dir("write_" + std::to_string(signal_number) + "_" + watched);
   const std::string out = (dir / "sphere.ply").string();
-  const pid_t pid = spawn({"surface", "--shape", "sphere", "--h", "0.008", "--ascii", "-q", "-o", out});
+  if (earlier_output) std::ofstream(out) << "kept";
+  std::vector<std::string> args{"surface", "--shape", "sphere", "--h", "0.008", "--ascii", "-q", "-o", out};
+  if (watched != "sphere.ply") args.insert(args.end(), {"--dual", (dir / watched).string()});
+  const pid_t pid = spawn(args);
   ASSERT_GT(pid, 0);
-  // Poll for the temporary "sphere.ply.tmp<pid>" (the output itself appears only at the end).
+  // Poll for the temporary "WATCHED.tmpXXXXXX" (the outputs themselves appear only at the end).
   const auto give_up = Clock::now() + std::chrono::seconds(120);
   bool writing = false;
   int status = 0;
   while (Clock::now() < give_up) {
-    if (any_file_starting_with(dir, "sphere.ply.tmp")) {
+    if (any_file_starting_with(dir, watched + ".tmp")) {
       writing = true;
       break;
     }
@@ -103,8 +108,12 @@ void interrupt_while_writing(int signal_number) {
   ASSERT_NE(status, -1) << "dlap did not stop within 60 s of the signal";
   ASSERT_TRUE(WIFEXITED(status)) << "dlap was killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 128 + signal_number);
-  EXPECT_FALSE(fs::exists(out));
-  EXPECT_TRUE(listing(dir).empty()) << "left behind: " << ::testing::PrintToString(listing(dir));
+  const std::vector<std::string> expected = earlier_output ? std::vector<std::string>{"sphere.ply"} : std::vector<std::string>{};
+  EXPECT_EQ(listing(dir), expected) << "left behind: " << ::testing::PrintToString(listing(dir));
+  if (earlier_output) {
+    std::ifstream in(out);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "kept");
+  }
   fs::remove_all(dir);
 }
 
@@ -113,6 +122,18 @@ void interrupt_while_writing(int signal_number) {
 TEST(Cli_interrupt, SigintWhileWritingLeavesNoOutputAndNoTemporary) { interrupt_while_writing(SIGINT); }
 
 TEST(Cli_interrupt, SigtermWhileWritingLeavesNoOutputAndNoTemporary) { interrupt_while_writing(SIGTERM); }
+
+TEST(Cli_interrupt, SighupAndSigquitWhileWritingLeaveNoOutputAndNoTemporary) {
+  interrupt_while_writing(SIGHUP);
+  interrupt_while_writing(SIGQUIT);
+}
+
+// The first output is complete when the second is being written: it must not appear either,
+// and a file it would have replaced stays as it was (all outputs are committed together).
+TEST(Cli_interrupt, SigintWhileWritingTheSecondOutputLeavesNeither) {
+  interrupt_while_writing(SIGINT, "dual.ply");
+  interrupt_while_writing(SIGINT, "dual.ply", true);
+}
 
 TEST(Cli_interrupt, SigintWhileComputingExits130WithoutOutput) {
   const fs::path dir = fresh_dir("compute");

@@ -1,5 +1,6 @@
 // The tool's reliability on bad environments and arguments (issue #16): the memory limit's
-// parsing, empty values, outputs that are the input, a full standard output, non-finite results.
+// parsing, empty values, outputs that are the input, a full standard output, non-finite results,
+// outputs that appear together, the same bytes on any number of cores.
 // Each case failed before its fix (exit 0 with a silent default, a destroyed input, NaN written).
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -153,6 +155,51 @@ TEST_F(CliReliability, OutputsKeepTheModeOfTheFileTheyReplaceAndLongNamesWork) {
   EXPECT_TRUE(fs::exists(long_name));
   for (const auto& entry : fs::directory_iterator(dir_))
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+}  // namespace
+
+namespace {
+
+// A failure after a first output was written used to leave it (exit 2 with out.ply and d.off
+// on the disk): the outputs of a run now appear together or not at all, and earlier files stay.
+TEST_F(CliReliability, AFailedRunLeavesNoneOfItsOutputs) {
+  std::ofstream(path("out.ply")) << "earlier\n";
+  const std::string image = std::string(DLAP_DATA_DIR) + "/bunny-32.vol";
+  std::string err;
+  Result r = run("surface --input " + image + " -q -o " + path("out.ply") + " --dual " + path("d.off") +
+                     " --dual-projected " + path("dp.off"), &err);
+  EXPECT_EQ(r.code, 2) << err;
+  EXPECT_NE(err.find("--dual-projected needs a known surface"), std::string::npos) << err;
+  // Two outputs to one file: refused before anything is written.
+  r = run("surface --shape sphere --h 0.25 -q -o " + path("twice.off") + " --dual " + path("./twice.off"), &err);
+  EXPECT_EQ(r.code, 2) << err;
+  EXPECT_NE(err.find("given as two outputs of one run"), std::string::npos) << err;
+  EXPECT_EQ(contents(path("out.ply")), "earlier\n");
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"out.ply"});
+  // A run that succeeds writes all three.
+  r = run("surface --shape sphere --h 0.25 -q -o " + path("out.ply") + " --dual " + path("d.off") + " --dual-projected " +
+              path("dp.off"), &err);
+  EXPECT_EQ(r.code, 0) << err;
+  for (const char* name : {"out.ply", "d.off", "dp.off"}) EXPECT_GT(fs::file_size(path(name)), 1000u) << name;
+}
+
+// Every output is the same bytes on one core as on all (L_h's sums used to follow the thread
+// count, 1e-14 apart; CGAL's VCM read freed memory, so its normals changed from run to run).
+TEST_F(CliReliability, OutputsAreTheSameBytesOnOneCoreAndOnAll) {
+  if (std::system("taskset -c 0 true > /dev/null 2>&1") != 0) GTEST_SKIP() << "taskset is not available";
+  for (const std::string args : {"curvature --estimator lh --shape torus --h 0.05", "laplace --shape ellipsoid --h 0.05",
+                                 "normals --estimator vcm --shape torus --h 0.05", "curvature --estimator cnc --shape torus --h 0.05"}) {
+    std::string err;
+    ASSERT_EQ(run(args + " -q -o " + path("all.ply"), &err).code, 0) << args << ": " << err;
+    const std::string one_core = "taskset -c 0 " + std::string(DLAP_CLI) + " " + args + " -q -o " + path("one.ply") + " > /dev/null";
+    ASSERT_EQ(std::system(one_core.c_str()), 0) << args;
+    const std::string all = contents(path("all.ply"));
+    EXPECT_GT(all.size(), 10000u) << args;
+    EXPECT_TRUE(all == contents(path("one.ply"))) << args;
+  }
 }
 
 }  // namespace

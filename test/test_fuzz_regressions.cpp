@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path source_dir = fs::path(DLAP_DATA_DIR).parent_path();
-const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula", "nii", "nrrd", "mha", "tif"};
+const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula", "nii",
+                               "nrrd", "mha", "tif", "inr", "inrgz", "hdr"};
 
 std::vector<fs::path> files_in(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -76,8 +77,9 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
   const auto ok = [](const std::string& target, const fs::path& file) {
     const std::vector<std::uint8_t> bytes = bytes_of(file);
     bool accepted = false;
-    if (target == "vol" || target == "longvol" || target == "nii" || target == "nrrd" || target == "mha" || target == "tif") {
-      const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), "." + target);
+    if (target == "vol" || target == "longvol" || target == "nii" || target == "nrrd" || target == "mha" || target == "tif" ||
+        target == "inr" || target == "inrgz") {
+      const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), target == "inrgz" ? ".inr.gz" : "." + target);
       accepted = dlap_fuzz::expect_success_or_rejection([&] { dlap::read_voxel_image(path); });
     } else {
       const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), "." + target);
@@ -96,6 +98,8 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
   EXPECT_TRUE(ok("nrrd", corpus / "nrrd" / "gzip_4x3x2.nrrd"));
   EXPECT_TRUE(ok("mha", corpus / "mha" / "zlib_4x3x2.mha"));
   EXPECT_TRUE(ok("tif", corpus / "tif" / "pages_4x3x2.tif"));
+  EXPECT_TRUE(ok("inr", corpus / "inr" / "u8_3x2x2.inr"));
+  EXPECT_TRUE(ok("inrgz", corpus / "inrgz" / "u8_3x2x2.inr.gz"));
 }
 
 // Formulas muParser accepts but that are not a function of x, y, z (found while fuzzing the

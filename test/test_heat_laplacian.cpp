@@ -12,6 +12,10 @@
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/io/volume_io.h"
 #include "fixtures.h"
+#include "dlap/support/parallel.h"
+#if DLAP_HAS_TBB
+#include <tbb/task_arena.h>
+#endif
 
 namespace {
 
@@ -124,6 +128,26 @@ TEST(HeatLaplacian, ConvergesOnTheUnitSphereWithTrueNormals) {
     EXPECT_GT(gamma, 0.0);
   }
 }
+
+#if DLAP_HAS_TBB
+// The planes are summed in order and every pass splits by rows, fixed column blocks and
+// targets: one thread, two or three give the same bits (issue #16: they differed by 1e-14).
+// 70 functions: more than one chunk of 63 signals and many column blocks of 256.
+TEST(HeatLaplacian, DoesNotDependOnTheNumberOfThreads) {
+  const Digital_surface s = sphere_surface(0.05);
+  const Heat_laplacian L(s);
+  Eigen::MatrixXd f(Eigen::Index(L.size()), 70);
+  const Eigen::MatrixXd x = test_functions(s);
+  for (Eigen::Index c = 0; c < f.cols(); ++c) f.col(c) = x.col(c % x.cols()).array() * double(c + 1) + double(c);
+  Eigen::MatrixXd one, three;
+  tbb::task_arena(1).execute([&] { one = L.apply(f); });
+  tbb::task_arena(3).execute([&] { three = L.apply(f); });
+  const Eigen::MatrixXd all = L.apply(f);
+  EXPECT_EQ((all - one).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((three - one).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LE(max_relative_difference(one.leftCols(3), L.apply_dense(f.leftCols(3))), 1e-10);
+}
+#endif
 
 TEST(HeatLaplacian, BadInputIsRejected) {
   const Digital_surface ball = sphere_surface(0.2);

@@ -229,10 +229,8 @@ TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
   EXPECT_LT(vcm_mean, 0.05);
   EXPECT_LT(jet_max, M_PI / 2);  // outward everywhere
   EXPECT_LT(vcm_max, M_PI / 2);
-  // estimate_normals keeps these normals in the surface, with the estimator's name: exactly
-  // for jet. Two VCM calls differ (CGAL's compute_vcm builds a Delaunay triangulation with its
-  // own random insertion order: 5e-16 seen in one build, 3e-7 in another), so the stored VCM
-  // normals are checked against the true normals with the bounds above instead.
+  // estimate_normals keeps these normals in the surface, with the estimator's name, exactly
+  // (both estimators are deterministic: the same surface gives the same bits).
   for (const auto& [estimator, expected] : {std::pair{Normal_estimator::jet, jet}, std::pair{Normal_estimator::vcm, vcm}}) {
     const bool is_jet = estimator == Normal_estimator::jet;
     Digital_surface copy = s;
@@ -240,13 +238,7 @@ TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {
     EXPECT_EQ(info.estimator, is_jet ? "jet" : "vcm");
     EXPECT_DOUBLE_EQ(info.radius, is_jet ? 0.0 : 2.0 * std::cbrt(s.length_scale() * s.length_scale() * h));
     const Normal_map stored = copy.normal_map();
-    if (is_jet) {
-      for (auto f : copy.mesh().faces()) ASSERT_EQ(stored[f], expected[f]);
-    } else {
-      const auto [mean, max] = angle_errors(copy, stored, sphere);
-      EXPECT_LT(mean, 0.05);
-      EXPECT_LT(max, M_PI / 2);
-    }
+    for (auto f : copy.mesh().faces()) ASSERT_EQ(stored[f], expected[f]);
   }
 }
 

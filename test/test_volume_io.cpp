@@ -585,3 +585,40 @@ TEST_F(Volume_io, compressed_payload_too_short_for_the_dimensions_is_rejected_be
   const std::string zeros = write("zeros.vol", vol_header(100, 100, 100, "3") + zlib_compress(std::string(1000000, '\0')));
   EXPECT_EQ(read_voxel_image(zeros).count(), 0u);
 }
+
+// Messages quote files safely and say why a path cannot be opened (issue #16, item 10).
+TEST_F(Volume_io, messages_are_printable_and_say_why_a_path_fails) {
+  // A header line with a terminal escape sequence is quoted with '?' for the control bytes.
+  const std::string escape = write("escape.vol", "X: 2\n\x1b]0;owned\x07\x1b[31mred\nZ: 2\n.\n" + labels(8));
+  try {
+    read_voxel_image(escape);
+    ADD_FAILURE() << "no error";
+  } catch (const Input_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("header line 2 is not 'Key: value' ('?]0;owned??[31mred')"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\x1b'), std::string::npos);
+  }
+  // A symbolic link loop is not "no such file".
+  const std::string loop = file("loop.vol");
+  fs::create_symlink(loop, loop);
+  expect_vol_error(loop, "cannot open: Too many levels of symbolic links");
+}
+
+// ImageIO read its 4-byte magic number without checking it got 4 bytes (valgrind: an
+// uninitialised read in testInrimageHeader): shorter files, gzipped or not, are refused before
+// it reads them. ImageIO's own diagnostics no longer appear on stderr beside dlap's message.
+TEST_F(Volume_io, imageio_is_given_no_short_file_and_prints_nothing) {
+  expect_vol_error(write("tiny.inr", "#I"), "too short to be an image");
+  const std::string tiny_gz = file("tiny.inr.gz");
+  {
+    gzFile gz = gzopen(tiny_gz.c_str(), "wb");
+    ASSERT_NE(gz, nullptr);
+    gzwrite(gz, "#IN", 3);
+    gzclose(gz);
+  }
+  expect_vol_error(tiny_gz, "too short to be an image");
+  expect_vol_error(write("garbage.inr.gz", std::string("\x1f\x8b\x08\x00garbage", 11)), "unreadable or corrupt gzip data");
+  ::testing::internal::CaptureStderr();
+  expect_vol_error(write("bad.hdr", std::string(348, 'x')), file("bad.hdr"));
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}

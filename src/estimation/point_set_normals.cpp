@@ -3,7 +3,6 @@
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/property_map.h>
-#include <CGAL/vcm_estimate_normals.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "dlap/internal/cell_grid.h"
 #include "dlap/support/parallel.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "dlap/estimation/voronoi_covariance.h"
 
 namespace dlap {
 namespace {
@@ -131,46 +131,41 @@ void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Norma
   store_oriented(surface, points, normals);
 }
 
-// CGAL 5.5's vcm_estimate_normals is not used directly: its neighbour-count convolution sums
-// into covariance arrays it never zeroes (internal::vcm_convolve), and at some convolution
-// radii it returned null normals on lattice-aligned centroids. We take CGAL's Voronoi
-// covariances (compute_vcm, no convolution) and average them over the centroids within the
-// convolution radius here, with a uniform grid of cells of that size. On digital surfaces (many
-// cospherical centroids) compute_vcm also returns some impossible covariances (traces far above
-// that of the whole offset ball, 4 π R^5 / 5): those are left out of the averages.
+// CGAL 5.5's vcm_estimate_normals is not used: its neighbour-count convolution sums into
+// covariance arrays it never zeroes (internal::vcm_convolve), and its Voronoi covariances
+// (compute_vcm) go through a quickhull that corrupts the heap on the cospherical centroids of
+// digital surfaces (voronoi_covariance.h). The covariances come from voronoi_covariances and
+// are averaged over the centroids within the convolution radius here, with a uniform grid of
+// cells of that size.
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np) {
   std::vector<Point_with_normal> points = centroids_of(surface);
   const double R = ii_radius(surface.sampling_step(), with_length_scale_of(surface, np));
   const double r = R / 2;  // convolution radius
-  std::vector<std::array<double, 6>> covariances;
-  CGAL::compute_vcm(points, covariances, R, 0.0, CGAL::parameters::point_map(Point_map()));
-  const double max_trace = 4.0 * M_PI * std::pow(R, 5) / 5.0 * (1.0 + 1e-6);
-  std::vector<char> valid(covariances.size());
-  for (std::size_t i = 0; i < covariances.size(); ++i) {
-    const auto& a = covariances[i];
-    const double trace = a[0] + a[3] + a[5];
-    valid[i] = std::all_of(a.begin(), a.end(), [](double x) { return std::isfinite(x); }) && trace >= 0 &&
-               trace <= max_trace;
-  }
+  std::vector<Point_3> sites;
+  sites.reserve(points.size());
+  for (const auto& point : points) sites.push_back(std::get<0>(point));
+  const std::vector<Covariance_3> covariances = voronoi_covariances(sites, R);
 
   auto cell_of = [r](const Point_3& p) {
     return internal::Cell_grid::Cell{long(std::floor(p.x() / r)), long(std::floor(p.y() / r)), long(std::floor(p.z() / r))};
   };
   const internal::Cell_grid grid(points.size(), [&](std::size_t i) { return cell_of(std::get<0>(points[i])); });
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point_3& p = std::get<0>(points[i]);
-    std::array<double, 6> sum{0, 0, 0, 0, 0, 0};
-    grid.for_each_around(cell_of(p), [&](std::size_t j) {
-      if (valid[j] && CGAL::squared_distance(p, std::get<0>(points[j])) <= r * r)
-        for (int k = 0; k < 6; ++k) sum[k] += covariances[j][k];
-    });
-    Eigen::Matrix3d m;
-    m << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
-    const Eigen::Vector3d n = solver.eigenvectors().col(2);  // Voronoi cells stretch along the normal
-    std::get<1>(points[i]) = Vector_3(n[0], n[1], n[2]);
-  }
+  internal::parallel_for_ranges(points.size(), 256, [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
+      const Point_3& p = std::get<0>(points[i]);
+      std::array<double, 6> sum{0, 0, 0, 0, 0, 0};
+      grid.for_each_around(cell_of(p), [&](std::size_t j) {
+        if (CGAL::squared_distance(p, std::get<0>(points[j])) <= r * r)
+          for (int k = 0; k < 6; ++k) sum[k] += covariances[j][k];
+      });
+      Eigen::Matrix3d m;
+      m << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
+      const Eigen::Vector3d n = solver.eigenvectors().col(2);  // Voronoi cells stretch along the normal
+      std::get<1>(points[i]) = Vector_3(n[0], n[1], n[2]);
+    }
+  });
   store_oriented(surface, points, normals);
 }
 

@@ -16,6 +16,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 
 #include "dlap/support/resources.h"
+#include "file_checks.h"
 #include "mesh_input_internal.h"
 
 namespace dlap {
@@ -33,7 +34,7 @@ bool has_extension(const std::string& path, const std::string& ext) {
 /// The size of the file; Input_error if it is missing, not a regular file, unreadable or empty.
 std::uintmax_t readable_file_size(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail(path, "cannot open: no such file");
+  if (!std::filesystem::exists(path, ec)) fail(path, "cannot open: " + io_detail::missing_file_reason(path));
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open: not a regular file");
   std::ifstream probe(path, std::ios::binary);
   if (!probe) fail(path, "cannot open for reading");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dlap/io/mesh_input.h"
+#include "file_checks.h"
 #include "dlap/support/kernel.h"
 
 namespace dlap {
@@ -49,8 +50,7 @@ Polygon_soup parse_obj(const std::string& path, std::string_view text);
 // ------------------------------------------------------------------ tokens of the text formats
 // (mesh_text.cpp)
 
-/// A token as it may appear in a message: printable, at most 40 characters.
-std::string printable(std::string_view token);
+using io_detail::printable;
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 

@@ -82,7 +82,7 @@ void commit_temporary(const std::string& temporary, const std::string& path) {
   }
 }
 
-void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_ply, const std::string& comment) {
+void Output_batch::write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_ply, const std::string& comment) {
   const bool ply = ends_with(path, ".ply");
   if (!ply && !ends_with(path, ".off"))
     throw Input_error(path + ": unknown output format (use a .off or .ply file name)");
@@ -95,7 +95,7 @@ void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_pl
     check_finite_values<Vertex_index>(mesh, mesh.vertices(), "v:", path);
     check_finite_values<Face_index>(mesh, mesh.faces(), "f:", path);
   }
-  write_atomically(path, [&](const std::string& temporary) {
+  write(path, [&](const std::string& temporary) {
     std::ofstream out(temporary, std::ios::binary);
     if (!out) throw Input_error(path + ": cannot open the output file for writing");
     bool ok = false;
@@ -108,6 +108,46 @@ void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_pl
     out.flush();
     if (!ok || !out) throw Input_error(path + ": writing the mesh failed");
   });
+}
+
+void write_mesh(const std::string& path, const Surface_mesh& mesh, bool ascii_ply, const std::string& comment) {
+  Output_batch batch;
+  batch.write_mesh(path, mesh, ascii_ply, comment);
+  batch.commit();
+}
+
+Output_batch::~Output_batch() {
+  for (const Pending& p : pending_) std::remove(p.temporary.c_str());
+}
+
+Output_batch::Pending Output_batch::create_temporary(const std::string& path) const {
+  struct stat target {};
+  const bool exists = ::stat(path.c_str(), &target) == 0;
+  for (const Pending& p : pending_) {
+    struct stat other {};
+    const bool same_file = exists && ::stat(p.path.c_str(), &other) == 0 && other.st_dev == target.st_dev &&
+                           other.st_ino == target.st_ino;
+    if (p.path == path || same_file || std::filesystem::weakly_canonical(p.path) == std::filesystem::weakly_canonical(path))
+      throw Input_error(path + ": given as two outputs of one run");
+  }
+  const Interruption_deferral deferral;  // no signal between creating and registering
+  Pending pending;
+  pending.temporary = temporary_path_for(path);
+  pending.path = path;
+  pending.guard = std::make_unique<Temporary_file_guard>(pending.temporary);
+  return pending;
+}
+
+void Output_batch::commit() {
+  const Interruption_deferral deferral;  // an interruption now would leave some outputs and not others
+  std::size_t done = 0;
+  try {
+    for (; done < pending_.size(); ++done) commit_temporary(pending_[done].temporary, pending_[done].path);
+  } catch (...) {
+    pending_.erase(pending_.begin(), pending_.begin() + std::ptrdiff_t(done + 1));  // renamed, or removed
+    throw;
+  }
+  pending_.clear();
 }
 
 }  // namespace dlap

@@ -17,13 +17,6 @@ namespace mesh_input {
 
 void fail(const std::string& path, const std::string& problem) { throw Input_error(path + ": " + problem); }
 
-std::string printable(std::string_view token) {
-  std::string s;
-  for (char c : token.substr(0, 40)) s.push_back(std::isprint(static_cast<unsigned char>(c)) ? c : '?');
-  if (token.size() > 40) s += "...";
-  return s;
-}
-
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> tokens;
   std::size_t i = 0;

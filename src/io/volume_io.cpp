@@ -4,6 +4,7 @@
 // tiff_reader.cpp, hdf5_reader.cpp); what they share is in volume_payload.cpp.
 #include "dlap/io/volume_io.h"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,7 @@
 
 #include "dlap/support/errors.h"
 #include "dlap/support/resources.h"
+#include "file_checks.h"
 #include "volume_io_internal.h"
 
 namespace dlap {
@@ -79,7 +82,7 @@ Vol_header read_vol_header(std::istream& in, const std::string& path, const std:
     if (colon == std::string::npos || colon == 0 || !printable || trim(line.substr(0, colon)).empty())
       fail(path, line_number == 1 ? not_vol
                                   : "header line " + std::to_string(line_number) + " is not 'Key: value' ('" +
-                                        line.substr(0, 60) + "')");
+                                        io_detail::printable(line) + "')");
     std::string key = trim(line.substr(0, colon)), value = trim(line.substr(colon + 1));
     if (header.find(key)) fail(path, "header field '" + key + "' appears twice");
     if (line_number > max_header_lines) fail(path, "more than " + std::to_string(max_header_lines) + " header lines");
@@ -199,21 +202,60 @@ double native_word(const unsigned char* p) {
   return double(v);
 }
 
+// ImageIO prints its own diagnostics on stderr ("_readAnalyzeHeader: error ..."), before and
+// beside dlap's message: they go to a scratch file while it runs (under imageio_mutex; the
+// tool's other output is not written meanwhile).
+class Stderr_silenced {
+ public:
+  Stderr_silenced() {
+    std::fflush(stderr);
+    scratch_ = std::tmpfile();
+    saved_ = scratch_ ? ::dup(2) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(scratch_), 2);
+  }
+  ~Stderr_silenced() {
+    std::fflush(stderr);
+    if (saved_ >= 0) ::dup2(saved_, 2), ::close(saved_);
+    if (scratch_) std::fclose(scratch_);
+  }
+  Stderr_silenced(const Stderr_silenced&) = delete;
+  Stderr_silenced& operator=(const Stderr_silenced&) = delete;
+
+ private:
+  std::FILE* scratch_ = nullptr;
+  int saved_ = -1;
+};
+
+// ImageIO reads a 4-byte magic number without checking that it got 4 bytes (an uninitialised
+// read on shorter files): those are refused first, gzip files by their decompressed content.
+void check_imageio_magic(const std::string& path) {
+  gzFile file = ::gzopen(path.c_str(), "rb");  // reads plain files as they are
+  if (!file) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
+  char magic[4];
+  const int got = ::gzread(file, magic, sizeof magic);
+  int status = Z_OK;
+  const std::string reason = ::gzerror(file, &status);
+  ::gzclose(file);
+  if (got < int(sizeof magic))
+    fail(path, status != Z_OK ? "unreadable or corrupt gzip data (" + reason + ")" : "too short to be an image");
+}
+
 Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info) {
   regular_file_size(path);
-  {
-    std::ifstream probe;
-    open_input(path, probe);
-  }
+  check_imageio_magic(path);
   std::lock_guard<std::mutex> lock(imageio_mutex);
   int error = ImageIO_NO_ERROR;
-  std::unique_ptr<_image, void (*)(_image*)> im(::_readImageHeaderAndGetError(path.c_str(), &error),
-                                                [](_image* p) { ::_freeImage(p); });
+  std::unique_ptr<_image, void (*)(_image*)> im(nullptr, [](_image* p) { ::_freeImage(p); });
+  {
+    const Stderr_silenced silenced;
+    im.reset(::_readImageHeaderAndGetError(path.c_str(), &error));
+  }
   if (!im) {
     if (error == ImageIO_OPENING) fail(path, "cannot open");
     if (error == ImageIO_UNKNOWN_TYPE)
       fail(path, "unknown image format (neither .vol, .longvol nor a format of CGAL's ImageIO such as .inr, "
-                 ".inr.gz, .hdr/.img, .dim/.ima; for headerless raw data use read_raw_volume)");
+                 ".inr.gz, .hdr/.img, .dim/.ima; headerless raw data needs its dimensions and value type: "
+                 "--raw-dims X,Y,Z --raw-type T with the dlap tool, read_raw_volume() in C++)");
     fail(path, "malformed image header");
   }
   const std::string format = std::string("ImageIO ") + (im->imageFormat ? im->imageFormat->realName : "?");
@@ -244,7 +286,12 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
   check_volume_memory(path, dims, double(w));
 
   if (im->openMode != OM_CLOSE) {
-    if (::_readImageData(im.get()) < 0) fail(path, "truncated or unreadable image data");
+    int read = 0;
+    {
+      const Stderr_silenced silenced;
+      read = ::_readImageData(im.get());
+    }
+    if (read < 0) fail(path, "truncated or unreadable image data");
     ::ImageIO_close(im.get());
   }
   if (!im->data) fail(path, "no image data");
@@ -313,7 +360,8 @@ Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection&
   if (has_suffix_nocase(path, ".h5") || has_suffix_nocase(path, ".hdf5") || has_suffix_nocase(path, ".he5"))
     fail(path, "an HDF5 file holds many datasets: name one as FILE:/DATASET (e.g. " + path + ":/volume)");
   if (has_suffix_nocase(path, ".raw"))
-    fail(path, "a raw file has no header: read it with read_raw_volume() giving its dimensions and value type");
+    fail(path, "a raw file has no header: give its dimensions and value type (--raw-dims X,Y,Z --raw-type T with "
+               "the dlap tool, read_raw_volume() in C++)");
   if (is_dicom(path)) return read_itk(path, sel, info);
   if (std::filesystem::is_directory(path)) return read_tiff_stack(tiff_slices(path), sel, info);
   for (const char* suffix : {".vtk", ".gipl", ".gipl.gz", ".mrc"})

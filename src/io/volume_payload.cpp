@@ -10,6 +10,7 @@
 
 #include "dlap/support/errors.h"
 #include "dlap/support/resources.h"
+#include "file_checks.h"
 #include "volume_io_internal.h"
 
 namespace dlap {
@@ -52,7 +53,7 @@ std::uintmax_t regular_file_size(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) fail(path, "cannot open: no such file");
+  if (ec || !fs::exists(st)) fail(path, "cannot open: " + io_detail::missing_file_reason(path));
   if (!fs::is_regular_file(st)) fail(path, "cannot open: not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) fail(path, "cannot open: " + ec.message());

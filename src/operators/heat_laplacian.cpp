@@ -25,8 +25,9 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
     for (int d = 0; d < extent[std::size_t(a)]; ++d) kernels[std::size_t(a)][std::size_t(d)] = kernel_1d(a, d);
   }
   const std::vector<double>&kx = kernels[0], &ky = kernels[1], &kz = kernels[2];
-  // Per-thread buffers: the x-pass (rows with sources x (x, signal)) and the y-pass result.
-  check_memory(2.0 * 2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(n) * double(signals) * 8.0 * 3.0,
+  // The x-pass and y-pass planes, K_y, the sums and the result.
+  check_memory(2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(Ly) * double(Ly) * 8.0 +
+                   double(n) * double(signals) * 8.0 * 2.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
                    " lattice, " + std::to_string(signals) + " signals)");
 
@@ -38,64 +39,69 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
     if (!planes[std::size_t(z)].empty()) nonempty.push_back(z);
 
   // Row-major passes: a source writes one contiguous row of X, a target reads contiguous signals of Y.
+  // The planes go in order and each pass splits into pieces that do not depend on the thread
+  // count (rows, fixed column blocks, targets), so the result is the same bits on any number
+  // of cores.
   using Row_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  struct Workspace {
-    Row_matrix x_pass, y_pass, accumulated;
-    Eigen::MatrixXd kernel_y;
-  };
-  // One block of planes per thread (every blocks-th plane, for balance), each with its own
-  // accumulator, summed in block order: the result does not depend on the scheduling.
-  const std::size_t blocks = std::min<std::size_t>(nonempty.size(), std::size_t(std::max(1, internal::max_concurrency())));
-  std::vector<Workspace> workspaces(blocks);
-  internal::parallel_for_each_index(blocks, [&](std::size_t b) {
-    Workspace& w = workspaces[b];
-    w.accumulated = Row_matrix::Zero(Eigen::Index(n), signals);
-    for (std::size_t p = b; p < nonempty.size(); p += blocks) {
-      const int z = nonempty[p];
-      const auto& sources = planes[std::size_t(z)];
-      // Distinct rows y holding sources in this plane.
-      std::vector<int> rows;
-      for (std::size_t i : sources) rows.push_back(q_[i][1] - lo[1]);
-      std::sort(rows.begin(), rows.end());
-      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-      const Eigen::Index R = Eigen::Index(rows.size());
-      // x-pass: X(row, x * signals + c) = Σ_sources in row g_c K(x - x_r).
-      w.x_pass.setZero(R, Eigen::Index(Lx) * signals);
-      for (std::size_t i : sources) {
-        const Eigen::Index row = Eigen::Index(std::lower_bound(rows.begin(), rows.end(), q_[i][1] - lo[1]) - rows.begin());
-        const int xr = q_[i][0] - lo[0];
-        const double mu = mu_[Eigen::Index(i)];
-        double g[64];
-        const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
-        double* out = w.x_pass.row(row).data();
-        for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
-          const Eigen::Index c1 = std::min(m, c0 + chunk);
-          for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
-          for (int x = 0; x < Lx; ++x) {
-            const double k = kx[std::size_t(std::abs(x - xr))] * mu;
-            double* cell = out + Eigen::Index(x) * signals;
-            for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k * g[c - c0];
+  Row_matrix x_pass, y_pass, sums = Row_matrix::Zero(Eigen::Index(n), signals);
+  Eigen::MatrixXd kernel_y;
+  const Eigen::Index columns = Eigen::Index(Lx) * signals, column_block = 256;
+  for (const int z : nonempty) {
+    // Sources of this plane by row y (index order within a row), rows in increasing y.
+    std::vector<std::pair<int, std::size_t>> by_row;
+    for (std::size_t i : planes[std::size_t(z)]) by_row.emplace_back(q_[i][1] - lo[1], i);
+    std::stable_sort(by_row.begin(), by_row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<int> rows;
+    std::vector<std::size_t> row_start;
+    for (std::size_t k = 0; k < by_row.size(); ++k)
+      if (rows.empty() || rows.back() != by_row[k].first) rows.push_back(by_row[k].first), row_start.push_back(k);
+    row_start.push_back(by_row.size());
+    const Eigen::Index R = Eigen::Index(rows.size());
+    // x-pass: X(row, x * signals + c) = Σ_sources in row g_c K(x - x_r).
+    x_pass.setZero(R, columns);
+    internal::parallel_for_ranges(rows.size(), 16, [&](std::size_t row_begin, std::size_t row_end) {
+      for (std::size_t row = row_begin; row < row_end; ++row) {
+        double* out = x_pass.row(Eigen::Index(row)).data();
+        for (std::size_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+          const std::size_t i = by_row[k].second;
+          const int xr = q_[i][0] - lo[0];
+          const double mu = mu_[Eigen::Index(i)];
+          double g[64];
+          const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
+          for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
+            const Eigen::Index c1 = std::min(m, c0 + chunk);
+            for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
+            for (int x = 0; x < Lx; ++x) {
+              const double k_x = kx[std::size_t(std::abs(x - xr))] * mu;
+              double* cell = out + Eigen::Index(x) * signals;
+              for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k_x * g[c - c0];
+            }
           }
+          for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += kx[std::size_t(std::abs(x - xr))] * mu;
         }
-        for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += kx[std::size_t(std::abs(x - xr))] * mu;
       }
-      // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]).
-      w.kernel_y.resize(Ly, R);
-      for (Eigen::Index j = 0; j < R; ++j)
-        for (int y = 0; y < Ly; ++y) w.kernel_y(y, j) = ky[std::size_t(std::abs(y - rows[std::size_t(j)]))];
-      w.y_pass.noalias() = w.kernel_y * w.x_pass;
-      // z-pass at the targets.
-      for (std::size_t s = 0; s < n; ++s) {
+    });
+    // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]), by blocks of columns.
+    kernel_y.resize(Ly, R);
+    for (Eigen::Index j = 0; j < R; ++j)
+      for (int y = 0; y < Ly; ++y) kernel_y(y, j) = ky[std::size_t(std::abs(y - rows[std::size_t(j)]))];
+    y_pass.resize(Ly, columns);
+    const std::size_t blocks = std::size_t((columns + column_block - 1) / column_block);
+    internal::parallel_for_each_index(blocks, [&](std::size_t b) {
+      const Eigen::Index c0 = Eigen::Index(b) * column_block, width = std::min(column_block, columns - c0);
+      y_pass.middleCols(c0, width).noalias() = kernel_y * x_pass.middleCols(c0, width);
+    });
+    // z-pass at the targets.
+    internal::parallel_for_ranges(n, 1024, [&](std::size_t s_begin, std::size_t s_end) {
+      for (std::size_t s = s_begin; s < s_end; ++s) {
         const double k = kz[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
         if (k == 0.0) continue;
-        const double* in = w.y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
-        double* acc = w.accumulated.row(Eigen::Index(s)).data();
+        const double* in = y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
+        double* acc = sums.row(Eigen::Index(s)).data();
         for (Eigen::Index c = 0; c < signals; ++c) acc[c] += k * in[c];
       }
-    }
-  });
-  Row_matrix sums = Row_matrix::Zero(Eigen::Index(n), signals);
-  for (const Workspace& w : workspaces) sums += w.accumulated;
+    });
+  }
   // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
   Eigen::MatrixXd result(Eigen::Index(n), m);
   const double C = normalization();

@@ -1,4 +1,4 @@
-// SIGINT/SIGTERM: remove the registered temporaries and exit (see include/dlap/support/interrupt.h).
+// SIGINT/SIGTERM/SIGHUP/SIGQUIT: remove the registered temporaries and exit (see include/dlap/support/interrupt.h).
 #include "dlap/support/interrupt.h"
 
 #include <signal.h>
@@ -24,10 +24,22 @@ struct Slot {
 Slot slots[max_slots];
 std::atomic<bool> installed{false};
 
-extern "C" void on_interrupt(int signal_number) {
+// Sections during which a signal only records itself (Interruption_deferral); the last one to
+// end, or the handler when none is open, removes the temporaries and exits. Both orders of a
+// section's end and a signal reach the exit: the handler stores the signal before it reads the
+// count, the section lowers the count before it reads the signal.
+std::atomic<int> open_deferrals{0};
+std::atomic<int> deferred_signal{0};
+
+[[noreturn]] void remove_temporaries_and_exit(int signal_number) {
   for (Slot& s : slots)
     if (s.state.load(std::memory_order_acquire) == active) ::unlink(s.path);
   ::_exit(128 + signal_number);
+}
+
+extern "C" void on_interrupt(int signal_number) {
+  deferred_signal.store(signal_number);
+  if (open_deferrals.load() == 0) remove_temporaries_and_exit(signal_number);
 }
 
 }  // namespace
@@ -37,11 +49,11 @@ void install_interrupt_handlers() {
   struct sigaction action;
   std::memset(&action, 0, sizeof action);
   action.sa_handler = &on_interrupt;
+  action.sa_flags = SA_RESTART;  // a deferred signal returns: the call it interrupted goes on
   sigemptyset(&action.sa_mask);
   // A second signal while the first is handled waits: the clean-up finishes once.
-  sigaddset(&action.sa_mask, SIGINT);
-  sigaddset(&action.sa_mask, SIGTERM);
-  for (int s : {SIGINT, SIGTERM}) {
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&action.sa_mask, s);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
     struct sigaction previous;
     // Keep "ignored" (e.g. a background job started with nohup): do not override it.
     if (::sigaction(s, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) continue;
@@ -64,6 +76,15 @@ Temporary_file_guard::Temporary_file_guard(const std::string& path) {
 
 Temporary_file_guard::~Temporary_file_guard() {
   if (slot_ >= 0) slots[slot_].state.store(free_slot, std::memory_order_release);
+}
+
+Interruption_deferral::Interruption_deferral() { open_deferrals.fetch_add(1); }
+
+Interruption_deferral::~Interruption_deferral() {
+  if (open_deferrals.fetch_sub(1) == 1) {
+    const int signal_number = deferred_signal.load();
+    if (signal_number != 0) remove_temporaries_and_exit(signal_number);
+  }
 }
 
 int registered_temporary_count() {

@@ -8,7 +8,8 @@
 ///  - estimate_ii_normals: Integral Invariants (Coeurjolly, Lachaud, Levallois 2014), with the
 ///    II mean curvature Ĥ_II from the same pass; exact row sums, O((R/h)^2) per surfel;
 ///  - estimate_ii_normals_brute_force: the same by scanning the ball, O((R/h)^3), the reference;
-///  - estimate_jet_normals, estimate_vcm_normals: CGAL's point-set estimators on the centroids.
+///  - estimate_jet_normals, estimate_vcm_normals: point-set estimators on the centroids (CGAL's
+///    jet fitting; the Voronoi covariance measure of voronoi_covariance.h).
 ///
 /// The usual way is estimate_normals(surface, estimator) or set_true_normals(surface, shape):
 /// they store the normals in the surface with the measures μ(s) = h^2 |n̂(s) · n_s|, which the
@@ -431,9 +432,10 @@ II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, Norma
 /// number, 0 = no cap); oriented outward (towards the trivial normal).
 void estimate_jet_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
-/// CGAL's vcm_estimate_normals on the surfel centroids, offset radius R = radius or
-/// radius_k L^(2/3) h^(1/3) (k = 2), Voronoi covariances (CGAL::compute_vcm) averaged over the
-/// centroids within R / 2; oriented outward (towards the trivial normal).
+/// Voronoi covariance measure normals on the surfel centroids, offset radius R = radius or
+/// radius_k L^(2/3) h^(1/3) (k = 2): the covariances of voronoi_covariances (the cells
+/// CGAL::compute_vcm would give, without its quickhull) averaged over the centroids within
+/// R / 2, the normal along the largest axis; oriented outward (towards the trivial normal).
 void estimate_vcm_normals(const Digital_surface& surface, Digital_surface::Normal_map normals,
                           const Named_parameters& np = {});
 
@@ -461,7 +463,7 @@ enum class Normal_estimator {
   ii,       ///< Integral Invariants (estimate_ii_normals), the default
   trivial,  ///< σ e_i
   jet,      ///< CGAL jet fitting on the centroids (estimate_jet_normals)
-  vcm       ///< CGAL Voronoi covariance measure on the centroids (estimate_vcm_normals)
+  vcm       ///< Voronoi covariance measure on the centroids (estimate_vcm_normals)
 };
 
 /// Estimates the normals of `surface` with `estimator` (named parameters as the estimator's

@@ -1,11 +1,11 @@
 /// \file
-/// Interruption (SIGINT, SIGTERM) without partial output files.
+/// Interruption (SIGINT, SIGTERM, SIGHUP, SIGQUIT) without partial output files.
 ///
 /// Output files are written to a temporary next to the target and renamed at the end
 /// (write_atomically in dlap/io/mesh_output.h). While a temporary exists it is registered here;
 /// the handler installed by install_interrupt_handlers() removes every registered temporary
 /// and ends the process with exit status 128 + the signal number (130 for SIGINT, 143 for
-/// SIGTERM), as a shell reports a process killed by that signal. So an interrupted run leaves
+/// SIGTERM, 129 for SIGHUP, 131 for SIGQUIT), as a shell reports a process killed by that signal. So an interrupted run leaves
 /// neither the output file nor a temporary.
 ///
 /// The registry is a fixed table in static storage, written with atomics only, so that the
@@ -18,7 +18,8 @@
 
 namespace dlap {
 
-/// Installs the SIGINT and SIGTERM handlers (idempotent). The dlap tool calls it first thing.
+/// Installs the SIGINT, SIGTERM, SIGHUP and SIGQUIT handlers (idempotent; a signal that is
+/// ignored when they are installed, e.g. SIGHUP under nohup, stays ignored). The dlap tool calls it first thing.
 /// A library user that wants the same behaviour calls it too; without it, signals keep their
 /// default action (the process dies and a temporary may be left behind).
 void install_interrupt_handlers();
@@ -38,6 +39,19 @@ class Temporary_file_guard {
 
  private:
   int slot_ = -1;
+};
+
+/// While one lives, a signal handled by install_interrupt_handlers() does not end the process
+/// at once: it takes effect (temporaries removed, exit 128 + signal) when the last one ends.
+/// For steps that must not be cut in two, such as creating a temporary and registering it, or
+/// renaming several outputs (the handler may run on any thread, so blocking the signals on the
+/// calling thread would not do). Keep them short.
+class Interruption_deferral {
+ public:
+  Interruption_deferral();
+  ~Interruption_deferral();
+  Interruption_deferral(const Interruption_deferral&) = delete;
+  Interruption_deferral& operator=(const Interruption_deferral&) = delete;
 };
 
 /// Number of temporaries registered now (for tests).

@@ -1,8 +1,8 @@
 // The one place dlap meets its thread library. With oneTBB (DLAP_HAS_TBB, set by the
 // build when TBB is found) the loops run on TBB's scheduler; without it they run serially in
 // index order (CGAL's packages make the same choice with their ConcurrencyTag). Every loop
-// writes disjoint outputs, so no result depends on the scheduling; L_h's fast apply() sums
-// one block per thread, so its last bits follow the thread count (1 without TBB).
+// writes disjoint outputs or sums in an order fixed by the data, so no result depends on the
+// scheduling or on the number of threads.
 #ifndef DLAP_SUPPORT_PARALLEL_H
 #define DLAP_SUPPORT_PARALLEL_H
 
