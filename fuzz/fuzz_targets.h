@@ -8,7 +8,7 @@
 // sanitizers the fuzzers are built with.
 //
 // The readers take file names, so the bytes are written to a per-process scratch file whose
-// suffix selects the format. A small memory limit (4 MiB) makes a header that declares a
+// suffix selects the format. A small memory limit (4 MiB more than in use) makes a header that declares a
 // large image fail fast with Resource_error instead of allocating it.
 #ifndef DLAP_FUZZ_TARGETS_H
 #define DLAP_FUZZ_TARGETS_H
@@ -39,7 +39,8 @@
 
 namespace dlap_fuzz {
 
-/// Memory limit of the fuzzed readers.
+/// Memory the fuzzed readers may take beyond what the process holds when they start (the limit
+/// bounds the process's resident memory, which includes the fuzzer's own).
 constexpr std::size_t memory_limit = std::size_t(4) << 20;
 
 /// A per-process scratch folder, removed at exit.
@@ -78,7 +79,7 @@ inline std::string scratch_file(const std::uint8_t* data, std::size_t size, cons
 template <class F>
 bool expect_success_or_rejection(F&& f) {
   struct Limit {
-    Limit() { dlap::set_memory_limit_bytes(memory_limit); }
+    Limit() { dlap::set_memory_limit_bytes(dlap::memory_in_use_bytes() + memory_limit); }
     ~Limit() { dlap::set_memory_limit_bytes(0); }  // back to the default
   } limit;
   try {

@@ -4,7 +4,9 @@
 // Each case failed before its fix (exit 0 with a silent default, a destroyed input, NaN written).
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -200,6 +202,58 @@ TEST_F(CliReliability, OutputsAreTheSameBytesOnOneCoreAndOnAll) {
     EXPECT_GT(all.size(), 10000u) << args;
     EXPECT_TRUE(all == contents(path("one.ply"))) << args;
   }
+}
+
+}  // namespace
+
+namespace {
+
+struct Measured {
+  int code;
+  double peak_bytes;  // the child's peak resident set (wait4's ru_maxrss)
+};
+
+Measured run_measured(const std::string& command) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, double(usage.ru_maxrss) * 1024.0};
+}
+
+// DLAP_MEMORY_LIMIT bounds a run's peak, not single allocations: each stage is checked with
+// what the process already holds (issue #16 item 5: `laplace --h 0.005` under 200M peaked at
+// 362 MB). Each run either finishes or stops with exit 3, and its measured peak stays within the
+// limit; the step the digitization's message proposes fits the grid and the surface.
+TEST_F(CliReliability, PeakMemoryStaysWithinTheLimit) {
+  const double MiB = 1024.0 * 1024.0;
+  int finished = 0, refused = 0;
+  for (const std::string args : {"surface --shape sphere --h 0.005", "laplace --shape sphere --h 0.01 --normals trivial",
+                                 "curvature --estimator lh --shape torus --h 0.01 --normals trivial",
+                                 "curvature --estimator cnc --shape sphere --h 0.01 --normals trivial"})
+    for (const int limit_mib : {64, 96}) {
+      const Measured m = run_measured("DLAP_MEMORY_LIMIT=" + std::to_string(limit_mib) + "M " + std::string(DLAP_CLI) + " " +
+                                      args + " -q > /dev/null 2> " + path("err"));
+      EXPECT_TRUE(m.code == 0 || m.code == 3) << args << ": " << contents(path("err"));
+      EXPECT_LE(m.peak_bytes, limit_mib * MiB) << args << " under " << limit_mib << "M (exit " << m.code << ")";
+      (m.code == 0 ? finished : refused) += 1;
+    }
+  EXPECT_GT(finished, 0);
+  EXPECT_GT(refused, 0);
+
+  const std::string digitize = "DLAP_MEMORY_LIMIT=64M " + std::string(DLAP_CLI) + " surface --shape sphere -q --h ";
+  EXPECT_EQ(run_measured(digitize + "0.002 > /dev/null 2> " + path("err")).code, 3);
+  const std::string message = contents(path("err"));
+  const std::size_t at = message.find("a step h >= ");
+  ASSERT_NE(at, std::string::npos) << message;
+  const std::string step = message.substr(at + 12, message.find(' ', at + 12) - at - 12);
+  const Measured fits = run_measured(digitize + step + " > /dev/null 2> " + path("err"));
+  EXPECT_EQ(fits.code, 0) << step << ": " << contents(path("err"));
+  EXPECT_LE(fits.peak_bytes, 64 * MiB) << step;
 }
 
 }  // namespace

@@ -188,10 +188,11 @@ TEST(CliSpectrum, Errors) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << err;
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
   }
-  // Too little memory for the Krylov basis (about 0.4 MB here): exit code 3.
-  ::setenv("DLAP_MEMORY_LIMIT", "200K", 1);
+  // Memory for the surface (about 11 MiB besides the 16 in use at the start) but not for the
+  // Krylov basis (52 MiB here): exit code 3.
+  ::setenv("DLAP_MEMORY_LIMIT", "48M", 1);
   std::string err;
-  const Result r = run("spectrum --shape sphere --h 0.2 --count 8", &err);
+  const Result r = run("spectrum --shape sphere --h 0.02 --count 8", &err);
   ::unsetenv("DLAP_MEMORY_LIMIT");
   EXPECT_EQ(r.code, 3) << err;
   EXPECT_NE(err.find("Krylov"), std::string::npos) << err;

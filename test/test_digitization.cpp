@@ -126,9 +126,9 @@ TEST(Digitization, GridTooLargeForMemoryIsRefusedWithAStepThatFits) {
   }
   // Along one axis beyond int range.
   EXPECT_THROW(gauss_digitize(ball, 1e-12), Resource_error);
-  // A lowered limit applies too.
-  set_memory_limit_bytes(1 << 20);
-  EXPECT_THROW(gauss_digitize(ball, 0.01), Resource_error);
+  // A lowered limit applies too, to what the process holds already and the grid together.
+  set_memory_limit_bytes(memory_in_use_bytes() + (1 << 20));
+  EXPECT_THROW(gauss_digitize(ball, 0.01), Resource_error);   // 8e6 bytes
   EXPECT_NO_THROW(gauss_digitize<Bit_storage>(ball, 0.03));  // 70^3 bits fit in 1 MiB
   set_memory_limit_bytes(0);
 }

@@ -375,6 +375,11 @@ TEST_F(Mesh_input, empty_and_bad_files_are_rejected) {
   const std::string bad_index = write("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
   expect_input_error([&] { read_closed_mesh(bad_index); }, bad_index,
                      "line 6: face 0 refers to vertex 7, but there are 3 vertices (0 to 2)");
+  // Finite coordinates whose volume overflows: said so, not "volume -nan".
+  const std::string huge = write("huge.off", "OFF\n4 4 0\n0 0 0\n1e300 0 0\n0 1e300 0\n0 0 1e300\n"
+                                             "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  expect_input_error([&] { read_closed_mesh(huge); }, huge,
+                     "coordinates up to 1e+300 are too large: the enclosed volume overflows double precision");
 }
 
 TEST_F(Mesh_input, non_manifold_soup_cannot_be_oriented) {

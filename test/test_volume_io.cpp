@@ -622,3 +622,15 @@ TEST_F(Volume_io, imageio_is_given_no_short_file_and_prints_nothing) {
   expect_vol_error(write("bad.hdr", std::string(348, 'x')), file("bad.hdr"));
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
+
+// A compressed payload that declares far more than its size (here 512^3 = 134 MB from 200 KB of
+// incompressible data, within deflate's 1032 times) is inflated once, counting, before the
+// volume is allocated: the file's truncation is found without taking the memory it declares,
+// whatever the memory limit (it used to allocate the whole volume first).
+TEST_F(Volume_io, a_compressed_payload_is_counted_before_the_volume_is_allocated) {
+  std::mt19937 random(5);
+  std::string noise(200 * 1024, '\0');
+  for (char& c : noise) c = char(random() & 0xff);
+  const std::string bomb = write("bomb.vol", vol_header(512, 512, 512, "3") + zlib_compress(noise));
+  expect_vol_error(bomb, "truncated compressed payload: the stream holds 204800 bytes, not the 134217728 declared");
+}

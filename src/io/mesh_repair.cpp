@@ -16,6 +16,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include "dlap/support/errors.h"
 #include "mesh_input_internal.h"
 
 namespace dlap {
@@ -224,7 +225,14 @@ void orient_outward(const std::string& path, Surface_mesh& mesh, Mesh_repair_rep
   mesh.remove_property_map(component);
   if (n_components == 1) {
     const double v = signed_volume(mesh);
-    if (!(std::abs(v) > 0) || !std::isfinite(v)) fail(path, "the mesh bounds no volume (volume " + std::to_string(v) + ")");
+    if (!std::isfinite(v)) {
+      double largest = 0;
+      for (auto vertex : mesh.vertices())
+        for (int a = 0; a < 3; ++a) largest = std::max(largest, std::abs(mesh.point(vertex)[a]));
+      fail(path, "coordinates up to " + number_text(largest) +
+                     " are too large: the enclosed volume overflows double precision; rescale the mesh");
+    }
+    if (!(std::abs(v) > 0)) fail(path, "the mesh bounds no volume (volume " + number_text(v) + ")");
     if (v < 0) {
       PMP::reverse_face_orientations(mesh);
       report.reoriented = true;

@@ -179,7 +179,6 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   const Axis_map map = resolve_geometry(path, g, dims, out);
   const std::string encoding = io->encoding ? io->encoding->name : "?";
 
-  Volume_builder builder(path, dims, sel, map);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const Data_location where = data_location(path, encoding);
   if (where.kind == Data_location::refused) fail(path, where.reason);
@@ -190,7 +189,9 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     open_input(where.file, in);
     in.seekg(std::streamoff(where.offset));
     check_payload_fits(where.file, size > std::uintmax_t(where.offset) ? size - std::uintmax_t(where.offset) : 0,
-                       double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels");
+                       double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels",
+                       std::uintmax_t(where.offset));
+    Volume_builder builder(path, dims, sel, map);  // the volume, once the payload can fill it
     const Word_decoder decode = pick_word_decoder(kind, bytes, big_endian);
     if (encoding == "gzip") {
       Zlib_source src(in, where.file);
@@ -204,6 +205,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   Nrrd_ptr image(nrrdNew(), nrrdNuke);
   if (nrrdLoad(image.get(), path.c_str(), nullptr) || !image->data)
     fail(path, "cannot read the voxel data: " + teem_error());
+  Volume_builder builder(path, dims, sel, map);
   const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());  // teem swaps to the host's order
   const unsigned char* data = static_cast<const unsigned char*>(image->data);
   for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * bytes));

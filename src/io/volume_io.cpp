@@ -165,10 +165,7 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
     const double available = file_size >= offset ? double(file_size - offset) : 0.0;
     const double needed = double(count) * double(word);
-    if (available * 1032.0 + 64.0 < needed)
-      fail(path, "truncated compressed payload: " + std::to_string(std::uintmax_t(available)) +
-                     " bytes of zlib data cannot hold the " + std::to_string(std::uintmax_t(needed)) + " bytes of " +
-                     dims_text(dims) + " voxels (deflate expands at most 1032 times)");
+    check_payload_fits(path, std::uintmax_t(available), needed, true, dims_text(dims) + " voxels", offset);
   }
   Volume_builder builder(path, dims, sel);
   const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;

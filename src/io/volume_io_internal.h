@@ -33,9 +33,12 @@ void open_input(const std::string& path, std::ifstream& in);
 void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0);
 /// Refuses, before the volume is allocated, a payload that cannot hold `needed` bytes:
 /// `available` bytes of file, raw or (when `compressed`) deflated, which expands at most 1032
-/// times. A 100-byte file must not cost gigabytes.
+/// times. A compressed payload declaring more than 64 times its size (and over 64 MiB) is
+/// inflated once first, counting, from byte `offset` of the file: so the memory for the volume
+/// is taken only for data the file really holds (a 17 MB zlib bomb does not cost 17 GiB before
+/// it is found truncated), whatever the memory limit.
 void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
-                        const std::string& what);
+                        const std::string& what, std::uintmax_t offset = 0);
 /// Throws Input_error for an invalid selection (lower > upper, NaN, NaN label).
 void check_selection(const std::string& path, const Voxel_selection& sel);
 /// A dimension read from a header: positive and at most INT_MAX, else Input_error naming `field`.

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
+#include <fstream>
 
 #include "dlap/support/errors.h"
 #include "dlap/support/resources.h"
@@ -71,14 +73,37 @@ void check_volume_memory(const std::string& path, const std::array<int, 3>& dims
                path + ": a voxel image of " + dims_text(dims) + " voxels");
 }
 
+namespace {
+// Inflates the zlib or gzip stream at `offset` of the file until `needed` bytes came out (the
+// reader then checks its end); Zlib_source throws if it ends or breaks first.
+void inflate_counting(const std::string& path, std::uintmax_t offset, double needed) {
+  std::ifstream in;
+  open_input(path, in);
+  in.seekg(std::streamoff(offset));
+  Zlib_source src(in, path);
+  std::vector<unsigned char> buffer(std::size_t(1) << 20);
+  double total = 0;
+  while (total < needed) {
+    const std::size_t want = std::size_t(std::min(double(buffer.size()), needed - total));
+    const std::size_t got = src.read(buffer.data(), want);
+    if (got == 0) break;
+    total += double(got);
+  }
+  if (total < needed)
+    fail(path, "truncated compressed payload: the stream holds " + std::to_string(std::uintmax_t(total)) +
+                   " bytes, not the " + std::to_string(std::uintmax_t(needed)) + " declared");
+}
+}  // namespace
+
 void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
-                        const std::string& what) {
+                        const std::string& what, std::uintmax_t offset) {
   if (!compressed && double(available) < needed)
     fail(path, "truncated payload: " + std::to_string(available) + " bytes of voxel data instead of the " +
                    std::to_string(std::uintmax_t(needed)) + " of " + what);
   if (compressed && double(available) * 1032.0 + 64.0 < needed)
     fail(path, "truncated compressed payload: " + std::to_string(available) + " bytes of compressed data cannot hold the " +
                    std::to_string(std::uintmax_t(needed)) + " bytes of " + what + " (deflate expands at most 1032 times)");
+  if (compressed && needed > 64.0 * double(available) && needed > 64.0 * 1024 * 1024) inflate_counting(path, offset, needed);
 }
 
 int checked_dimension(const std::string& path, const std::string& field, long long value) {

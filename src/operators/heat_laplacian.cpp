@@ -25,9 +25,9 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
     for (int d = 0; d < extent[std::size_t(a)]; ++d) kernels[std::size_t(a)][std::size_t(d)] = kernel_1d(a, d);
   }
   const std::vector<double>&kx = kernels[0], &ky = kernels[1], &kz = kernels[2];
-  // The x-pass and y-pass planes, K_y, the sums and the result.
+  // The x-pass and y-pass planes, K_y, the sums, the result and its copy to the caller.
   check_memory(2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(Ly) * double(Ly) * 8.0 +
-                   double(n) * double(signals) * 8.0 * 2.0,
+                   double(n) * double(signals + 2 * m) * 8.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
                    " lattice, " + std::to_string(signals) + " signals)");
 

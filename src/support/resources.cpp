@@ -79,6 +79,16 @@ std::size_t memory_limit_bytes() {
 
 void set_memory_limit_bytes(std::size_t bytes) { g_memory_limit = bytes; }
 
+std::size_t memory_in_use_bytes() {
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long total = 0, resident = 0;
+  const bool read = std::fscanf(f, "%llu %llu", &total, &resident) == 2;
+  std::fclose(f);
+  const long page_size = sysconf(_SC_PAGE_SIZE);
+  return read && page_size > 0 ? std::size_t(resident) * std::size_t(page_size) : 0;
+}
+
 std::string format_bytes(double bytes) {
   const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
   int u = 0;
@@ -93,9 +103,11 @@ std::string format_bytes(double bytes) {
 
 void check_memory(double bytes, const std::string& what, const std::string& hint) {
   const double limit = static_cast<double>(memory_limit_bytes());
-  if (!(bytes <= limit)) {  // also catches NaN and infinity
-    std::string message = what + " needs " + format_bytes(bytes) + ", more than the memory limit of " +
-                          format_bytes(limit) + " (set DLAP_MEMORY_LIMIT to change it)";
+  const double in_use = static_cast<double>(memory_in_use_bytes());
+  if (!(bytes + in_use <= limit)) {  // also catches NaN and infinity
+    std::string message = what + " needs " + format_bytes(bytes) +
+                          (in_use > 0 && bytes <= limit ? " besides the " + format_bytes(in_use) + " in use" : "") +
+                          ", more than the memory limit of " + format_bytes(limit) + " (set DLAP_MEMORY_LIMIT to change it)";
     if (!hint.empty()) message += "; " + hint;
     throw Resource_error(message);
   }

@@ -1,7 +1,7 @@
 /// \file
-/// Memory guard: every large allocation (volume, lattice, matrix) is checked against a
-/// limit first, so that a request too large for the machine fails with a clear message
-/// instead of being killed by the system.
+/// Memory guard: every large allocation (volume, lattice, surface, matrix) is checked first,
+/// with the memory the process already holds, against a limit, so that a request too large for
+/// the machine fails with a clear message instead of being killed by the system.
 #ifndef DLAP_RESOURCES_H
 #define DLAP_RESOURCES_H
 
@@ -23,9 +23,21 @@ std::size_t memory_limit_bytes();
 /// Overrides the limit for this process (0 restores the default).
 void set_memory_limit_bytes(std::size_t bytes);
 
-/// Throws Resource_error naming `what` when `bytes` exceeds memory_limit_bytes().
-/// `hint` is appended to the message (for instance the step h that would fit).
+/// The memory this process holds now: its resident set (bytes; 0 where /proc is absent).
+std::size_t memory_in_use_bytes();
+
+/// Throws Resource_error naming `what` when `bytes` more than memory_in_use_bytes() would
+/// exceed memory_limit_bytes(): each stage of a run is checked with what the earlier ones still
+/// hold, so the limit bounds the run's peak, not single allocations. `hint` is appended to the
+/// message (for instance the step h that would fit).
 void check_memory(double bytes, const std::string& what, const std::string& hint = "");
+
+namespace internal {
+// Peak memory of building a digital surface, per surfel (the Surface_mesh with its maps and the
+// builder's buffers): 239-241 B measured (peak RSS less the start and the grid) on a sphere and
+// a torus at h = 0.005, Goursat at 0.08 and a gyroid of 1.1e6 surfels; 160-200 B on small images.
+constexpr double surface_bytes_per_surfel = 250.0;
+}  // namespace internal
 
 /// "1.5 GiB" style formatting for messages.
 std::string format_bytes(double bytes);

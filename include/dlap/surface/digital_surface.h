@@ -192,7 +192,7 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
   std::size_t n = 0;
   for (const auto& keys : slab_keys) n += keys.size();
   if (n == 0) throw Input_error("the voxel set is empty: there is no surface to build");
-  check_memory(double(n) * 200.0, "a digital surface of " + std::to_string(n) + " surfels");
+  check_memory(double(n) * internal::surface_bytes_per_surfel, "a digital surface of " + std::to_string(n) + " surfels");
   std::vector<std::uint64_t> keys;
   keys.reserve(n);
   for (auto& slab : slab_keys) {

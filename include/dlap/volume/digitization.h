@@ -24,6 +24,7 @@
 #include "dlap/volume/binary_volume.h"
 #include "dlap/volume/bounding_box.h"
 #include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
 
 namespace dlap {
 
@@ -68,14 +69,22 @@ Binary_volume<Storage> make_empty_volume(const Bounding_box& box, const std::arr
     dims[a] = int(hi - lo + 1);
     voxels *= double(dims[a]);
   }
-  // Voxel count grows as h^-3: tell the user which step would fit.
-  const double limit_voxels = double(memory_limit_bytes()) / Storage::bytes_per_voxel;
-  const double factor = std::cbrt(voxels / limit_voxels) * 1.01;
-  char hint[128];
+  // Tell the user which step would fit the grid (voxels grow as h^-3) and the surface built
+  // next (surfels as h^-2; as many as on the faces of the grid's box, as for a sphere or a
+  // torus: more for a porous object), with what the process holds already.
+  const double available = double(memory_limit_bytes()) - double(memory_in_use_bytes());
+  const double grid = voxels * Storage::bytes_per_voxel;
+  const double box_faces = 2.0 * (double(dims[0]) * double(dims[1]) + double(dims[1]) * double(dims[2]) +
+                                  double(dims[0]) * double(dims[2]));
+  const double surface = internal::surface_bytes_per_surfel * box_faces;
+  double factor = available > 0 ? std::max(1.0, std::cbrt(grid / available)) : 1.0;
+  while (available > 0 && factor < 1e9 && grid / (factor * factor * factor) + surface / (factor * factor) > available)
+    factor *= 1.01;
+  char hint[160];
   if (cubes)
-    std::snprintf(hint, sizeof hint, "a step h >= %.3g would fit", spacing[0] * factor);
+    std::snprintf(hint, sizeof hint, "a step h >= %.3g would fit the grid and its surface", spacing[0] * factor);
   else
-    std::snprintf(hint, sizeof hint, "voxels %.3g times larger would fit", factor);
+    std::snprintf(hint, sizeof hint, "voxels %.3g times larger would fit the grid and its surface", factor);
   check_memory(voxels * Storage::bytes_per_voxel,
                "digitizing at " + step + " (" + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
                    std::to_string(dims[2]) + " voxels)",
