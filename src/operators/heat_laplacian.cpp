@@ -161,7 +161,12 @@ Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmet
   internal::parallel_for_each_index(n, [&](std::size_t s) { for_neighbours(s, [&](std::size_t, double) { ++counts[s]; }); });
   double nonzeros = double(n);
   for (std::size_t c : counts) nonzeros += double(c);
-  check_memory(nonzeros * 2.0 * (sizeof(double) + sizeof(int)),
+  // Built as per-row triplets (16 B a nonzero), gathered into one list (16 B: the freed rows stay
+  // with the allocator), then compressed by Eigen through a transposed copy (12 B) into the
+  // result (12 B), with Eigen's slack: 64 B. Measured peak (less the start and the Krylov basis)
+  // of `dlap spectrum --evaluation sparse` on the sphere at h = 0.02: 57-63 B a nonzero for
+  // 6.3e6-24.8e6 nonzeros (it was estimated at 24 B, and a run peaked at 2.5 times its check).
+  check_memory(nonzeros * 64.0,
                "the truncated L_h matrix (" + std::to_string(std::size_t(nonzeros)) + " nonzeros, cut-off " +
                    std::to_string(rho) + ")",
                "use a smaller t or a larger tolerance, or apply L_h without a matrix");
