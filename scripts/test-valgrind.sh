@@ -29,9 +29,10 @@ check() {  # check EXPECTED_EXIT ARGS...: no valgrind report, and the expected e
     echo "ok: dlap $*"
   fi
 }
+# Small inputs: under valgrind CGAL's geometry is far slower than natively (a torus at h = 0.2
+# ran over 20 minutes against 0.2 s), so each case takes seconds.
 check 0 normals --shape sphere --h 0.5 --estimator vcm
 check 0 normals --shape sphere --h 0.2 --estimator vcm
-check 0 normals --shape torus --h 0.2 --estimator vcm
 check 0 normals --shape sphere --h 0.2 --estimator jet
 check 0 curvature --shape sphere --h 0.2 --estimator cnc
 check 0 curvature --shape sphere --h 0.2 --estimator lh
