@@ -45,7 +45,7 @@ class CliReliability : public ::testing::Test {
 
 TEST_F(CliReliability, MemoryLimitIsParsedStrictly) {
   const std::string command = std::string(DLAP_CLI) + " surface --shape sphere --h 0.2 -q > /dev/null 2> " + path("err");
-  for (const char* good : {"1T", "64M", "65536K", "0.5G", "2GiB", "1073741824"}) {
+  for (const char* good : {"1T", "640M", "655360K", "0.5G", "2GiB", "1073741824"}) {  // above a sanitizer build's start
     const std::string env = std::string("DLAP_MEMORY_LIMIT=") + good + " ";
     EXPECT_EQ(std::system((env + command).c_str()), 0) << good << ": " << contents(path("err"));
   }
@@ -231,6 +231,10 @@ Measured run_measured(const std::string& command) {
 // limit; the step the digitization's message proposes fits the grid and the surface.
 TEST_F(CliReliability, PeakMemoryStaysWithinTheLimit) {
   const double MiB = 1024.0 * 1024.0;
+  // A sanitizer build starts above these limits (ASan's shadow memory: about 157 MiB), and a
+  // limit below what a process holds at its start cannot be kept.
+  const Measured start = run_measured(std::string(DLAP_CLI) + " surface --shape sphere --h 0.5 -q > /dev/null 2>&1");
+  if (start.peak_bytes > 32 * MiB) GTEST_SKIP() << "the tool starts at " << start.peak_bytes / MiB << " MiB";
   int finished = 0, refused = 0;
   for (const std::string args : {"surface --shape sphere --h 0.005", "laplace --shape sphere --h 0.01 --normals trivial",
                                  "curvature --estimator lh --shape torus --h 0.01 --normals trivial",
