@@ -31,7 +31,7 @@ struct Curvature_command {
   int run() const {
     flags.check(estimator);
     require_ply_output(output.output, "the mean curvatures");
-    if (estimator != "lh") reject_flags(input, {"--t", "--c", "--alpha"}, "the heat-kernel time of --estimator lh");
+    if (estimator != "lh") reject_flags(input, {"--t", "--c", "--alpha", "--convolution"}, "they set L_h of --estimator lh");
     if (estimator == "lh" || estimator == "ii")
       reject_flags(input, {"--radius"}, "the neighbourhood radius of jet, cnc, icnc and rloc");
     if (estimator != "ii" && normals != "ii")

@@ -45,6 +45,8 @@ struct Laplace_command {
       throw Input_error("--method " + method + " applies to --operator lh only");
     const bool kernel_operator = operator_name == "lh" || operator_name.rfind("mesh", 0) == 0;
     if (!kernel_operator) reject_flags(input, {"--t", "--c", "--alpha"}, "the heat-kernel time of lh, mesh, mesh-p");
+    if (!(operator_name == "lh" && method == "fast"))
+      reject_flags(input, {"--convolution"}, "it sets how lh --method fast runs");
     if (operator_name.rfind("rloc", 0) != 0) reject_flags(input, {"--r", "--area-weighted"}, "they set R-LOC (rloc, rloc-p)");
     if (!(operator_name == "lh" && method == "sparse") && operator_name.rfind("mesh", 0) != 0)
       reject_flags(input, {"--tolerance"}, "the kernel tolerance of lh --method sparse, mesh and mesh-p");
@@ -92,6 +94,7 @@ struct Laplace_command {
     op.method = method;
     op.tolerance = tolerance;
     op.area_weighted = area_weighted;
+    op.convolution = kernel.convolution_value();
     const Surface_operator L(operator_name, surface, xi, op);
     summary["operator"] = operator_name;
     add_report(summary, L.report());

@@ -75,6 +75,8 @@ struct Spectrum_command {
     if (!(operator_name == "lh" && evaluation != "exact"))
       reject_flags(input, {"--kernel-tolerance"}, "the kernel tolerance of --operator lh --evaluation sparse or auto");
     if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
+    if (!(operator_name == "lh" && evaluation != "sparse"))
+      reject_flags(input, {"--convolution"}, "it sets how the exact L_h of --operator lh runs");
     if (!(tolerance > 0 && tolerance < 1)) throw Input_error("--tolerance must lie in (0, 1)");
     if (max_restarts < 1) throw Input_error("--max-restarts must be at least 1");
     if (subspace < 0) throw Input_error("--subspace must be >= 0 (0: automatic)");
@@ -134,6 +136,7 @@ struct Spectrum_command {
         }
         summary["evaluation"] = used;
         if (used == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
+        if (used == "exact") add_report(summary, Lh.plan(1).report());
         progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + used + " evaluation" + estimates + "; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
         e = heat_laplacian_eigenpairs(Lh, solver_options(progress),

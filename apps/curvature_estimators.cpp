@@ -20,6 +20,7 @@ Mean_curvature_parameters Curvature_flags::resolve(double h, double L) const {
   p.t = kernel.t.value(h);
   p.c = kernel.c;
   p.alpha = kernel.alpha;
+  p.convolution = kernel.convolution_value();
   p.radius_k = radius_k;
   p.radius = radius.value(h);
   return p;

@@ -126,8 +126,14 @@ void Heat_kernel_flags::check() const {
   heat_kernel_time(1.0, kernel_parameters(1.0, 1.0));  // c <= 0, alpha <= 0, non-finite
 }
 
+Heat_kernel_evaluation Heat_kernel_flags::convolution_value() const {
+  if (convolution == "full-lattice") return Heat_kernel_evaluation::full_lattice;
+  if (convolution == "banded") return Heat_kernel_evaluation::banded;
+  return Heat_kernel_evaluation::automatic;
+}
+
 Named_parameters Heat_kernel_flags::kernel_parameters(double h, double L) const {
-  Named_parameters np = parameters::length_scale(L);
+  Named_parameters np = parameters::length_scale(L).heat_kernel_evaluation(convolution_value());
   if (t.text) np = np.t(*t.value(h));
   if (c) np = np.t_coefficient(*c);
   if (alpha) np = np.alpha(*alpha);
@@ -140,6 +146,13 @@ void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& f, const std:
   auto* c = command.add_option(c_names, f.c, prefix + "coefficient c of t = c L^(2-alpha) h^alpha (default 0.3)")->group(group);
   add_length_option(command, f.t, prefix + "heat kernel time t, a length squared (instead of c and alpha)", group)
       ->excludes(alpha)->excludes(c);
+  command
+      .add_option("--convolution", f.convolution,
+                  prefix + "how L_h's separable convolution runs: auto (the cheaper by the cost model), full-lattice "
+                           "(the surfels' whole bounding box, no truncation) or banded (within the reach "
+                           "sqrt(4 t ln 1e16) of the surfels; equal to full-lattice to round-off)")
+      ->check(CLI::IsMember({"auto", "full-lattice", "banded"}))
+      ->group(group);
 }
 
 std::string length_scale_rule(const Input_options& o) {

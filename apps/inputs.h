@@ -85,15 +85,18 @@ CLI::Option* add_length_option(CLI::App& command, Length_flag& flag, const std::
 struct Heat_kernel_flags {
   std::optional<double> alpha, c;
   Length_flag t{"--t", 2};
+  std::string convolution = "auto";  // --convolution: auto, full-lattice or banded
   /// Whether any of the three was given.
   bool given() const { return t.text || c || alpha; }
+  /// --convolution as the library's value.
+  Heat_kernel_evaluation convolution_value() const;
   /// Throws Input_error for a bad value, before any heavy work.
   void check() const;
   /// The named parameters of heat_kernel_time() at grid step h with the length scale L.
   Named_parameters kernel_parameters(double h, double L) const;
 };
-/// Adds --alpha, `c_names` (--c, with aliases) and --t to `command` in `group`; every help
-/// starts with `prefix` (e.g. "lh: ").
+/// Adds --alpha, `c_names` (--c, with aliases), --t and --convolution to `command` in `group`;
+/// every help starts with `prefix` (e.g. "lh: ").
 void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& flags, const std::string& c_names,
                              const std::string& prefix, const std::string& group);
 

@@ -1,12 +1,14 @@
 // Applying L_h (alpha = 1/3, c = 0.1) on the unit sphere with II normals: the exact lattice
 // convolution against the dense pairwise reference (issue: operator). h = 1 / state.range(0),
-// state.range(1) functions at once.
+// state.range(1) functions at once. BM_Convolution: the full lattice against the band (issue
+// #19) at t = 4 voxel² (a kernel of a few voxels, as for real scans), same surfaces.
 //   build/bench/bench_heat_laplacian --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "dlap/surface/digital_surface.h"
 #include "dlap/volume/digitization.h"
@@ -54,8 +56,27 @@ void BM_ApplyHeatLaplacian(benchmark::State& state) {
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
 
+template <dlap::Heat_kernel_evaluation evaluation>
+void BM_Convolution(benchmark::State& state) {
+  const dlap::Heat_laplacian& base = operator_for(int(state.range(0)));
+  const double h = base.h();
+  const dlap::Heat_laplacian L(base.half_lattice(), std::vector<double>(base.measures().data(), base.measures().data() + base.size()),
+                               h, 4.0 * h * h, evaluation);
+  const Eigen::MatrixXd f = functions(L, int(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(L.apply(f));
+  const dlap::Heat_laplacian_plan plan = L.plan(state.range(1));
+  state.counters["surfels"] = double(L.size());
+  state.counters["functions"] = double(state.range(1));
+  state.counters["estimated_s"] = plan.seconds();
+  state.counters["peak_rss_MiB"] = peak_rss_mib();
+}
+
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_Convolution, dlap::Heat_kernel_evaluation::full_lattice)
+    ->ArgsProduct({{50, 100, 200}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_Convolution, dlap::Heat_kernel_evaluation::banded)
+    ->ArgsProduct({{50, 100, 200}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_TEMPLATE(BM_ApplyHeatLaplacian, false)
     ->ArgsProduct({{25, 50, 100, 200}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_TEMPLATE(BM_ApplyHeatLaplacian, true)->ArgsProduct({{25, 50}, {1, 3}})->Unit(benchmark::kMillisecond)->Iterations(1);

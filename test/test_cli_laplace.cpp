@@ -204,6 +204,44 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
   fs::remove_all(dir);
 }
 
+// --convolution picks the full lattice or the band (the same values to round-off); the summary
+// says which ran and whether the cost model chose it.
+TEST(CliLaplace, ConvolutionFlagAndItsReport) {
+  const fs::path dir = temp_dir("convolution");
+  const std::string base = "laplace --shape sphere --h 0.05 --t 0.003 --function ex -q --ascii";
+  auto lh = [&](const std::string& convolution) {
+    const fs::path out = dir / (convolution + ".ply");
+    EXPECT_EQ(run(base + " --convolution " + convolution + " -o " + out.string()).code, 0) << convolution;
+    return read_ascii_ply_faces(out).columns["lu"];
+  };
+  const auto full = lh("full-lattice"), banded = lh("banded");
+  ASSERT_EQ(full.size(), banded.size());
+  ASSERT_GT(full.size(), 7000u);
+  double gap = 0, largest = 0;
+  for (std::size_t i = 0; i < full.size(); ++i)
+    gap = std::max(gap, std::abs(full[i] - banded[i])), largest = std::max(largest, std::abs(full[i]));
+  EXPECT_LE(gap, 1e-12 * largest);  // ASCII PLY keeps 17 digits
+  const auto automatic = json(base);
+  EXPECT_EQ(automatic["convolution"], "banded");  // reach 0.45 on a box of side 2
+  EXPECT_EQ(automatic["convolution_chosen_by"], "cost model");
+  EXPECT_NEAR(automatic["convolution_reach"].get<double>(), std::sqrt(4 * 0.003 * std::log(1e16)), 1e-12);
+  EXPECT_LT(automatic["convolution_estimated_seconds_banded"].get<double>(),
+            automatic["convolution_estimated_seconds_full_lattice"].get<double>());
+  const auto asked = json(base + " --convolution full-lattice");
+  EXPECT_EQ(asked["convolution"], "full_lattice");
+  EXPECT_EQ(asked["convolution_chosen_by"], "asked");
+  // Refused where it does not apply, and for an unknown value.
+  for (const char* bad : {"laplace --shape sphere --h 0.2 --convolution fft", "laplace --shape sphere --h 0.2 --method dense --convolution banded",
+                          "laplace --shape sphere --h 0.2 --operator cot --convolution banded",
+                          "curvature --shape sphere --h 0.2 --estimator cnc --convolution banded",
+                          "spectrum --shape sphere --h 0.2 --evaluation sparse --convolution banded"}) {
+    std::string err;
+    EXPECT_EQ(run(bad, &err).code, 2) << bad << "\n" << err;
+    EXPECT_NE(err.find("--convolution"), std::string::npos) << bad << "\n" << err;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(CliLaplace, PlyFaceProperties) {
   const fs::path dir = temp_dir("ply");
   ASSERT_EQ(run("laplace --shape sphere --h 0.2 -q -o " + (dir / "l.ply").string()).code, 0);

@@ -1,11 +1,14 @@
-// Tests of heat_laplacian.h: fast path vs dense reference, structure (constants, symmetry,
-// A 1 = 0), truncation bound, convergence on the unit sphere, bad input.
+// Tests of heat_laplacian.h: fast path vs dense reference, banded vs full lattice and the cost
+// model's choice, structure (constants, symmetry, A 1 = 0), truncation bound, convergence on
+// the unit sphere, bad input.
 #include "dlap/operators/heat_laplacian.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "dlap/volume/digitization.h"
 #include "dlap/shapes/implicit_shapes.h"
@@ -56,6 +59,82 @@ TEST(HeatLaplacian, FastEqualsDenseOnSphereTorusAndImage) {
       expect_fast_equals_dense(image, np);
     }
   }
+}
+
+// The banded convolution drops only weights below 1e-16 of the largest, so it equals the full
+// lattice's to round-off and the pairwise sum as closely as the full lattice does. t is small
+// enough that the reach is well inside the box (else the two are one computation); 1, 3 and 5
+// functions run through the two- and four-signal z-passes and the general one.
+void expect_banded_equals_full_lattice(const std::vector<std::array<int, 3>>& lattice, const std::vector<double>& mu,
+                                       const std::array<double, 3>& spacing, double t, const Eigen::MatrixXd& f) {
+  const Heat_laplacian banded(lattice, mu, spacing, t, Heat_kernel_evaluation::banded);
+  const Heat_laplacian full(lattice, mu, spacing, t, Heat_kernel_evaluation::full_lattice);
+  const Heat_laplacian_plan plan = banded.plan();
+  ASSERT_EQ(plan.evaluation, Heat_kernel_evaluation::banded);
+  EXPECT_FALSE(plan.chosen_by_cost_model);
+  EXPECT_NEAR(plan.reach, std::sqrt(4.0 * t * std::log(1e16)), 1e-14);
+  double longest = 0;  // the band must be well inside the box, or nothing is cut
+  for (int a = 0; a < 3; ++a) {
+    int lo = lattice[0][std::size_t(a)], hi = lo;
+    for (const auto& q : lattice) lo = std::min(lo, q[std::size_t(a)]), hi = std::max(hi, q[std::size_t(a)]);
+    longest = std::max(longest, 0.5 * spacing[std::size_t(a)] * (hi - lo));
+  }
+  ASSERT_GT(longest, 1.5 * plan.reach) << "the band covers the box";
+  for (Eigen::Index columns : {1, 3, 5}) {
+    const Eigen::MatrixXd g = f.leftCols(columns);
+    const Eigen::MatrixXd b = banded.apply(g), l = full.apply(g);
+    EXPECT_LE(max_relative_difference(b, l), 1e-12) << columns << " functions, t = " << t;
+    if (columns == 3) {
+      EXPECT_LE(max_relative_difference(b, full.apply_dense(g)), 1e-10) << "t = " << t;
+    }
+  }
+}
+
+Eigen::MatrixXd five_functions(const Eigen::MatrixXd& x) {
+  Eigen::MatrixXd f(x.rows(), 5);
+  f.leftCols(3) = x;
+  f.col(3) = x.col(0).cwiseProduct(x.col(1));
+  f.col(4) = x.col(2).array().exp();
+  return f;
+}
+
+TEST(HeatLaplacian, BandedEqualsTheFullLatticeAndThePairwiseSum) {
+  const Digital_surface ball = sphere_surface(0.05);
+  const Torus_shape torus(Eigen::Vector3d(0.1, 0, 0), 1.0, 0.4);
+  const Digital_surface ring = test::shape_surface(torus, 0.05, Normal_estimator::ii, parameters::radius_k(1.0));
+  for (const Digital_surface* s : {&ball, &ring}) {
+    const Eigen::MatrixXd f = five_functions(test_functions(*s));
+    for (double t : {0.0025, 0.01})  // reach 0.61 and 1.2, of a box 2 (ball) to 2.9 (ring) wide, 0.85 high (ring)
+      expect_banded_equals_full_lattice(s->half_lattice(), s->measures(), {0.05, 0.05, 0.05}, t, f);
+  }
+  // Anisotropic voxels: one reach per axis in that axis's half steps.
+  const Eigen::MatrixXd f = five_functions(test_functions(ball));
+  expect_banded_equals_full_lattice(ball.half_lattice(), ball.measures(), {0.04, 0.05, 0.065}, 0.004, f);
+}
+
+// The cost model takes the band when the kernel is local and the full lattice when the band
+// would cover the box (the same passes, at a higher cost in tiles).
+TEST(HeatLaplacian, CostModelTakesTheBandOnlyWhenTheKernelIsLocal) {
+  const Digital_surface s = sphere_surface(0.02);
+  const Heat_laplacian local(s, parameters::t(0.001));  // reach 0.38 on a box of side 2
+  const Heat_laplacian_plan near = local.plan();
+  EXPECT_TRUE(near.chosen_by_cost_model);
+  EXPECT_EQ(near.evaluation, Heat_kernel_evaluation::banded);
+  EXPECT_LT(near.banded_seconds, 0.8 * near.full_lattice_seconds);
+  const Heat_laplacian wide(s, parameters::t(0.1));  // reach 3.8: every pair is kept
+  const Heat_laplacian_plan far = wide.plan();
+  EXPECT_EQ(far.evaluation, Heat_kernel_evaluation::full_lattice);
+  EXPECT_EQ(far.banded_seconds, far.full_lattice_seconds);
+  // Asked for, the evaluation is the one asked, whatever the model says.
+  const Heat_laplacian forced(s, parameters::t(0.1).heat_kernel_evaluation(Heat_kernel_evaluation::banded));
+  EXPECT_EQ(forced.plan().evaluation, Heat_kernel_evaluation::banded);
+  EXPECT_FALSE(forced.plan().chosen_by_cost_model);
+  // More functions cost more, and the choice shows in the report.
+  EXPECT_GT(local.plan(3).banded_seconds, near.banded_seconds);
+  const Report r = near.report();
+  ASSERT_NE(r.find("convolution"), nullptr);
+  EXPECT_EQ(std::get<std::string>(*r.find("convolution")), "banded");
+  EXPECT_EQ(std::get<std::string>(*r.find("convolution_chosen_by")), "cost model");
 }
 
 TEST(HeatLaplacian, ConstantsAreInTheKernelAndTheSymmetricFormIsSymmetric) {
@@ -146,6 +225,16 @@ TEST(HeatLaplacian, DoesNotDependOnTheNumberOfThreads) {
   EXPECT_EQ((all - one).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((three - one).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_LE(max_relative_difference(one.leftCols(3), L.apply_dense(f.leftCols(3))), 1e-10);
+  // The banded passes too (tiles, blocks of targets), with the 2- and 4-signal z-passes.
+  const Heat_laplacian banded(s, parameters::t(0.003).heat_kernel_evaluation(Heat_kernel_evaluation::banded));
+  for (Eigen::Index columns : {1, 3, 70}) {
+    const Eigen::MatrixXd g = f.leftCols(columns);
+    Eigen::MatrixXd b1, b3;
+    tbb::task_arena(1).execute([&] { b1 = banded.apply(g); });
+    tbb::task_arena(3).execute([&] { b3 = banded.apply(g); });
+    EXPECT_EQ((banded.apply(g) - b1).cwiseAbs().maxCoeff(), 0.0) << columns;
+    EXPECT_EQ((b3 - b1).cwiseAbs().maxCoeff(), 0.0) << columns;
+  }
 }
 #endif
 

@@ -250,13 +250,20 @@ TEST(Spectrum, EvaluationCostModelPicksTheCheaperForm) {
   const Heat_laplacian narrow = s.laplacian(0.002);
   const Heat_laplacian_evaluation_choice a = choose_heat_laplacian_evaluation(narrow, 8);
   EXPECT_NEAR(a.nonzeros, 7542 * 1.5 * M_PI * (4 * 0.002 * std::log(1e12)) / (0.05 * 0.05), 1.0);
-  EXPECT_EQ(a.evaluation, Heat_laplacian_evaluation::sparse);
+  // The exact product runs banded there (reach 0.54 of a box of side 2), and wins: `dlap
+  // spectrum --shape sphere --h 0.05 --t 0.002 --count 8`: exact 2.8-3.3 s, sparse 3.9 s (it
+  // was 6.7 s on the full lattice, when sparse won).
+  EXPECT_EQ(narrow.plan().evaluation, Heat_kernel_evaluation::banded);
+  EXPECT_EQ(a.evaluation, Heat_laplacian_evaluation::exact);
   // t = 0.11 (the default at this h): ρ = 3.5, every row holds every surfel.
   const Heat_laplacian wide = s.laplacian(0.11);
   const Heat_laplacian_evaluation_choice b = choose_heat_laplacian_evaluation(wide, 8);
   EXPECT_DOUBLE_EQ(b.nonzeros, 7542.0 * 7542.0);
   EXPECT_EQ(b.evaluation, Heat_laplacian_evaluation::exact);
-  EXPECT_DOUBLE_EQ(b.exact_seconds, a.exact_seconds);  // the convolution does not depend on t
+  // The full lattice's cost does not depend on t; the band's shrinks with it.
+  EXPECT_EQ(wide.plan().evaluation, Heat_kernel_evaluation::full_lattice);
+  EXPECT_DOUBLE_EQ(b.exact_seconds, 400 * narrow.plan().full_lattice_seconds);
+  EXPECT_LT(a.exact_seconds, 0.8 * b.exact_seconds);
   // 1 MiB of memory: the narrow matrix (3.1e6 nonzeros, 75 MB) no longer fits.
   set_memory_limit_bytes(1 << 20);
   const Heat_laplacian_evaluation_choice c = choose_heat_laplacian_evaluation(narrow, 8);

@@ -64,8 +64,27 @@ Built by DigitalSurface.heat_laplacian(); it keeps copies of the centroids and m
   lh.def(
       "apply", product(static_cast<Eigen::MatrixXd (Heat_laplacian::*)(const Eigen::MatrixXd&) const>(&Heat_laplacian::apply)),
       py::arg("f"), R"doc(
-L_h f for f of shape (n,) or (n, k) (one function per column): the exact separable
-convolution (no truncation), in 1 / length² times f's unit. Runs with the GIL released.
+L_h f for f of shape (n,) or (n, k) (one function per column): the separable convolution,
+over the full lattice (no truncation) or banded (weights below 1e-16 dropped: the same to
+round-off), as plan() says; in 1 / length² times f's unit. Runs with the GIL released.
+)doc");
+  lh.def(
+      "plan",
+      [](const Heat_laplacian& L, int columns) {
+        const Heat_laplacian_plan p = L.plan(columns);
+        py::dict d;
+        d["convolution"] = p.name();
+        d["chosen_by"] = p.chosen_by_cost_model ? "cost model" : "asked";
+        d["estimated_seconds_full_lattice"] = p.full_lattice_seconds;
+        d["estimated_seconds_banded"] = p.banded_seconds;
+        d["reach"] = p.reach;
+        return d;
+      },
+      py::arg("columns") = 1, R"doc(
+How apply() evaluates `columns` functions: a dict with convolution ('full_lattice' or
+'banded'), chosen_by ('cost model' or 'asked'), the cost model's estimated seconds of each
+(on the project's 2-core machine) and reach, sqrt(4 t ln 1e16) (a length): the banded
+evaluation drops the weights beyond it, all below 1e-16.
 )doc");
   lh.def("apply_dense", product(&Heat_laplacian::apply_dense), py::arg("f"),
          "The same as apply() by the pairwise O(n²) sum: the reference.");
@@ -90,9 +109,16 @@ Raises MemoryError (dlap.ResourceError) when it would not fit the memory limit.
 
   c.def(
       "heat_laplacian",
-      [](Surface& s, std::optional<double> t, std::optional<double> c_, std::optional<double> alpha, const py::object& progress) {
+      [](Surface& s, std::optional<double> t, std::optional<double> c_, std::optional<double> alpha, const py::object& progress,
+         const std::string& convolution) {
         const Surface_lock lock(s);
-        const Named_parameters np = kernel_parameters(s, t, c_, alpha);
+        Named_parameters np = kernel_parameters(s, t, c_, alpha);
+        if (convolution == "full_lattice")
+          np = np.heat_kernel_evaluation(Heat_kernel_evaluation::full_lattice);
+        else if (convolution == "banded")
+          np = np.heat_kernel_evaluation(Heat_kernel_evaluation::banded);
+        else if (convolution != "auto")
+          throw Input_error("convolution must be 'auto', 'full_lattice' or 'banded', not '" + convolution + "'");
         s.ensure_normals(progress);
         std::shared_ptr<Heat_laplacian> L;
         {
@@ -102,10 +128,12 @@ Raises MemoryError (dlap.ResourceError) when it would not fit the memory limit.
         return L;
       },
       py::arg("t") = py::none(), py::arg("c") = py::none(), py::arg("alpha") = py::none(), py::arg("progress") = py::none(),
+      py::arg("convolution") = "auto",
       R"doc(
 L_h on this surface with its current measures (II normals with the defaults first when none
 were estimated). t: the heat-kernel time, a length squared; default t = c L^(2-α) h^α with
-c = 0.3, α = 1/3 and L = length_scale (the defaults of `dlap laplace`).
+c = 0.3, α = 1/3 and L = length_scale (the defaults of `dlap laplace`). convolution: how
+apply() runs, 'auto' (the cost model, HeatLaplacian.plan()), 'full_lattice' or 'banded'.
 )doc");
   c.def(
       "heat_kernel_time",

@@ -46,6 +46,24 @@ def test_lh_matrix_is_the_truncated_operator(ball):
     np.testing.assert_allclose(S @ f, L.measures * (L.matrix() @ f), rtol=0, atol=1e-10)
 
 
+def test_lh_banded_and_full_lattice_convolutions_agree():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.05)
+    t = 0.003  # reach sqrt(4 t ln 1e16) = 0.47, inside the box of side 2: the band cuts
+    f = np.column_stack([sphere_z(s), np.exp(s.centroids()[:, 0])])
+    banded = s.heat_laplacian(t=t, convolution="banded")
+    full = s.heat_laplacian(t=t, convolution="full_lattice")
+    plan = banded.plan(columns=2)
+    assert plan["convolution"] == "banded" and plan["chosen_by"] == "asked"
+    assert plan["reach"] == pytest.approx(np.sqrt(4 * t * np.log(1e16)), rel=1e-14)
+    b, l = banded.apply(f), full.apply(f)
+    assert np.abs(b - l).max() <= 1e-12 * np.abs(l).max()
+    automatic = s.heat_laplacian(t=t).plan()
+    assert automatic["convolution"] == "banded" and automatic["chosen_by"] == "cost model"
+    assert automatic["estimated_seconds_banded"] < automatic["estimated_seconds_full_lattice"]
+    with pytest.raises(ValueError, match="convolution"):
+        s.heat_laplacian(t=t, convolution="fft")
+
+
 def test_lh_refuses_bad_functions(ball):
     L = ball.heat_laplacian()
     with pytest.raises(ValueError, match="rows"):

@@ -142,8 +142,10 @@ def test_long_calls_release_the_gil():
         ticks.append(time.perf_counter())
     worker.join()
     gaps = np.diff(ticks)
-    # Holding the GIL through an apply would stall this loop for a whole apply.
-    assert len(ticks) > 1000 and gaps.max() < 0.25 * one_apply, (gaps.max(), one_apply)
+    # Holding the GIL through an apply would stall this loop for a whole apply. The copies of f
+    # in and of L f out hold it (rightly): up to 0.11 s of a 0.35 s apply measured with the
+    # whole suite in one process, hence half an apply as the bound.
+    assert len(ticks) > 1000 and gaps.max() < 0.5 * one_apply, (gaps.max(), one_apply)
 
 
 def test_no_reference_or_memory_leak_over_1000_calls():

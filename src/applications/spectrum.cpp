@@ -252,16 +252,11 @@ double mean_step(const Heat_laplacian& L) {
 }  // namespace
 
 Heat_laplacian_evaluation_choice choose_heat_laplacian_evaluation(const Heat_laplacian& L, int count, double epsilon) {
-  std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
-  for (const auto& q : L.half_lattice())
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
-  double box = 1;
-  for (int a = 0; a < 3; ++a) box *= double(hi[a] - lo[a] + 1);
   const double n = double(L.size()), rho = heat_kernel_cutoff(L.t(), epsilon) / mean_step(L);
   Heat_laplacian_evaluation_choice c;
   c.nonzeros = n * std::min(n, 1.5 * M_PI * rho * rho);
   const double products = 50.0 * std::max(count, 1);
-  c.exact_seconds = products * 3e-8 * box;
+  c.exact_seconds = products * L.plan(1).seconds();
   c.sparse_seconds = 24.0 * c.nonzeros > 0.5 * double(memory_limit_bytes())
                          ? std::numeric_limits<double>::infinity()
                          : products * 5.3e-10 * c.nonzeros + 1.2e-6 * c.nonzeros;

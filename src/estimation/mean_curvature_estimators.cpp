@@ -59,7 +59,10 @@ Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvat
   if (p.t) np = np.t(*p.t);
   if (p.c) np = np.t_coefficient(*p.c);
   if (p.alpha) np = np.alpha(*p.alpha);
-  return Report().set("t", estimate_heat_laplacian_mean_curvature(surface, H, np));
+  if (p.convolution) np = np.heat_kernel_evaluation(*p.convolution);
+  const Heat_laplacian L(surface, np);
+  estimate_heat_laplacian_mean_curvature(surface, L, H);
+  return Report().set("t", L.t()).merge(L.plan(3).report());
 }
 
 Report jet_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {

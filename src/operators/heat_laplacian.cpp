@@ -2,110 +2,472 @@
 // pairwise reference and the truncated matrices.
 #include "dlap/operators/heat_laplacian.h"
 
+#include <algorithm>
+#include <memory>
 #include <unordered_map>
+#include <utility>
 
 #include "dlap/internal/cell_grid.h"
 #include "dlap/support/parallel.h"
 
 namespace dlap {
 
+namespace internal {
+
+// One nonempty lattice plane z of the surfels.
+struct Lattice_plane {
+  int z;                   // index in the box
+  std::size_t begin, end;  // its surfels: by_z[begin, end)
+  int rows;                // distinct y among them
+  int x_min, x_max, y_min, y_max;
+};
+
+// The surfels' box, sorted by (z, y, x) so that every pass reads and writes memory in order,
+// and their planes. Built once per operator (20 B a surfel).
+struct Lattice_layout {
+  std::array<int, 3> extent{};
+  std::vector<std::size_t> by_z;       // surfel indices by increasing (z, y, x)
+  std::vector<std::array<int, 3>> at;  // at[k]: surfel by_z[k]'s position in the box
+  std::vector<std::size_t> z_start;    // position in by_z of plane z's first surfel (extent[2] + 1 entries)
+  // The rows (z, y) that hold surfels: plane z's are [z_row_start[z], z_row_start[z + 1]); row r
+  // is at y = row_y[r] and holds by_z[row_first[r], row_first[r + 1]).
+  std::vector<std::size_t> z_row_start, row_first;
+  std::vector<int> row_y;
+  std::vector<Lattice_plane> planes;   // nonempty planes, increasing z
+};
+
+}  // namespace internal
+
+namespace {
+
+using internal::Lattice_layout;
+using internal::Lattice_plane;
+using Row_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Row_map = Eigen::Map<Row_matrix>;
+
+// Every weight the banded evaluation drops is below this (1 at distance 0).
+constexpr double banded_epsilon = 1e-16;
+// Rows of one GEMM tile of the banded y-pass: thinner tiles waste fewer multiply-adds beyond
+// the band, thicker ones run the GEMM faster (16-128 measured, doc/benchmarks.md).
+constexpr int banded_tile_rows = 32;
+// Planes whose z-pass runs together: each target's sum is then read and written once per group,
+// at the cost of a group of Y planes in memory: at most 8, within 64 MiB (the planes are
+// allocated at each apply) and a quarter of the memory limit.
+constexpr int plane_group = 8;
+constexpr double plane_group_bytes = 64.0 * 1024 * 1024;
+// The cost model's speeds, fitted on the project's 2-core machine over gyroid sheets, spheres
+// and tori with 1 and 3 functions (doc/benchmarks.md, "L_h: full lattice or banded"): seconds
+// per multiply-add of the GEMM (6.0e-11 to 7.0e-11 measured) and of the other passes (the
+// x- and z-passes and the zeroing, loops over scattered rows: 5e-10 to 1.5e-9).
+constexpr double gemm_seconds = 6.5e-11, pass_seconds = 1.0e-9;
+
+// Reach of each pass in half steps (full lattice: the whole box) and the y-pass's tile height.
+struct Band {
+  std::array<int, 3> reach;
+  int tile;
+};
+
+Band banded_band(const std::array<double, 3>& spacing, double t, const std::array<int, 3>& extent) {
+  const double rho = heat_kernel_cutoff(t, banded_epsilon);
+  Band b{};
+  for (std::size_t a = 0; a < 3; ++a)
+    b.reach[a] = int(std::min<double>(extent[a] - 1, std::floor(rho / (0.5 * spacing[a]))));
+  b.tile = banded_tile_rows;
+  return b;
+}
+
+Band full_lattice_band(const std::array<int, 3>& extent) { return {{extent[0] - 1, extent[1] - 1, extent[2] - 1}, extent[1]}; }
+
+// The columns [x0, x1) and rows [y0, y1) of a plane's passes: where its sources reach.
+struct Window {
+  int x0, x1, y0, y1;
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+Window window_of(const Lattice_plane& p, const Band& b, const std::array<int, 3>& extent) {
+  return {std::max(0, p.x_min - b.reach[0]), std::min(extent[0], p.x_max + b.reach[0] + 1),
+          std::max(0, p.y_min - b.reach[1]), std::min(extent[1], p.y_max + b.reach[1] + 1)};
+}
+
+// The GEMM's blocks of columns: this many x-cells (about 256 columns).
+int block_cells_for(double signals) { return int(std::max(1.0, std::floor(256.0 / signals))); }
+
+// A tile of a plane's y-pass: rows [y0, y1) of Y, reading the rows [j0, j1) of X (the plane's
+// rows within the reach), and which of its blocks of x-cells a source of those rows reaches:
+// the others are zero, neither computed nor read.
+struct Tile {
+  int y0, y1;
+  std::size_t j0, j1;
+  std::vector<char> active;
+  std::size_t active_blocks = 0;
+};
+
+std::vector<Tile> plane_tiles(const Lattice_layout& l, const Lattice_plane& p, const Window& w, const Band& b,
+                              int block_cells) {
+  const std::size_t r0 = l.z_row_start[std::size_t(p.z)], r1 = l.z_row_start[std::size_t(p.z) + 1];
+  const auto rows_begin = l.row_y.begin() + std::ptrdiff_t(r0), rows_end = l.row_y.begin() + std::ptrdiff_t(r1);
+  const std::size_t blocks = std::size_t((w.x1 - w.x0 + block_cells - 1) / block_cells);
+  std::vector<Tile> tiles;
+  for (int y0 = w.y0; y0 < w.y1; y0 += b.tile) {
+    Tile t{y0, std::min(w.y1, y0 + b.tile), 0, 0, std::vector<char>(blocks, 0), 0};
+    t.j0 = std::size_t(std::lower_bound(rows_begin, rows_end, y0 - b.reach[1]) - rows_begin);
+    t.j1 = std::size_t(std::upper_bound(rows_begin, rows_end, t.y1 - 1 + b.reach[1]) - rows_begin);
+    if (t.j0 < t.j1 && b.reach[0] >= l.extent[0] - 1) {
+      std::fill(t.active.begin(), t.active.end(), char(1));  // every source reaches every block
+    } else {
+      for (std::size_t k = l.row_first[r0 + t.j0]; k < l.row_first[r0 + t.j1]; ++k) {
+        const int x = l.at[k][0];
+        const int first = (std::max(w.x0, x - b.reach[0]) - w.x0) / block_cells;
+        const int last = (std::min(w.x1 - 1, x + b.reach[0]) - w.x0) / block_cells;
+        for (int c = first; c <= last; ++c) t.active[std::size_t(c)] = 1;
+      }
+    }
+    t.active_blocks = std::size_t(std::count(t.active.begin(), t.active.end(), char(1)));
+    tiles.push_back(std::move(t));
+  }
+  return tiles;
+}
+
+// Cost model of one evaluation: multiply-adds of the GEMM (counted tile by tile, block by block)
+// and of the other passes.
+struct Cost {
+  double gemm = 0, passes = 0;
+};
+Cost evaluation_cost(const Lattice_layout& l, const Band& b, double signals) {
+  double gemm = 0, passes = 0;
+  const int Lz = l.extent[2], block_cells = block_cells_for(signals);
+  for (const Lattice_plane& p : l.planes) {
+    const Window w = window_of(p, b, l.extent);
+    for (const Tile& t : plane_tiles(l, p, w, b, block_cells))
+      gemm += double(t.y1 - t.y0) * double(t.j1 - t.j0) * double(t.active_blocks) * block_cells * signals;
+    const int z0 = std::max(0, p.z - b.reach[2]), z1 = std::min(Lz, p.z + b.reach[2] + 1);
+    const double targets = double(l.z_start[std::size_t(z1)] - l.z_start[std::size_t(z0)]);
+    // x-pass, its clearing (the bands or the plane), z-pass.
+    const double x_pass = double(p.end - p.begin) * std::min<double>(w.x1 - w.x0, 2.0 * b.reach[0] + 1) * signals;
+    passes += x_pass + std::min(x_pass, double(p.rows) * (w.x1 - w.x0) * signals) + targets * signals;
+  }
+  return {gemm, passes};
+}
+
+Heat_laplacian_plan make_plan(const Lattice_layout& l, const std::array<double, 3>& spacing, double t,
+                              Heat_kernel_evaluation asked, Eigen::Index columns) {
+  Heat_laplacian_plan plan;
+  const double signals = double(columns + 1);
+  plan.epsilon = banded_epsilon;
+  plan.reach = heat_kernel_cutoff(t, banded_epsilon);
+  const Cost full = evaluation_cost(l, full_lattice_band(l.extent), signals);
+  const Cost banded = evaluation_cost(l, banded_band(spacing, t, l.extent), signals);
+  plan.full_lattice_seconds = gemm_seconds * full.gemm + pass_seconds * full.passes;
+  plan.banded_seconds = gemm_seconds * banded.gemm + pass_seconds * banded.passes;
+  plan.chosen_by_cost_model = asked == Heat_kernel_evaluation::automatic;
+  if (plan.chosen_by_cost_model)
+    plan.evaluation = plan.banded_seconds < plan.full_lattice_seconds ? Heat_kernel_evaluation::banded
+                                                                 : Heat_kernel_evaluation::full_lattice;
+  else
+    plan.evaluation = asked;
+  return plan;
+}
+
+// y-pass of one plane: Y(y) = Σ_rows K(y - row) X(row) for y in [y0, y1), by its tiles (each
+// reads the rows of X within its reach) and their active blocks of columns, in parallel.
+void y_pass_tiles(const std::vector<int>& rows, const std::vector<Tile>& tiles, const std::vector<double>& ky,
+                  const Band& band, const Window& win, int block_cells, Eigen::Index signals, const Row_map& x_pass,
+                  Row_map& y_pass) {
+  std::vector<Eigen::MatrixXd> kernels(tiles.size());
+  std::vector<std::pair<std::size_t, std::size_t>> tasks;  // (tile, block)
+  for (std::size_t t = 0; t < tiles.size(); ++t)
+    for (std::size_t c = 0; c < tiles[t].active.size(); ++c)
+      if (tiles[t].active[c]) tasks.emplace_back(t, c);
+  internal::parallel_for_each_index(tiles.size(), [&](std::size_t t) {
+    const Tile& tile = tiles[t];
+    if (tile.active_blocks == 0) return;
+    Eigen::MatrixXd& kernel = kernels[t];
+    kernel.resize(tile.y1 - tile.y0, Eigen::Index(tile.j1 - tile.j0));
+    for (std::size_t j = tile.j0; j < tile.j1; ++j)
+      for (int y = tile.y0; y < tile.y1; ++y) {
+        const int d = std::abs(y - rows[j]);
+        kernel(y - tile.y0, Eigen::Index(j - tile.j0)) = d <= band.reach[1] ? ky[std::size_t(d)] : 0.0;
+      }
+  });
+  const Eigen::Index columns = x_pass.cols(), block_columns = Eigen::Index(block_cells) * signals;
+  internal::parallel_for_each_index(tasks.size(), [&](std::size_t task) {
+    const Tile& tile = tiles[tasks[task].first];
+    const Eigen::Index c0 = Eigen::Index(tasks[task].second) * block_columns, width = std::min(block_columns, columns - c0);
+    y_pass.block(tile.y0 - win.y0, c0, tile.y1 - tile.y0, width).noalias() =
+        kernels[tasks[task].first] * x_pass.block(Eigen::Index(tile.j0), c0, Eigen::Index(tile.j1 - tile.j0), width);
+  });
+}
+
+// z-pass of the planes [g0, g1) (their Y in y_planes): every target within their reach adds
+// Σ_p K(z - z_p) Y_p(y, x) to its sums, once for the group. By blocks of rows of Y small enough
+// to stay in cache while every target plane reads them (the targets are by (z, y, x)); each
+// target is in one block, so the blocks run in parallel. S > 0: the number of signals, fixed
+// at compile time for the common counts (the loop is bound by its bookkeeping); 0: any.
+template <int S>
+void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, int z_reach, std::size_t g0,
+                  std::size_t g1, const std::vector<Window>& windows, const std::vector<std::unique_ptr<double[]>>& y_planes,
+                  const std::vector<std::vector<Tile>>& y_tiles, int tile_rows, int block_cells, Eigen::Index signals,
+                  Row_matrix& sums) {
+  const std::size_t group = g1 - g0, stride = std::size_t(S > 0 ? S : signals);
+  int ya = layout.extent[1], yb = 0;
+  std::size_t width = 0;
+  bool same_windows = true;  // then one containment test serves the group
+  for (std::size_t p = g0; p < g1; ++p) {
+    const Window& w = windows[p];
+    ya = std::min(ya, w.y0), yb = std::max(yb, w.y1), width = std::max(width, std::size_t(w.x1 - w.x0));
+    same_windows = same_windows && w.x0 == windows[g0].x0 && w.x1 == windows[g0].x1 && w.y0 == windows[g0].y0 &&
+                   w.y1 == windows[g0].y1;
+  }
+  const int block_rows = int(std::max<std::size_t>(1, 32768 / (group * width * stride)));
+  const int z_first = std::max(0, layout.planes[g0].z - z_reach);
+  const int z_last = std::min(layout.extent[2] - 1, layout.planes[g1 - 1].z + z_reach);
+  const std::size_t blocks = std::size_t((yb - ya + block_rows - 1) / block_rows);
+  internal::parallel_for_each_index(blocks, [&](std::size_t b) {
+    const int y_lo = ya + int(b) * block_rows, y_hi = std::min(yb, y_lo + block_rows);
+    std::vector<double> acc(stride, 0.0), k(group, 0.0);
+    std::vector<std::size_t> reached(group);  // the planes of the group that reach a target plane
+    for (int zt = z_first; zt <= z_last; ++zt) {
+      std::size_t count = 0;
+      for (std::size_t p = g0; p < g1; ++p) {
+        const int d = std::abs(zt - layout.planes[p].z);
+        if (d <= z_reach && kz[std::size_t(d)] != 0.0) k[count] = kz[std::size_t(d)], reached[count++] = p;
+      }
+      if (count == 0) continue;
+      // The targets of plane zt with y in [y_lo, y_hi): whole rows, found in the plane's row list.
+      const auto rows_begin = layout.row_y.begin() + std::ptrdiff_t(layout.z_row_start[std::size_t(zt)]);
+      const auto rows_end = layout.row_y.begin() + std::ptrdiff_t(layout.z_row_start[std::size_t(zt) + 1]);
+      const auto row_lo = std::lower_bound(rows_begin, rows_end, y_lo), row_hi = std::lower_bound(row_lo, rows_end, y_hi);
+      const std::size_t first = layout.row_first[std::size_t(row_lo - layout.row_y.begin())];
+      const std::size_t last = layout.row_first[std::size_t(row_hi - layout.row_y.begin())];
+      for (std::size_t t = first; t < last; ++t) {
+        const int x = layout.at[t][0], y = layout.at[t][1];
+        if (same_windows && !windows[g0].contains(x, y)) continue;
+        std::fill(acc.begin(), acc.end(), 0.0);
+        bool any = false;
+        for (std::size_t r = 0; r < count; ++r) {
+          const Window& w = windows[reached[r]];
+          if (!same_windows && !w.contains(x, y)) continue;
+          const Tile& tile = y_tiles[reached[r] - g0][std::size_t((y - w.y0) / tile_rows)];
+          if (!tile.active[std::size_t((x - w.x0) / block_cells)]) continue;  // Y is zero there
+          const double* in = y_planes[reached[r] - g0].get() +
+                             (std::size_t(y - w.y0) * std::size_t(w.x1 - w.x0) + std::size_t(x - w.x0)) * stride;
+          const double kr = k[r];
+          for (std::size_t c = 0; c < stride; ++c) acc[c] += kr * in[c];
+          any = true;
+        }
+        if (!any) continue;
+        double* out = sums.row(Eigen::Index(t)).data();
+        for (std::size_t c = 0; c < stride; ++c) out[c] += acc[c];
+      }
+    }
+  });
+}
+
+void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, int z_reach, std::size_t g0,
+                  std::size_t g1, const std::vector<Window>& windows, const std::vector<std::unique_ptr<double[]>>& y_planes,
+                  const std::vector<std::vector<Tile>>& y_tiles, int tile_rows, int block_cells, Eigen::Index signals,
+                  Row_matrix& sums) {
+  switch (signals) {
+    case 2: return z_pass_group<2>(layout, kz, z_reach, g0, g1, windows, y_planes, y_tiles, tile_rows, block_cells, signals, sums);
+    case 4: return z_pass_group<4>(layout, kz, z_reach, g0, g1, windows, y_planes, y_tiles, tile_rows, block_cells, signals, sums);
+    default: return z_pass_group<0>(layout, kz, z_reach, g0, g1, windows, y_planes, y_tiles, tile_rows, block_cells, signals, sums);
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const internal::Lattice_layout> Heat_laplacian::make_layout(const std::vector<std::array<int, 3>>& q) {
+  auto layout = std::make_shared<Lattice_layout>();
+  Lattice_layout& l = *layout;
+  std::array<int, 3> lo = q[0], hi = q[0];
+  for (const auto& p : q)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  for (int a = 0; a < 3; ++a) l.extent[a] = hi[a] - lo[a] + 1;
+  const std::size_t n = q.size(), Lz = std::size_t(l.extent[2]);
+  // by_z, at and the rows (kept), and the plane being sorted.
+  check_memory(double(n) * 40.0 + double(Lz) * 16.0, "sorting " + std::to_string(n) + " surfels for L_h's passes");
+  // By plane (a counting sort), then within each plane by (y, x): the centroids are distinct.
+  l.z_start.assign(Lz + 1, 0);
+  for (const auto& p : q) ++l.z_start[std::size_t(p[2] - lo[2]) + 1];
+  for (std::size_t z = 0; z < Lz; ++z) l.z_start[z + 1] += l.z_start[z];
+  l.by_z.resize(n);
+  std::vector<std::size_t> next(l.z_start.begin(), l.z_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) l.by_z[next[std::size_t(q[i][2] - lo[2])]++] = i;
+  std::vector<std::size_t>().swap(next);
+  l.at.resize(n);
+  internal::parallel_for_each_index(Lz, [&](std::size_t z) {
+    const std::size_t begin = l.z_start[z], end = l.z_start[z + 1];
+    std::vector<std::pair<long long, std::size_t>> keyed;
+    keyed.reserve(end - begin);
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto& p = q[l.by_z[k]];
+      keyed.emplace_back((long long)(p[1] - lo[1]) * l.extent[0] + (p[0] - lo[0]), l.by_z[k]);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t i = keyed[k - begin].second;
+      l.by_z[k] = i;
+      l.at[k] = {q[i][0] - lo[0], q[i][1] - lo[1], q[i][2] - lo[2]};
+    }
+  });
+  l.z_row_start.assign(Lz + 1, 0);
+  for (std::size_t z = 0; z < Lz; ++z) {
+    l.z_row_start[z] = l.row_y.size();
+    for (std::size_t k = l.z_start[z]; k < l.z_start[z + 1]; ++k)
+      if (k == l.z_start[z] || l.at[k][1] != l.at[k - 1][1]) l.row_y.push_back(l.at[k][1]), l.row_first.push_back(k);
+  }
+  l.z_row_start[Lz] = l.row_y.size();
+  l.row_first.push_back(n);
+  for (std::size_t z = 0; z < Lz; ++z) {
+    if (l.z_start[z] == l.z_start[z + 1]) continue;
+    Lattice_plane p{int(z), l.z_start[z], l.z_start[z + 1], 0, l.extent[0], -1, l.extent[1], -1};
+    for (std::size_t k = p.begin; k < p.end; ++k) {
+      const int x = l.at[k][0], y = l.at[k][1];
+      p.x_min = std::min(p.x_min, x), p.x_max = std::max(p.x_max, x);
+      p.y_min = std::min(p.y_min, y), p.y_max = std::max(p.y_max, y);
+      if (k == p.begin || y != l.at[k - 1][1]) ++p.rows;
+    }
+    l.planes.push_back(p);
+  }
+  return layout;
+}
+
+std::string Heat_laplacian_plan::description() const {
+  return name() + " (" + (chosen_by_cost_model ? "chosen by the cost model" : "asked for") +
+         "; estimated seconds: full lattice " + number_text(full_lattice_seconds) + ", banded " +
+         number_text(banded_seconds) + " within the reach " + number_text(reach) + ")";
+}
+
+Report Heat_laplacian_plan::report() const {
+  return Report()
+      .set("convolution", name())
+      .set("convolution_chosen_by", chosen_by_cost_model ? "cost model" : "asked")
+      .set("convolution_estimated_seconds_full_lattice", full_lattice_seconds)
+      .set("convolution_estimated_seconds_banded", banded_seconds)
+      .set("convolution_reach", reach);
+}
+
+Heat_laplacian_plan Heat_laplacian::plan(Eigen::Index columns) const {
+  if (columns < 1) throw Input_error("L_h: a plan needs at least one function");
+  return make_plan(*layout_, spacing_, t_, evaluation_, columns);
+}
+
 Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   check_values(f);
   const std::size_t n = size();
   const Eigen::Index m = f.cols(), signals = m + 1;  // μ f_0, ..., μ f_{m-1}, μ
-  std::array<int, 3> lo = q_[0], hi = q_[0];
-  for (const auto& q : q_)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], q[a]), hi[a] = std::max(hi[a], q[a]);
-  const int Lx = hi[0] - lo[0] + 1, Ly = hi[1] - lo[1] + 1, Lz = hi[2] - lo[2] + 1;
-  // One 1-D kernel per axis (the same three for cubic voxels).
-  const std::array<int, 3> extent{Lx, Ly, Lz};
+  const Lattice_layout& layout = *layout_;
+  const int Lx = layout.extent[0], Ly = layout.extent[1], Lz = layout.extent[2];
+  const Heat_laplacian_plan chosen = make_plan(layout, spacing_, t_, evaluation_, std::max<Eigen::Index>(m, 1));
+  const Band band = chosen.evaluation == Heat_kernel_evaluation::banded ? banded_band(spacing_, t_, layout.extent)
+                                                                         : full_lattice_band(layout.extent);
+  // One 1-D kernel per axis (the same three for cubic voxels), zero beyond the reach.
   std::array<std::vector<double>, 3> kernels;
   for (int a = 0; a < 3; ++a) {
-    kernels[std::size_t(a)].resize(std::size_t(extent[std::size_t(a)]));
-    for (int d = 0; d < extent[std::size_t(a)]; ++d) kernels[std::size_t(a)][std::size_t(d)] = kernel_1d(a, d);
+    kernels[std::size_t(a)].resize(std::size_t(band.reach[std::size_t(a)]) + 1);
+    for (int d = 0; d <= band.reach[std::size_t(a)]; ++d) kernels[std::size_t(a)][std::size_t(d)] = kernel_1d(a, d);
   }
   const std::vector<double>&kx = kernels[0], &ky = kernels[1], &kz = kernels[2];
-  // The x-pass and y-pass planes, K_y, the sums, the result and its copy to the caller.
-  check_memory(2.0 * double(Ly) * double(Lx) * double(signals) * 8.0 + double(Ly) * double(Ly) * 8.0 +
+  // The z-pass reaches as far as its kernel is nonzero (an underflow to 0 adds nothing).
+  int z_reach = band.reach[2];
+  while (z_reach > 0 && kz[std::size_t(z_reach)] == 0.0) --z_reach;
+  std::vector<Window> windows;
+  std::size_t x_cells = 0, y_cells = 0;  // largest X and Y planes
+  double kernel_cells = 0;
+  for (const Lattice_plane& p : layout.planes) {
+    const Window w = window_of(p, band, layout.extent);
+    windows.push_back(w);
+    x_cells = std::max(x_cells, std::size_t(p.rows) * std::size_t(w.x1 - w.x0));
+    y_cells = std::max(y_cells, std::size_t(w.y1 - w.y0) * std::size_t(w.x1 - w.x0));
+    kernel_cells = std::max(kernel_cells, double(w.y1 - w.y0) * std::min<double>(p.rows, band.tile + 2.0 * band.reach[1] + 1));
+  }
+  // A group of Y planes (plane_group, at least one).
+  const double y_plane_bytes = double(y_cells) * double(signals) * 8.0;
+  const double group_bytes = std::min(plane_group_bytes, 0.25 * double(memory_limit_bytes()));
+  const std::size_t group = std::size_t(std::clamp(std::floor(group_bytes / y_plane_bytes), 1.0, double(plane_group)));
+  // The x-pass plane, the group of Y planes, the y kernels, the sums, the result and its copy to the caller.
+  check_memory(double(x_cells) * double(signals) * 8.0 + double(group) * y_plane_bytes + kernel_cells * 8.0 +
                    double(n) * double(signals + 2 * m) * 8.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
-                   " lattice, " + std::to_string(signals) + " signals)");
-
-  // Sources grouped by plane z.
-  std::vector<std::vector<std::size_t>> planes(static_cast<std::size_t>(Lz));
-  for (std::size_t i = 0; i < n; ++i) planes[std::size_t(q_[i][2] - lo[2])].push_back(i);
-  std::vector<int> nonempty;
-  for (int z = 0; z < Lz; ++z)
-    if (!planes[std::size_t(z)].empty()) nonempty.push_back(z);
+                   " lattice, " + std::to_string(signals) + " signals, " + chosen.name() + ")");
 
   // Row-major passes: a source writes one contiguous row of X, a target reads contiguous signals of Y.
   // The planes go in order and each pass splits into pieces that do not depend on the thread
-  // count (rows, fixed column blocks, targets), so the result is the same bits on any number
-  // of cores.
-  using Row_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Row_matrix x_pass, y_pass, sums = Row_matrix::Zero(Eigen::Index(n), signals);
-  Eigen::MatrixXd kernel_y;
-  const Eigen::Index columns = Eigen::Index(Lx) * signals, column_block = 256;
-  for (const int z : nonempty) {
-    // Sources of this plane by row y (index order within a row), rows in increasing y.
-    std::vector<std::pair<int, std::size_t>> by_row;
-    for (std::size_t i : planes[std::size_t(z)]) by_row.emplace_back(q_[i][1] - lo[1], i);
-    std::stable_sort(by_row.begin(), by_row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<int> rows;
-    std::vector<std::size_t> row_start;
-    for (std::size_t k = 0; k < by_row.size(); ++k)
-      if (rows.empty() || rows.back() != by_row[k].first) rows.push_back(by_row[k].first), row_start.push_back(k);
-    row_start.push_back(by_row.size());
-    const Eigen::Index R = Eigen::Index(rows.size());
-    // x-pass: X(row, x * signals + c) = Σ_sources in row g_c K(x - x_r).
-    x_pass.setZero(R, columns);
-    internal::parallel_for_ranges(rows.size(), 16, [&](std::size_t row_begin, std::size_t row_end) {
-      for (std::size_t row = row_begin; row < row_end; ++row) {
-        double* out = x_pass.row(Eigen::Index(row)).data();
-        for (std::size_t k = row_start[row]; k < row_start[row + 1]; ++k) {
-          const std::size_t i = by_row[k].second;
-          const int xr = q_[i][0] - lo[0];
-          const double mu = mu_[Eigen::Index(i)];
-          double g[64];
-          const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
-          for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
-            const Eigen::Index c1 = std::min(m, c0 + chunk);
-            for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
-            for (int x = 0; x < Lx; ++x) {
-              const double k_x = kx[std::size_t(std::abs(x - xr))] * mu;
-              double* cell = out + Eigen::Index(x) * signals;
-              for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k_x * g[c - c0];
+  // count (rows, fixed tiles and column blocks, blocks of targets), so the result is the same
+  // bits on any number of cores.
+  std::vector<double> x_buffer(x_cells * std::size_t(signals), 0.0);  // zero outside the sources' bands
+  std::vector<std::unique_ptr<double[]>> y_buffers(group);  // written by the GEMM before it is read
+  for (auto& buffer : y_buffers) buffer.reset(new double[y_cells * std::size_t(signals)]);
+  std::vector<std::vector<Tile>> y_tiles(group);
+  const int block_cells = block_cells_for(double(signals));
+  Row_matrix sums = Row_matrix::Zero(Eigen::Index(n), signals);  // row k: surfel by_z[k]
+  const std::size_t planes = layout.planes.size();
+  for (std::size_t g0 = 0; g0 < planes; g0 += group) {
+    const std::size_t g1 = std::min(planes, g0 + group);
+    for (std::size_t p = g0; p < g1; ++p) {
+      const Lattice_plane& plane = layout.planes[p];
+      const Window& win = windows[p];
+      const Eigen::Index columns = Eigen::Index(win.x1 - win.x0) * signals;
+      // The rows y of this plane's sources, increasing, and where each starts in by_z.
+      const std::size_t r0 = layout.z_row_start[std::size_t(plane.z)], r1 = layout.z_row_start[std::size_t(plane.z) + 1];
+      const std::vector<int> rows(layout.row_y.begin() + std::ptrdiff_t(r0), layout.row_y.begin() + std::ptrdiff_t(r1));
+      const std::size_t* row_start = layout.row_first.data() + r0;
+      // x-pass: X(row, (x - x0) * signals + c) = Σ_sources in row g_c K(x - x_r), x within the reach.
+      Row_map x_pass(x_buffer.data(), Eigen::Index(rows.size()), columns);
+      internal::parallel_for_ranges(rows.size(), 16, [&](std::size_t row_begin, std::size_t row_end) {
+        for (std::size_t row = row_begin; row < row_end; ++row) {
+          double* out = x_pass.row(Eigen::Index(row)).data();
+          for (std::size_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+            const std::size_t i = layout.by_z[k];
+            const int xr = layout.at[k][0];
+            const int xb = std::max(win.x0, xr - band.reach[0]), xe = std::min(win.x1, xr + band.reach[0] + 1);
+            const double mu = mu_[Eigen::Index(i)];
+            double g[64];
+            const Eigen::Index chunk = std::min<Eigen::Index>(m, 63);
+            for (Eigen::Index c0 = 0; c0 < m; c0 += chunk) {
+              const Eigen::Index c1 = std::min(m, c0 + chunk);
+              for (Eigen::Index c = c0; c < c1; ++c) g[c - c0] = f(Eigen::Index(i), c);
+              for (int x = xb; x < xe; ++x) {
+                const double k_x = kx[std::size_t(std::abs(x - xr))] * mu;
+                double* cell = out + Eigen::Index(x - win.x0) * signals;
+                for (Eigen::Index c = c0; c < c1; ++c) cell[c] += k_x * g[c - c0];
+              }
             }
+            for (int x = xb; x < xe; ++x) out[Eigen::Index(x - win.x0) * signals + m] += kx[std::size_t(std::abs(x - xr))] * mu;
           }
-          for (int x = 0; x < Lx; ++x) out[Eigen::Index(x) * signals + m] += kx[std::size_t(std::abs(x - xr))] * mu;
         }
+      });
+      // y-pass: Y(y) = Σ_rows K(y - row) X(row) for y in [y0, y1), where a source reaches.
+      Row_map y_pass(y_buffers[p - g0].get(), win.y1 - win.y0, columns);
+      y_tiles[p - g0] = plane_tiles(layout, plane, win, band, block_cells);
+      y_pass_tiles(rows, y_tiles[p - g0], ky, band, win, block_cells, signals, x_pass, y_pass);
+      // Clear what the x-pass wrote, for the next plane: its bands where the sources are sparse
+      // in the plane, else the whole plane.
+      const double band_cells = double(plane.end - plane.begin) * (2.0 * band.reach[0] + 1);
+      if (band_cells >= double(rows.size()) * double(win.x1 - win.x0)) {
+        x_pass.setZero();
+        continue;
       }
-    });
-    // y-pass: Y = K_y X, K_y(y, j) = K(y - rows[j]), by blocks of columns.
-    kernel_y.resize(Ly, R);
-    for (Eigen::Index j = 0; j < R; ++j)
-      for (int y = 0; y < Ly; ++y) kernel_y(y, j) = ky[std::size_t(std::abs(y - rows[std::size_t(j)]))];
-    y_pass.resize(Ly, columns);
-    const std::size_t blocks = std::size_t((columns + column_block - 1) / column_block);
-    internal::parallel_for_each_index(blocks, [&](std::size_t b) {
-      const Eigen::Index c0 = Eigen::Index(b) * column_block, width = std::min(column_block, columns - c0);
-      y_pass.middleCols(c0, width).noalias() = kernel_y * x_pass.middleCols(c0, width);
-    });
-    // z-pass at the targets.
-    internal::parallel_for_ranges(n, 1024, [&](std::size_t s_begin, std::size_t s_end) {
-      for (std::size_t s = s_begin; s < s_end; ++s) {
-        const double k = kz[std::size_t(std::abs(q_[s][2] - lo[2] - z))];
-        if (k == 0.0) continue;
-        const double* in = y_pass.row(q_[s][1] - lo[1]).data() + Eigen::Index(q_[s][0] - lo[0]) * signals;
-        double* acc = sums.row(Eigen::Index(s)).data();
-        for (Eigen::Index c = 0; c < signals; ++c) acc[c] += k * in[c];
-      }
-    });
+      internal::parallel_for_ranges(rows.size(), 16, [&](std::size_t row_begin, std::size_t row_end) {
+        for (std::size_t row = row_begin; row < row_end; ++row)
+          for (std::size_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+            const int xr = layout.at[k][0];
+            const int xb = std::max(win.x0, xr - band.reach[0]), xe = std::min(win.x1, xr + band.reach[0] + 1);
+            double* out = x_pass.row(Eigen::Index(row)).data();
+            std::fill(out + Eigen::Index(xb - win.x0) * signals, out + Eigen::Index(xe - win.x0) * signals, 0.0);
+          }
+      });
+    }
+    z_pass_group(layout, kz, z_reach, g0, g1, windows, y_buffers, y_tiles, band.tile, block_cells, signals, sums);
   }
   // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
   Eigen::MatrixXd result(Eigen::Index(n), m);
   const double C = normalization();
-  for (Eigen::Index c = 0; c < m; ++c) result.col(c) = C * (sums.col(c) - f.col(c).cwiseProduct(sums.col(m)));
+  internal::parallel_for_ranges(n, 4096, [&](std::size_t k_begin, std::size_t k_end) {
+    for (std::size_t k = k_begin; k < k_end; ++k) {
+      const Eigen::Index s = Eigen::Index(layout.by_z[k]), r = Eigen::Index(k);
+      for (Eigen::Index c = 0; c < m; ++c) result(s, c) = C * (sums(r, c) - f(s, c) * sums(r, m));
+    }
+  });
   return result;
 }
 

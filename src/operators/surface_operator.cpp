@@ -79,9 +79,11 @@ Surface_operator::Surface_operator(const std::string& name, const Digital_surfac
   };
 
   if (name == "lh") {
-    auto L = std::make_shared<Heat_laplacian>(digital_surface, parameters::t(parameters.t));
+    auto L = std::make_shared<Heat_laplacian>(digital_surface,
+                                              parameters::t(parameters.t).heat_kernel_evaluation(parameters.convolution));
     report_.set("t", L->t()).set("method", parameters.method);
     if (parameters.method == "fast") {
+      report_.merge(L->plan(1).report());
       apply_ = [L](const Eigen::MatrixXd& f) { return L->apply(f); };
     } else if (parameters.method == "dense") {
       apply_ = [L](const Eigen::MatrixXd& f) { return L->apply_dense(f); };

@@ -117,7 +117,8 @@ enum class Heat_laplacian_evaluation {
 
 /// The cheaper evaluation of L_h for `count` eigenpairs, by a cost model fitted on the
 /// project's 2-core machine (doc/benchmarks.md, "Spectrum: exact or sparse"):
-///   exact:  3e-8 s per point of the half-lattice box of the surfels, per product;
+///   exact:  Heat_laplacian::plan(1).seconds() per product (the cost model of apply(), full
+///           lattice or banded);
 ///   sparse: nonzeros ≈ n min(n, 1.5 π ρ² / h²) (ρ = heat_kernel_cutoff(t, epsilon): the
 ///           surfels of a flat disc of radius ρ), 5.3e-10 s per nonzero per product and
 ///           1.2e-6 s per nonzero to assemble, and only if its 24 bytes per nonzero fit in

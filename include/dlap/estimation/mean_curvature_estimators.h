@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dlap/shapes/implicit_shapes.h"
+#include "dlap/support/named_parameters.h"
 #include "dlap/support/report.h"
 #include "dlap/surface/digital_surface.h"
 
@@ -32,6 +33,7 @@ struct Mean_curvature_parameters {
   std::optional<double> t;             ///< lh: the heat-kernel time t (length²), else t = c L^(2-alpha) h^alpha
   std::optional<double> c;             ///< lh: the coefficient c of t (default 0.3)
   std::optional<double> alpha;         ///< lh: the exponent alpha of t (default 1/3)
+  std::optional<Heat_kernel_evaluation> convolution;  ///< lh: how L_h is applied (default automatic)
   std::optional<double> radius_k;      ///< ii: R = K L^(2/3) h^(1/3) (default K = 2)
   std::optional<double> radius;        ///< jet, cnc, icnc and rloc radius (default L^(2/3) h^(1/3))
   /// ii: Ĥ_II already computed with the II normals (estimate_ii_normals); without it, the

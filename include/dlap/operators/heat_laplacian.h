@@ -11,9 +11,13 @@
 /// Evaluations:
 ///  - apply(): exact and fast. The centroids lie on the lattice (h/2) Z^3 and the Gaussian is
 ///    separable, so Σ_r W_rs g_r is a discrete convolution evaluated at lattice points, done
-///    plane by plane: a pass along x from the sources, a dense matrix product along y (GEMM),
-///    and an accumulation along z at the targets. No truncation: the result equals the pairwise
-///    sum up to floating point.
+///    plane by plane: a pass along x from the sources, a matrix product along y (GEMM), and an
+///    accumulation along z at the targets. Two ways (Heat_kernel_evaluation, chosen by plan()):
+///    the full lattice (the bounding box, no truncation: the pairwise sum up to floating point;
+///    O(L^4) for a box of side L) and banded (every pass restricted to the reach
+///    ρ = sqrt(4 t ln(1/ε)), ε = 1e-16, per axis, and the GEMM cut into tiles of rows: every
+///    dropped weight is below ε, so the result equals the full lattice's to round-off, at a
+///    cost that follows the kernel's reach rather than the box, for large scans with small t).
 ///  - apply_dense(): the plain double loop over pairs (parallel), the reference.
 ///  - sparse_matrix() / symmetric_matrix(): truncated at ρ = sqrt(4 t ln(1/ε)), so that every
 ///    dropped weight is below ε times the largest (exp(-ρ^2 / 4t) = ε).
@@ -28,17 +32,47 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/named_parameters.h"
+#include "dlap/support/report.h"
 #include "dlap/support/scale_rules.h"
 #include "dlap/operators/point_heat_laplacian.h"
 #include "dlap/support/resources.h"
 
 namespace dlap {
+
+namespace internal {
+struct Lattice_layout;  // the surfels sorted by lattice plane and row (heat_laplacian.cpp)
+}
+
+/// What Heat_laplacian::apply() does for a number of columns, and why (Heat_laplacian::plan()).
+struct Heat_laplacian_plan {
+  Heat_kernel_evaluation evaluation = Heat_kernel_evaluation::full_lattice;  ///< full_lattice or banded: what runs
+  bool chosen_by_cost_model = true;  ///< false when the evaluation was asked for
+  /// The cost model's estimate of one apply() on the full lattice: seconds on the project's
+  /// 2-core machine (multiply-adds of the GEMM and of the other passes at their measured
+  /// speeds, doc/benchmarks.md). The choice takes the smaller, the full lattice on a tie.
+  double full_lattice_seconds = 0;
+  /// The same for the banded evaluation.
+  double banded_seconds = 0;
+  double reach = 0;       ///< ρ = sqrt(4 t ln(1/ε)), in the input's units: the banded passes' reach
+  double epsilon = 0;     ///< ε: every weight the banded evaluation drops is below ε (1 at distance 0)
+  /// "full_lattice" or "banded".
+  std::string name() const { return evaluation == Heat_kernel_evaluation::banded ? "banded" : "full_lattice"; }
+  /// The estimate of the evaluation that runs.
+  double seconds() const { return evaluation == Heat_kernel_evaluation::banded ? banded_seconds : full_lattice_seconds; }
+  /// One line: the evaluation and the estimates.
+  std::string description() const;
+  /// convolution (the name), convolution_chosen_by ("cost model" or "asked"),
+  /// convolution_estimated_seconds_full_lattice, convolution_estimated_seconds_banded,
+  /// convolution_reach (length).
+  Report report() const;
+};
 
 /// The absolute `t`, or t = c L^(2-α) h^α (c = t_coefficient, default 0.3; α = alpha, default
 /// 1/3; L = length_scale, default 1: the article's t = c h^α; built from a surface, L_h passes
@@ -62,12 +96,15 @@ inline double heat_kernel_time(double h, const Named_parameters& np = {}) {
 class Heat_laplacian {
  public:
   /// `half_lattice[i]` = 2 (ṡ_i - origin) / h (integers), `measures[i]` = μ(s_i).
-  Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures, double h, double t)
-      : Heat_laplacian(std::move(half_lattice), std::move(measures), std::array<double, 3>{h, h, h}, t) {}
+  /// `evaluation`: how apply() runs (automatic: by plan()'s cost model).
+  Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures, double h, double t,
+                 Heat_kernel_evaluation evaluation = Heat_kernel_evaluation::automatic)
+      : Heat_laplacian(std::move(half_lattice), std::move(measures), std::array<double, 3>{h, h, h}, t, evaluation) {}
   /// The same on voxels of size `spacing` (x, y, z): `half_lattice[i][a]` = 2 (ṡ_i - origin)_a / spacing[a].
   Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures,
-                 const std::array<double, 3>& spacing, double t)
-      : q_(std::move(half_lattice)), mu_(measures.size()), spacing_(spacing), t_(t) {
+                 const std::array<double, 3>& spacing, double t,
+                 Heat_kernel_evaluation evaluation = Heat_kernel_evaluation::automatic)
+      : q_(std::move(half_lattice)), mu_(measures.size()), spacing_(spacing), t_(t), evaluation_(evaluation) {
     if (q_.empty()) throw Input_error("L_h: the surface is empty");
     if (q_.size() != measures.size()) throw Input_error("L_h: one measure per surfel is needed");
     for (double h : spacing_)
@@ -80,19 +117,23 @@ class Heat_laplacian {
       if (!(measures[i] >= 0) || !std::isfinite(measures[i])) throw Input_error("L_h: surfel measures must be finite and >= 0");
       mu_[Eigen::Index(i)] = measures[i];
     }
+    layout_ = make_layout(q_);
   }
 
   /// L_h of a digital surface with its measures μ (estimate_normals() first); t from the
   /// named parameters t, or t_coefficient and alpha (heat_kernel_time, with h the surface's
-  /// sampling_step(): the largest voxel size for anisotropic voxels).
+  /// sampling_step(): the largest voxel size for anisotropic voxels); apply()'s way from
+  /// heat_kernel_evaluation (default automatic).
   explicit Heat_laplacian(const Digital_surface& surface, const Named_parameters& np = {})
       : Heat_laplacian(surface.half_lattice(), surface.measures(), surface.grid().spacing,
-                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np))) {}
+                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np)),
+                       np.heat_kernel_evaluation_or(Heat_kernel_evaluation::automatic)) {}
   /// The same with other measures: a readable Face_index -> double map of μ.
   template <class MeasureMap>
   Heat_laplacian(const Digital_surface& surface, const MeasureMap& measures, const Named_parameters& np = {})
       : Heat_laplacian(surface.half_lattice(), measures_of(surface, measures), surface.grid().spacing,
-                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np))) {}
+                       heat_kernel_time(surface.sampling_step(), with_length_scale_of(surface, np)),
+                       np.heat_kernel_evaluation_or(Heat_kernel_evaluation::automatic)) {}
 
   /// Number of surfels n.
   std::size_t size() const { return q_.size(); }
@@ -114,8 +155,14 @@ class Heat_laplacian {
   /// 2 (ṡ_i - origin) / h of every surfel (per axis: / spacing()[a]).
   const std::vector<std::array<int, 3>>& half_lattice() const { return q_; }
 
-  /// L_h applied to each column of `f` (n x m): exact separable convolution (see the top).
+  /// L_h applied to each column of `f` (n x m): separable convolution (see the top), the
+  /// evaluation of plan(m).
   Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const;
+  /// The evaluation apply() runs on `columns` functions, with the cost model's estimates
+  /// (O(n log n) to compute: it looks at the surfels' planes and rows).
+  Heat_laplacian_plan plan(Eigen::Index columns = 1) const;
+  /// The evaluation asked for at construction (automatic: plan() decides).
+  Heat_kernel_evaluation evaluation() const { return evaluation_; }
   /// L_h of a face property map of the digital surface (Face_index -> double) into `result`.
   template <class InputMap, class OutputMap>
   void apply(const Digital_surface& surface, const InputMap& f, OutputMap result) const {
@@ -160,11 +207,14 @@ class Heat_laplacian {
     return r * r;
   }
   Eigen::SparseMatrix<double> assemble(double epsilon, bool symmetric) const;
+  static std::shared_ptr<const internal::Lattice_layout> make_layout(const std::vector<std::array<int, 3>>& q);
 
   std::vector<std::array<int, 3>> q_;
   Eigen::VectorXd mu_;
   std::array<double, 3> spacing_;
   double t_;
+  Heat_kernel_evaluation evaluation_;
+  std::shared_ptr<const internal::Lattice_layout> layout_;  // apply()'s planes and rows, built once
 };
 
 }  // namespace dlap

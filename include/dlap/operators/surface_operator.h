@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "dlap/support/named_parameters.h"
 #include "dlap/support/report.h"
 #include "dlap/surface/digital_surface.h"
 
@@ -31,6 +32,8 @@ struct Surface_operator_parameters {
   std::string method = "fast"; ///< lh: fast, dense or sparse
   double tolerance = 1e-12;    ///< lh sparse and L_MESH truncation
   bool area_weighted = false;  ///< rloc: area-weighted normalisation of Φ
+  /// lh fast: how L_h's convolution runs (default: by the cost model, Heat_laplacian::plan)
+  Heat_kernel_evaluation convolution = Heat_kernel_evaluation::automatic;
 };
 
 /// ξ: the projection onto the true surface, for the operators whose name ends in -p.

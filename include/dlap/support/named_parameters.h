@@ -47,6 +47,13 @@ enum class Heat_method_mode {
   intrinsic_delaunay  ///< CGAL::Heat_method_3::Intrinsic_Delaunay: on the intrinsic Delaunay triangulation
 };
 
+/// How Heat_laplacian::apply evaluates L_h's convolution (heat_laplacian.h).
+enum class Heat_kernel_evaluation {
+  automatic,     ///< the cheaper of the other two by Heat_laplacian::plan()'s cost model (default)
+  full_lattice,  ///< over the whole bounding box of the surfels: no truncation, a GEMM per plane
+  banded         ///< within the reach sqrt(4 t ln(1/1e-16)) of the surfels: cost follows the kernel
+};
+
 namespace internal {
 // dlap's numerical options, apart from the CGAL pack so that adding a property map copies them as one.
 struct Option_values {
@@ -54,6 +61,7 @@ struct Option_values {
   std::optional<II_kernel> ii_kernel;
   std::optional<Rloc_weights> rloc_weights;
   std::optional<Heat_method_mode> heat_method_mode;
+  std::optional<Heat_kernel_evaluation> heat_kernel_evaluation;
   std::optional<int> neighbors;
   std::optional<bool> parallel;
   std::optional<std::function<bool(double)>> callback;
@@ -108,6 +116,8 @@ class Named_parameters_t {
   DLAP_NAMED_PARAMETER(Rloc_weights, rloc_weights)
   /// The variant of CGAL's heat method (Heat_method_mode::direct by default).
   DLAP_NAMED_PARAMETER(Heat_method_mode, heat_method_mode)
+  /// How L_h's apply() runs (Heat_kernel_evaluation::automatic by default).
+  DLAP_NAMED_PARAMETER(Heat_kernel_evaluation, heat_kernel_evaluation)
   /// Number of neighbours for point-set estimators (jet fitting).
   DLAP_NAMED_PARAMETER(int, neighbors)
   /// Run on all cores (TBB).

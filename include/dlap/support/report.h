@@ -34,6 +34,12 @@ class Report {
       return put(key, Value(std::string(value)));
   }
 
+  /// Sets every entry of `other` (as set() does, in its order).
+  Report& merge(const Report& other) {
+    for (const Entry& e : other.entries_) put(e.first, e.second);
+    return *this;
+  }
+
   /// The entries in the order they were first set.
   const std::vector<Entry>& entries() const { return entries_; }
   /// True when nothing was set.
