@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <variant>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -102,6 +103,12 @@ struct Laplace_command {
     if (operator_name == "lh" || operator_name.rfind("mesh", 0) == 0) report_heat_kernel(summary, operator_name, op.t, h);
     if (operator_name.rfind("rloc", 0) == 0) report_radius(summary, "the R-LOC radius r", op.r, surface);
     progress.step("built " + operator_name + (L.on_pointels() ? " (at the pointels)" : ""));
+    if (const Report::Value* convolution = L.report().find("convolution")) {
+      const std::string name = std::get<std::string>(*convolution);  // full_lattice or banded
+      const double estimate = std::get<double>(*L.report().find("convolution_estimated_seconds_" + name));
+      progress.step("L_h's convolution: " + name + ", " + std::get<std::string>(*L.report().find("convolution_chosen_by")) +
+                    " (estimated " + number_text(estimate) + " s)");
+    }
 
     // f = u(ξ(site)) (tube extension, METHOD §4) or u(site), at the operator's sites.
     const Eigen::MatrixXd& sites = L.sites();

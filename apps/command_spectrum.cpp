@@ -136,7 +136,11 @@ struct Spectrum_command {
         }
         summary["evaluation"] = used;
         if (used == "sparse") summary["kernel_tolerance"] = kernel_tolerance;
-        if (used == "exact") add_report(summary, Lh.plan(1).report());
+        if (used == "exact") {
+          const Heat_laplacian_plan plan = Lh.plan(1);
+          add_report(summary, plan.report());
+          progress.step("L_h's product: " + plan.description());
+        }
         progress.step("L_h: t = " + std::to_string(Lh.t()) + ", " + used + " evaluation" + estimates + "; Lanczos for " +
                       std::to_string(count) + " eigenpairs");
         e = heat_laplacian_eigenpairs(Lh, solver_options(progress),
