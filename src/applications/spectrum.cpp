@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <array>
-#include <climits>
 #include <limits>
 #include <cmath>
 #include <memory>

@@ -357,9 +357,13 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   const Eigen::Index m = f.cols(), signals = m + 1;  // μ f_0, ..., μ f_{m-1}, μ
   const Lattice_layout& layout = *layout_;
   const int Lx = layout.extent[0], Ly = layout.extent[1], Lz = layout.extent[2];
-  const Heat_laplacian_plan chosen = make_plan(layout, spacing_, t_, evaluation_, std::max<Eigen::Index>(m, 1));
-  const Band band = chosen.evaluation == Heat_kernel_evaluation::banded ? banded_band(spacing_, t_, layout.extent)
-                                                                         : full_lattice_band(layout.extent);
+  // The cost model runs only when it has a choice to make (apply() is called in loops).
+  const Heat_kernel_evaluation evaluation =
+      evaluation_ == Heat_kernel_evaluation::automatic
+          ? make_plan(layout, spacing_, t_, evaluation_, std::max<Eigen::Index>(m, 1)).evaluation
+          : evaluation_;
+  const bool banded = evaluation == Heat_kernel_evaluation::banded;
+  const Band band = banded ? banded_band(spacing_, t_, layout.extent) : full_lattice_band(layout.extent);
   // One 1-D kernel per axis (the same three for cubic voxels), zero beyond the reach.
   std::array<std::vector<double>, 3> kernels;
   for (int a = 0; a < 3; ++a) {
@@ -388,7 +392,7 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   check_memory(double(x_cells) * double(signals) * 8.0 + double(group) * y_plane_bytes + kernel_cells * 8.0 +
                    double(n) * double(signals + 2 * m) * 8.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
-                   " lattice, " + std::to_string(signals) + " signals, " + chosen.name() + ")");
+                   " lattice, " + std::to_string(signals) + " signals, " + (banded ? "banded" : "full_lattice") + ")");
 
   // Row-major passes: a source writes one contiguous row of X, a target reads contiguous signals of Y.
   // The planes go in order and each pass splits into pieces that do not depend on the thread
