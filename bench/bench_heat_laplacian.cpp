@@ -40,8 +40,9 @@ const dlap::Heat_laplacian& operator_for(int N) {
 
 Eigen::MatrixXd functions(const dlap::Heat_laplacian& L, int m) {
   Eigen::MatrixXd f(Eigen::Index(L.size()), m);
+  const std::vector<std::array<int, 3>> q = L.half_lattice();
   for (Eigen::Index i = 0; i < f.rows(); ++i)
-    for (int c = 0; c < m; ++c) f(i, c) = 0.5 * L.half_lattice()[std::size_t(i)][c % 3] * L.h();
+    for (int c = 0; c < m; ++c) f(i, c) = 0.5 * q[std::size_t(i)][c % 3] * L.h();
   return f;
 }
 

@@ -121,10 +121,15 @@ TEST(HeatLaplacian, CostModelTakesTheBandOnlyWhenTheKernelIsLocal) {
   EXPECT_TRUE(near.chosen_by_cost_model);
   EXPECT_EQ(near.evaluation, Heat_kernel_evaluation::banded);
   EXPECT_LT(near.banded_seconds, 0.8 * near.full_lattice_seconds);
-  const Heat_laplacian wide(s, parameters::t(0.1));  // reach 3.8: every pair is kept
+  // Reach 3.8: every pair is kept, so the banded kernel does at most the GEMM's multiply-adds
+  // (fewer: it skips rows beyond the reach of each group of four, not of a tile of 32) and the
+  // model picks it only where its kernel runs faster than the GEMM (an AVX2 or AVX-512 processor;
+  // at the speed of the GEMM it is a tie, and the full lattice is kept).
+  const Heat_laplacian wide(s, parameters::t(0.1));
   const Heat_laplacian_plan far = wide.plan();
-  EXPECT_EQ(far.evaluation, Heat_kernel_evaluation::full_lattice);
-  EXPECT_EQ(far.banded_seconds, far.full_lattice_seconds);
+  EXPECT_LE(far.banded_seconds, far.full_lattice_seconds);
+  EXPECT_EQ(far.evaluation, far.banded_seconds < far.full_lattice_seconds ? Heat_kernel_evaluation::banded
+                                                                          : Heat_kernel_evaluation::full_lattice);
   // Asked for, the evaluation is the one asked, whatever the model says.
   const Heat_laplacian forced(s, parameters::t(0.1).heat_kernel_evaluation(Heat_kernel_evaluation::banded));
   EXPECT_EQ(forced.plan().evaluation, Heat_kernel_evaluation::banded);

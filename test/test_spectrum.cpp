@@ -261,8 +261,9 @@ TEST(Spectrum, EvaluationCostModelPicksTheCheaperForm) {
   EXPECT_DOUBLE_EQ(b.nonzeros, 7542.0 * 7542.0);
   EXPECT_EQ(b.evaluation, Heat_laplacian_evaluation::exact);
   // The full lattice's cost does not depend on t; the band's shrinks with it.
-  EXPECT_EQ(wide.plan().evaluation, Heat_kernel_evaluation::full_lattice);
-  EXPECT_DOUBLE_EQ(b.exact_seconds, 400 * narrow.plan().full_lattice_seconds);
+  EXPECT_DOUBLE_EQ(wide.plan().full_lattice_seconds, narrow.plan().full_lattice_seconds);
+  EXPECT_LT(narrow.plan().banded_seconds, 0.8 * wide.plan().banded_seconds);
+  EXPECT_DOUBLE_EQ(b.exact_seconds, 400 * wide.plan().seconds());
   EXPECT_LT(a.exact_seconds, 0.8 * b.exact_seconds);
   // 1 MiB of memory: the narrow matrix (3.1e6 nonzeros, 75 MB) no longer fits.
   set_memory_limit_bytes(1 << 20);

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "dlap/internal/banded_rows.h"
 #include "dlap/internal/cell_grid.h"
 #include "dlap/support/parallel.h"
 
@@ -25,7 +26,7 @@ struct Lattice_plane {
 // The surfels' box, sorted by (z, y, x) so that every pass reads and writes memory in order,
 // and their planes. Built once per operator (20 B a surfel).
 struct Lattice_layout {
-  std::array<int, 3> extent{};
+  std::array<int, 3> lower{}, extent{};  // the half-lattice box: at[k] + lower is surfel by_z[k]'s position
   std::vector<std::size_t> by_z;       // surfel indices by increasing (z, y, x)
   std::vector<std::array<int, 3>> at;  // at[k]: surfel by_z[k]'s position in the box
   std::vector<std::size_t> z_start;    // position in by_z of plane z's first surfel (extent[2] + 1 entries)
@@ -47,24 +48,33 @@ using Row_map = Eigen::Map<Row_matrix>;
 
 // Every weight the banded evaluation drops is below this (1 at distance 0).
 constexpr double banded_epsilon = 1e-16;
-// Rows of one GEMM tile of the banded y-pass: thinner tiles waste fewer multiply-adds beyond
-// the band, thicker ones run the GEMM faster (16-128 measured, doc/benchmarks.md).
+// Rows of one tile of the banded y-pass: a task of the kernel, and the unit in which the
+// blocks of columns no source reaches are skipped.
 constexpr int banded_tile_rows = 32;
 // Planes whose z-pass runs together: each target's sum is then read and written once per group,
-// at the cost of a group of Y planes in memory: at most 8, within 64 MiB (the planes are
-// allocated at each apply) and a quarter of the memory limit.
+// at the cost of a group of Y planes in memory: at most 8, within 64 MiB or 8 B a surfel,
+// whichever is larger (the planes are allocated at each apply), and a quarter of the memory limit.
 constexpr int plane_group = 8;
-constexpr double plane_group_bytes = 64.0 * 1024 * 1024;
+constexpr double plane_group_bytes = 64.0 * 1024 * 1024, plane_group_bytes_per_surfel = 8.0;
 // The cost model's speeds, fitted on the project's 2-core machine over gyroid sheets, spheres
 // and tori with 1 and 3 functions (doc/benchmarks.md, "L_h: full lattice or banded"): seconds
-// per multiply-add of the GEMM (6.0e-11 to 7.0e-11 measured) and of the other passes (the
-// x- and z-passes and the zeroing, loops over scattered rows: 5e-10 to 1.5e-9).
+// per multiply-add of the full lattice's GEMM (6.0e-11 to 7.0e-11 measured), of the banded
+// y-pass kernel at each instruction set, and of the other passes (the x- and z-passes and the
+// zeroing, loops over scattered rows: 5e-10 to 1.5e-9).
 constexpr double gemm_seconds = 6.5e-11, pass_seconds = 1.0e-9;
+double banded_kernel_seconds() {
+  switch (internal::best_simd_level()) {
+    case internal::Simd_level::avx512: return 1.5e-11;
+    case internal::Simd_level::avx2: return 2.3e-11;
+    default: return 6.5e-11;
+  }
+}
 
 // Reach of each pass in half steps (full lattice: the whole box) and the y-pass's tile height.
 struct Band {
   std::array<int, 3> reach;
   int tile;
+  bool full_lattice;  // the y-pass by GEMM over the whole plane, else by the banded kernel
 };
 
 Band banded_band(const std::array<double, 3>& spacing, double t, const std::array<int, 3>& extent) {
@@ -73,10 +83,13 @@ Band banded_band(const std::array<double, 3>& spacing, double t, const std::arra
   for (std::size_t a = 0; a < 3; ++a)
     b.reach[a] = int(std::min<double>(extent[a] - 1, std::floor(rho / (0.5 * spacing[a]))));
   b.tile = banded_tile_rows;
+  b.full_lattice = false;
   return b;
 }
 
-Band full_lattice_band(const std::array<int, 3>& extent) { return {{extent[0] - 1, extent[1] - 1, extent[2] - 1}, extent[1]}; }
+Band full_lattice_band(const std::array<int, 3>& extent) {
+  return {{extent[0] - 1, extent[1] - 1, extent[2] - 1}, extent[1], true};
+}
 
 // The columns [x0, x1) and rows [y0, y1) of a plane's passes: where its sources reach.
 struct Window {
@@ -99,6 +112,7 @@ struct Tile {
   std::size_t j0, j1;
   std::vector<char> active;
   std::size_t active_blocks = 0;
+  double multiply_adds = 0;  // per column: (y1 - y0) (j1 - j0) for the GEMM, less for the banded kernel
 };
 
 std::vector<Tile> plane_tiles(const Lattice_layout& l, const Lattice_plane& p, const Window& w, const Band& b,
@@ -122,30 +136,33 @@ std::vector<Tile> plane_tiles(const Lattice_layout& l, const Lattice_plane& p, c
       }
     }
     t.active_blocks = std::size_t(std::count(t.active.begin(), t.active.end(), char(1)));
+    t.multiply_adds = b.full_lattice ? double(t.y1 - t.y0) * double(t.j1 - t.j0)
+                                     : internal::banded_rows_multiply_adds(&*(rows_begin + std::ptrdiff_t(t.j0)), t.j1 - t.j0,
+                                                                           b.reach[1], t.y0, t.y1);
     tiles.push_back(std::move(t));
   }
   return tiles;
 }
 
-// Cost model of one evaluation: multiply-adds of the GEMM (counted tile by tile, block by block)
-// and of the other passes.
+// Cost model of one evaluation: multiply-adds of the y-pass (counted tile by tile, block by
+// block) and of the other passes.
 struct Cost {
-  double gemm = 0, passes = 0;
+  double y_pass = 0, passes = 0;
 };
 Cost evaluation_cost(const Lattice_layout& l, const Band& b, double signals) {
-  double gemm = 0, passes = 0;
+  double y_pass = 0, passes = 0;
   const int Lz = l.extent[2], block_cells = block_cells_for(signals);
   for (const Lattice_plane& p : l.planes) {
     const Window w = window_of(p, b, l.extent);
     for (const Tile& t : plane_tiles(l, p, w, b, block_cells))
-      gemm += double(t.y1 - t.y0) * double(t.j1 - t.j0) * double(t.active_blocks) * block_cells * signals;
+      y_pass += t.multiply_adds * double(t.active_blocks) * block_cells * signals;
     const int z0 = std::max(0, p.z - b.reach[2]), z1 = std::min(Lz, p.z + b.reach[2] + 1);
     const double targets = double(l.z_start[std::size_t(z1)] - l.z_start[std::size_t(z0)]);
     // x-pass, its clearing (the bands or the plane), z-pass.
     const double x_pass = double(p.end - p.begin) * std::min<double>(w.x1 - w.x0, 2.0 * b.reach[0] + 1) * signals;
     passes += x_pass + std::min(x_pass, double(p.rows) * (w.x1 - w.x0) * signals) + targets * signals;
   }
-  return {gemm, passes};
+  return {y_pass, passes};
 }
 
 Heat_laplacian_plan make_plan(const Lattice_layout& l, const std::array<double, 3>& spacing, double t,
@@ -156,8 +173,8 @@ Heat_laplacian_plan make_plan(const Lattice_layout& l, const std::array<double, 
   plan.reach = heat_kernel_cutoff(t, banded_epsilon);
   const Cost full = evaluation_cost(l, full_lattice_band(l.extent), signals);
   const Cost banded = evaluation_cost(l, banded_band(spacing, t, l.extent), signals);
-  plan.full_lattice_seconds = gemm_seconds * full.gemm + pass_seconds * full.passes;
-  plan.banded_seconds = gemm_seconds * banded.gemm + pass_seconds * banded.passes;
+  plan.full_lattice_seconds = gemm_seconds * full.y_pass + pass_seconds * full.passes;
+  plan.banded_seconds = banded_kernel_seconds() * banded.y_pass + pass_seconds * banded.passes;
   plan.chosen_by_cost_model = asked == Heat_kernel_evaluation::automatic;
   if (plan.chosen_by_cost_model)
     plan.evaluation = plan.banded_seconds < plan.full_lattice_seconds ? Heat_kernel_evaluation::banded
@@ -172,11 +189,26 @@ Heat_laplacian_plan make_plan(const Lattice_layout& l, const std::array<double, 
 void y_pass_tiles(const std::vector<int>& rows, const std::vector<Tile>& tiles, const std::vector<double>& ky,
                   const Band& band, const Window& win, int block_cells, Eigen::Index signals, const Row_map& x_pass,
                   Row_map& y_pass) {
-  std::vector<Eigen::MatrixXd> kernels(tiles.size());
   std::vector<std::pair<std::size_t, std::size_t>> tasks;  // (tile, block)
   for (std::size_t t = 0; t < tiles.size(); ++t)
     for (std::size_t c = 0; c < tiles[t].active.size(); ++c)
       if (tiles[t].active[c]) tasks.emplace_back(t, c);
+  const Eigen::Index columns = x_pass.cols(), block_columns = Eigen::Index(block_cells) * signals;
+  if (!band.full_lattice) {
+    // The banded kernel reads, for each group of output rows, only the rows within reach.
+    const internal::Simd_level level = internal::best_simd_level();
+    internal::parallel_for_each_index(tasks.size(), [&](std::size_t task) {
+      const Tile& tile = tiles[tasks[task].first];
+      const std::size_t c0 = tasks[task].second * std::size_t(block_columns);
+      const std::size_t c1 = std::min(c0 + std::size_t(block_columns), std::size_t(columns));
+      const std::size_t stride = std::size_t(columns);
+      internal::banded_rows(x_pass.data() + tile.j0 * stride, stride, rows.data() + tile.j0, tile.j1 - tile.j0, ky.data(),
+                            band.reach[1], tile.y0, tile.y1, c0, c1, y_pass.data() + std::size_t(tile.y0 - win.y0) * stride,
+                            stride, level);
+    });
+    return;
+  }
+  std::vector<Eigen::MatrixXd> kernels(tiles.size());
   internal::parallel_for_each_index(tiles.size(), [&](std::size_t t) {
     const Tile& tile = tiles[t];
     if (tile.active_blocks == 0) return;
@@ -188,7 +220,6 @@ void y_pass_tiles(const std::vector<int>& rows, const std::vector<Tile>& tiles, 
         kernel(y - tile.y0, Eigen::Index(j - tile.j0)) = d <= band.reach[1] ? ky[std::size_t(d)] : 0.0;
       }
   });
-  const Eigen::Index columns = x_pass.cols(), block_columns = Eigen::Index(block_cells) * signals;
   internal::parallel_for_each_index(tasks.size(), [&](std::size_t task) {
     const Tile& tile = tiles[tasks[task].first];
     const Eigen::Index c0 = Eigen::Index(tasks[task].second) * block_columns, width = std::min(block_columns, columns - c0);
@@ -198,10 +229,12 @@ void y_pass_tiles(const std::vector<int>& rows, const std::vector<Tile>& tiles, 
 }
 
 // z-pass of the planes [g0, g1) (their Y in y_planes): every target within their reach adds
-// Σ_p K(z - z_p) Y_p(y, x) to its sums, once for the group. By blocks of rows of Y small enough
-// to stay in cache while every target plane reads them (the targets are by (z, y, x)); each
-// target is in one block, so the blocks run in parallel. S > 0: the number of signals, fixed
-// at compile time for the common counts (the loop is bound by its bookkeeping); 0: any.
+// K(z - z_p) Y_p(y, x) to its sums, plane after plane in order. By blocks of rows of Y small
+// enough to stay in cache while every target plane reads them (the targets are by (z, y, x));
+// each target is in one block, so the blocks run in parallel. Within a row of targets, one
+// plane at a time: its tile and row of Y are found once per row, and the loop over the row's
+// targets is a few multiply-adds each. S > 0: the number of signals, fixed at compile time for
+// the common counts; 0: any.
 template <int S>
 void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, int z_reach, std::size_t g0,
                   std::size_t g1, const std::vector<Window>& windows, const std::vector<std::unique_ptr<double[]>>& y_planes,
@@ -210,12 +243,9 @@ void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, i
   const std::size_t group = g1 - g0, stride = std::size_t(S > 0 ? S : signals);
   int ya = layout.extent[1], yb = 0;
   std::size_t width = 0;
-  bool same_windows = true;  // then one containment test serves the group
   for (std::size_t p = g0; p < g1; ++p) {
     const Window& w = windows[p];
     ya = std::min(ya, w.y0), yb = std::max(yb, w.y1), width = std::max(width, std::size_t(w.x1 - w.x0));
-    same_windows = same_windows && w.x0 == windows[g0].x0 && w.x1 == windows[g0].x1 && w.y0 == windows[g0].y0 &&
-                   w.y1 == windows[g0].y1;
   }
   const int block_rows = int(std::max<std::size_t>(1, 32768 / (group * width * stride)));
   const int z_first = std::max(0, layout.planes[g0].z - z_reach);
@@ -223,40 +253,33 @@ void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, i
   const std::size_t blocks = std::size_t((yb - ya + block_rows - 1) / block_rows);
   internal::parallel_for_each_index(blocks, [&](std::size_t b) {
     const int y_lo = ya + int(b) * block_rows, y_hi = std::min(yb, y_lo + block_rows);
-    std::vector<double> acc(stride, 0.0), k(group, 0.0);
-    std::vector<std::size_t> reached(group);  // the planes of the group that reach a target plane
     for (int zt = z_first; zt <= z_last; ++zt) {
-      std::size_t count = 0;
-      for (std::size_t p = g0; p < g1; ++p) {
-        const int d = std::abs(zt - layout.planes[p].z);
-        if (d <= z_reach && kz[std::size_t(d)] != 0.0) k[count] = kz[std::size_t(d)], reached[count++] = p;
-      }
-      if (count == 0) continue;
       // The targets of plane zt with y in [y_lo, y_hi): whole rows, found in the plane's row list.
       const auto rows_begin = layout.row_y.begin() + std::ptrdiff_t(layout.z_row_start[std::size_t(zt)]);
       const auto rows_end = layout.row_y.begin() + std::ptrdiff_t(layout.z_row_start[std::size_t(zt) + 1]);
       const auto row_lo = std::lower_bound(rows_begin, rows_end, y_lo), row_hi = std::lower_bound(row_lo, rows_end, y_hi);
-      const std::size_t first = layout.row_first[std::size_t(row_lo - layout.row_y.begin())];
-      const std::size_t last = layout.row_first[std::size_t(row_hi - layout.row_y.begin())];
-      for (std::size_t t = first; t < last; ++t) {
-        const int x = layout.at[t][0], y = layout.at[t][1];
-        if (same_windows && !windows[g0].contains(x, y)) continue;
-        std::fill(acc.begin(), acc.end(), 0.0);
-        bool any = false;
-        for (std::size_t r = 0; r < count; ++r) {
-          const Window& w = windows[reached[r]];
-          if (!same_windows && !w.contains(x, y)) continue;
-          const Tile& tile = y_tiles[reached[r] - g0][std::size_t((y - w.y0) / tile_rows)];
-          if (!tile.active[std::size_t((x - w.x0) / block_cells)]) continue;  // Y is zero there
-          const double* in = y_planes[reached[r] - g0].get() +
-                             (std::size_t(y - w.y0) * std::size_t(w.x1 - w.x0) + std::size_t(x - w.x0)) * stride;
-          const double kr = k[r];
-          for (std::size_t c = 0; c < stride; ++c) acc[c] += kr * in[c];
-          any = true;
+      for (auto row = row_lo; row != row_hi; ++row) {
+        const int y = *row;
+        const std::size_t r = std::size_t(row - layout.row_y.begin());
+        const std::size_t first = layout.row_first[r], last = layout.row_first[r + 1];
+        for (std::size_t p = g0; p < g1; ++p) {
+          const int d = std::abs(zt - layout.planes[p].z);
+          const Window& w = windows[p];
+          if (d > z_reach || kz[std::size_t(d)] == 0.0 || y < w.y0 || y >= w.y1) continue;
+          const Tile& tile = y_tiles[p - g0][std::size_t((y - w.y0) / tile_rows)];
+          if (tile.active_blocks == 0) continue;
+          const bool every_block = tile.active_blocks == tile.active.size();
+          const double* y_row = y_planes[p - g0].get() + std::size_t(y - w.y0) * std::size_t(w.x1 - w.x0) * stride;
+          const double kr = kz[std::size_t(d)];
+          for (std::size_t t = first; t < last; ++t) {
+            const int x = layout.at[t][0];
+            if (x < w.x0 || x >= w.x1) continue;
+            if (!every_block && !tile.active[std::size_t((x - w.x0) / block_cells)]) continue;  // Y is zero there
+            const double* in = y_row + std::size_t(x - w.x0) * stride;
+            double* out = sums.row(Eigen::Index(t)).data();
+            for (std::size_t c = 0; c < stride; ++c) out[c] += kr * in[c];
+          }
         }
-        if (!any) continue;
-        double* out = sums.row(Eigen::Index(t)).data();
-        for (std::size_t c = 0; c < stride; ++c) out[c] += acc[c];
       }
     }
   });
@@ -282,6 +305,7 @@ std::shared_ptr<const internal::Lattice_layout> Heat_laplacian::make_layout(cons
   for (const auto& p : q)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
   for (int a = 0; a < 3; ++a) l.extent[a] = hi[a] - lo[a] + 1;
+  l.lower = lo;
   const std::size_t n = q.size(), Lz = std::size_t(l.extent[2]);
   // by_z, at and the rows (kept), and the plane being sorted.
   check_memory(double(n) * 40.0 + double(Lz) * 16.0, "sorting " + std::to_string(n) + " surfels for L_h's passes");
@@ -351,7 +375,15 @@ Heat_laplacian_plan Heat_laplacian::plan(Eigen::Index columns) const {
   return make_plan(*layout_, spacing_, t_, evaluation_, columns);
 }
 
-Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
+std::vector<std::array<int, 3>> Heat_laplacian::half_lattice() const {
+  const Lattice_layout& l = *layout_;
+  std::vector<std::array<int, 3>> q(size());
+  for (std::size_t k = 0; k < q.size(); ++k)
+    q[l.by_z[k]] = {l.at[k][0] + l.lower[0], l.at[k][1] + l.lower[1], l.at[k][2] + l.lower[2]};
+  return q;
+}
+
+void Heat_laplacian::apply_into(const Eigen::MatrixXd& f, Eigen::MatrixXd& result, bool in_place) const {
   check_values(f);
   const std::size_t n = size();
   const Eigen::Index m = f.cols(), signals = m + 1;  // μ f_0, ..., μ f_{m-1}, μ
@@ -386,11 +418,13 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
   }
   // A group of Y planes (plane_group, at least one).
   const double y_plane_bytes = double(y_cells) * double(signals) * 8.0;
-  const double group_bytes = std::min(plane_group_bytes, 0.25 * double(memory_limit_bytes()));
+  const double group_bytes =
+      std::min(std::max(plane_group_bytes, plane_group_bytes_per_surfel * double(n)), 0.25 * double(memory_limit_bytes()));
   const std::size_t group = std::size_t(std::clamp(std::floor(group_bytes / y_plane_bytes), 1.0, double(plane_group)));
-  // The x-pass plane, the group of Y planes, the y kernels, the sums, the result and its copy to the caller.
+  // The x-pass plane, the group of Y planes, the y kernels, the sums, the result (unless written
+  // over f) and its copy to the caller.
   check_memory(double(x_cells) * double(signals) * 8.0 + double(group) * y_plane_bytes + kernel_cells * 8.0 +
-                   double(n) * double(signals + 2 * m) * 8.0,
+                   double(n) * double(signals + (in_place ? 1 : 2) * m) * 8.0,
                "applying L_h (" + std::to_string(Lx) + " x " + std::to_string(Ly) + " x " + std::to_string(Lz) +
                    " lattice, " + std::to_string(signals) + " signals, " + (banded ? "banded" : "full_lattice") + ")");
 
@@ -463,8 +497,8 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
     }
     z_pass_group(layout, kz, z_reach, g0, g1, windows, y_buffers, y_tiles, band.tile, block_cells, signals, sums);
   }
-  // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel.
-  Eigen::MatrixXd result(Eigen::Index(n), m);
+  // (L f)(s) = C (Σ_r W μ_r f_r - f_s Σ_r W μ_r); the r = s terms cancel. f(s, c) is read
+  // before result(s, c) is written: result may be f.
   const double C = normalization();
   internal::parallel_for_ranges(n, 4096, [&](std::size_t k_begin, std::size_t k_end) {
     for (std::size_t k = k_begin; k < k_end; ++k) {
@@ -472,11 +506,11 @@ Eigen::MatrixXd Heat_laplacian::apply(const Eigen::MatrixXd& f) const {
       for (Eigen::Index c = 0; c < m; ++c) result(s, c) = C * (sums(r, c) - f(s, c) * sums(r, m));
     }
   });
-  return result;
 }
 
 Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
   check_values(f);
+  const std::vector<std::array<int, 3>> q = half_lattice();
   const std::size_t n = size();
   const Eigen::Index m = f.cols();
   Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(n), m);
@@ -489,7 +523,7 @@ Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
       sum.setZero();
       for (std::size_t r = 0; r < n; ++r) {
         if (r == s) continue;
-        const double dx = q_[r][0] - q_[s][0], dy = q_[r][1] - q_[s][1], dz = q_[r][2] - q_[s][2];
+        const double dx = q[r][0] - q[s][0], dy = q[r][1] - q[s][1], dz = q[r][2] - q[s][2];
         const double w = std::exp(-(dx * dx + dy * dy * wy + dz * dz * wz) * scale) * mu_[Eigen::Index(r)];
         for (Eigen::Index c = 0; c < m; ++c) sum[c] += w * (f(Eigen::Index(r), c) - f(Eigen::Index(s), c));
       }
@@ -501,6 +535,7 @@ Eigen::MatrixXd Heat_laplacian::apply_dense(const Eigen::MatrixXd& f) const {
 
 Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmetric) const {
   const double rho = heat_kernel_cutoff(t_, epsilon);
+  const std::vector<std::array<int, 3>> q = half_lattice();
   const std::size_t n = size();
   // Cells of side ρ (per axis, in half steps of that axis); pairs are looked for in the 27
   // neighbouring cells.
@@ -510,14 +545,14 @@ Eigen::SparseMatrix<double> Heat_laplacian::assemble(double epsilon, bool symmet
     return internal::Cell_grid::Cell{long(std::floor(q[0] / cell[0])), long(std::floor(q[1] / cell[1])),
                                      long(std::floor(q[2] / cell[2]))};
   };
-  const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(q_[i]); });
+  const internal::Cell_grid grid(n, [&](std::size_t i) { return cell_of(q[i]); });
   const double rho2 = (rho / (0.5 * spacing_[0])) * (rho / (0.5 * spacing_[0]));  // in half steps along x
   const double scale = 0.25 * spacing_[0] * spacing_[0] / (4.0 * t_);
   const double wy = axis_weight(1), wz = axis_weight(2);
   auto for_neighbours = [&](std::size_t s, auto&& visit) {
-    grid.for_each_around(cell_of(q_[s]), [&](std::size_t r) {
+    grid.for_each_around(cell_of(q[s]), [&](std::size_t r) {
       if (r == s) return;
-      const double ex = q_[r][0] - q_[s][0], ey = q_[r][1] - q_[s][1], ez = q_[r][2] - q_[s][2];
+      const double ex = q[r][0] - q[s][0], ey = q[r][1] - q[s][1], ez = q[r][2] - q[s][2];
       const double d2 = ex * ex + ey * ey * wy + ez * ez * wz;
       if (d2 <= rho2) visit(r, std::exp(-d2 * scale));
     });

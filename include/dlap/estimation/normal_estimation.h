@@ -151,9 +151,13 @@ class Row_runs {
     x1 = std::min(x1, dims_[0] - 1);
     const std::size_t r = std::size_t(y) + std::size_t(dims_[1]) * std::size_t(z);
     std::int64_t c = 0, sx = 0, sxx = 0;
-    for (std::size_t i = offsets_[r]; i < offsets_[r + 1]; ++i) {
+    // The runs are disjoint and in order: start at the first that ends at or after x0 (a row of
+    // a porous sample holds many runs, a ball's row meets one or two), stop past x1.
+    const auto first = std::partition_point(runs_.begin() + std::ptrdiff_t(offsets_[r]), runs_.begin() + std::ptrdiff_t(offsets_[r + 1]),
+                                            [x0](const std::array<int, 2>& run) { return run[1] < x0; });
+    for (std::size_t i = std::size_t(first - runs_.begin()); i < offsets_[r + 1] && runs_[i][0] <= x1; ++i) {
       const std::int64_t a = std::max(runs_[i][0], x0) - mx, b = std::min(runs_[i][1], x1) - mx;
-      if (a > b) continue;
+      if (a > b) continue;  // [x0, x1] clipped away by the box
       // Sums of 1, x, x^2 over the integers a..b.
       c += b - a + 1;
       sx += (b * (b + 1) - (a - 1) * a) / 2;

@@ -104,9 +104,9 @@ class Heat_laplacian {
   Heat_laplacian(std::vector<std::array<int, 3>> half_lattice, std::vector<double> measures,
                  const std::array<double, 3>& spacing, double t,
                  Heat_kernel_evaluation evaluation = Heat_kernel_evaluation::automatic)
-      : q_(std::move(half_lattice)), mu_(measures.size()), spacing_(spacing), t_(t), evaluation_(evaluation) {
-    if (q_.empty()) throw Input_error("L_h: the surface is empty");
-    if (q_.size() != measures.size()) throw Input_error("L_h: one measure per surfel is needed");
+      : n_(half_lattice.size()), mu_(measures.size()), spacing_(spacing), t_(t), evaluation_(evaluation) {
+    if (half_lattice.empty()) throw Input_error("L_h: the surface is empty");
+    if (half_lattice.size() != measures.size()) throw Input_error("L_h: one measure per surfel is needed");
     for (double h : spacing_)
       if (!(h > 0) || !std::isfinite(h)) throw Input_error("L_h: h (the voxel size) must be a positive finite number");
     if (!(t > 0) || !std::isfinite(t)) throw Input_error("L_h: t must be a positive finite number");
@@ -117,7 +117,7 @@ class Heat_laplacian {
       if (!(measures[i] >= 0) || !std::isfinite(measures[i])) throw Input_error("L_h: surfel measures must be finite and >= 0");
       mu_[Eigen::Index(i)] = measures[i];
     }
-    layout_ = make_layout(q_);
+    layout_ = make_layout(half_lattice);  // the positions live on in the layout only
   }
 
   /// L_h of a digital surface with its measures μ (estimate_normals() first); t from the
@@ -136,7 +136,7 @@ class Heat_laplacian {
                        np.heat_kernel_evaluation_or(Heat_kernel_evaluation::automatic)) {}
 
   /// Number of surfels n.
-  std::size_t size() const { return q_.size(); }
+  std::size_t size() const { return n_; }
   /// Heat-kernel time t.
   double t() const { return t_; }
   /// Grid step h (cubic voxels; Input_error for anisotropic ones: see spacing()).
@@ -152,12 +152,24 @@ class Heat_laplacian {
   double normalization() const { return 1.0 / (4.0 * M_PI * t_ * t_); }
   /// μ(s_i), the diagonal of M.
   const Eigen::VectorXd& measures() const { return mu_; }
-  /// 2 (ṡ_i - origin) / h of every surfel (per axis: / spacing()[a]).
-  const std::vector<std::array<int, 3>>& half_lattice() const { return q_; }
+  /// 2 (ṡ_i - origin) / h of every surfel (per axis: / spacing()[a]), from the operator's
+  /// sorted layout (a copy: 12 bytes a surfel).
+  std::vector<std::array<int, 3>> half_lattice() const;
 
   /// L_h applied to each column of `f` (n x m): separable convolution (see the top), the
   /// evaluation of plan(m).
-  Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const;
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& f) const {
+    Eigen::MatrixXd result(f.rows(), f.cols());
+    apply_into(f, result, false);
+    return result;
+  }
+  /// The same, written over `f` (taken from a temporary, e.g.
+  /// `L.apply(centroid_coordinates(surface))`): no second n x m matrix at the peak.
+  Eigen::MatrixXd apply(Eigen::MatrixXd&& f) const {
+    Eigen::MatrixXd result = std::move(f);
+    apply_into(result, result, true);
+    return result;
+  }
   /// The evaluation apply() runs on `columns` functions, with the cost model's estimates
   /// (O(n log n) to compute: it looks at the surfels' planes and rows).
   Heat_laplacian_plan plan(Eigen::Index columns = 1) const;
@@ -207,9 +219,11 @@ class Heat_laplacian {
     return r * r;
   }
   Eigen::SparseMatrix<double> assemble(double epsilon, bool symmetric) const;
+  // result = L f; `in_place`: result is f (each value is read before it is overwritten).
+  void apply_into(const Eigen::MatrixXd& f, Eigen::MatrixXd& result, bool in_place) const;
   static std::shared_ptr<const internal::Lattice_layout> make_layout(const std::vector<std::array<int, 3>>& q);
 
-  std::vector<std::array<int, 3>> q_;
+  std::size_t n_;
   Eigen::VectorXd mu_;
   std::array<double, 3> spacing_;
   double t_;

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <array>
 #include <cstdint>
+#include <future>
 #include <optional>
 #include <string>
 #include <utility>
@@ -61,12 +62,10 @@ struct Digital_surface_options {
 };
 
 namespace internal {
-// Face properties of the mesh a Digital_surface owns. Only Digital_surface reads them by
-// name; every other module gets typed maps from it. The plain numeric ones ("f:mu") are
-// written to PLY by write_mesh under their name without "f:".
-inline constexpr const char* centroid_property = "f:centroid";              // Point_3, ṡ
-inline constexpr const char* trivial_normal_property = "f:trivial_normal";  // Vector_3, σ e_i
-inline constexpr const char* surfel_property = "f:surfel";                  // Surfel
+// Face properties of the mesh a Digital_surface owns (what is estimated; the surfels, centroids
+// and trivial normals are decoded from the index). Only Digital_surface reads them by name;
+// every other module gets typed maps from it. The plain numeric ones ("f:mu") are written to
+// PLY by write_mesh under their name without "f:".
 inline constexpr const char* normal_property = "f:normal";                  // Vector_3, estimated n̂
 inline constexpr const char* measure_property = "f:mu";                     // double, μ(s)
 }  // namespace internal
@@ -77,13 +76,22 @@ using Face_index = Surface_mesh::Face_index;
 using Vertex_index = Surface_mesh::Vertex_index;
 
 /// Map back from voxel faces (voxel, axis, sign) to mesh faces, by binary search in the
-/// sorted surfel keys (8 bytes per surfel).
+/// sorted surfel keys (8 bytes per surfel) of the voxel's row, found in a table of where each
+/// row (y, z) of the box starts (4 bytes a row).
 class Surfel_index {
  public:
   Surfel_index() = default;
   /// The index of the box [lower, lower + dims) with the sorted keys of its surfels.
   Surfel_index(const Lattice_point& lower, const std::array<int, 3>& dims, std::vector<std::uint64_t> keys)
-      : lower_(lower), dims_(dims), keys_(std::move(keys)) {}
+      : lower_(lower), dims_(dims), keys_(std::move(keys)) {
+    if (keys_.empty()) return;
+    // row_start_[r]: the first key of row r = linear / nx or of a later one (the keys are sorted).
+    const std::uint64_t nx = std::uint64_t(dims_[0]), rows = std::uint64_t(dims_[1]) * std::uint64_t(dims_[2]);
+    row_start_.assign(rows + 1, std::uint32_t(keys_.size()));
+    std::uint64_t next = 0;  // the first row whose start is not set yet
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      for (const std::uint64_t row = keys_[i] / 6 / nx; next <= row; ++next) row_start_[next] = std::uint32_t(i);
+  }
 
   /// Key of a voxel face: 6 * (linear index of the voxel in the box) + 2 * axis + (sign > 0).
   std::uint64_t key(const Lattice_point& voxel, int axis, int sign) const {
@@ -96,20 +104,97 @@ class Surfel_index {
   std::optional<Face_index> face(const Lattice_point& voxel, int axis, int sign) const {
     for (int a = 0; a < 3; ++a)
       if (voxel[a] < lower_[a] || voxel[a] >= lower_[a] + dims_[a]) return std::nullopt;
+    if (keys_.empty()) return std::nullopt;
     const std::uint64_t k = key(voxel, axis, sign);
-    const auto it = std::lower_bound(keys_.begin(), keys_.end(), k);
-    if (it == keys_.end() || *it != k) return std::nullopt;
+    const std::size_t row = std::size_t(voxel[1] - lower_[1]) + std::size_t(dims_[1]) * std::size_t(voxel[2] - lower_[2]);
+    const auto first = keys_.begin() + std::ptrdiff_t(row_start_[row]), last = keys_.begin() + std::ptrdiff_t(row_start_[row + 1]);
+    const auto it = std::lower_bound(first, last, k);
+    if (it == last || *it != k) return std::nullopt;
     return Face_index(static_cast<Surface_mesh::size_type>(it - keys_.begin()));
   }
   /// The mesh face of a surfel.
   std::optional<Face_index> face(const Surfel& s) const { return face(s.voxel, s.axis, s.sign); }
   /// Number of surfels.
   std::size_t size() const { return keys_.size(); }
+  /// Surfel i (face i), decoded from its key.
+  Surfel surfel(std::size_t i) const { return decoder()(i); }
+
+  /// Decodes surfel i from the sorted keys; holds the keys' address, which a move of the index
+  /// keeps (like a Surface_mesh property map), so a map built on it follows its Digital_surface.
+  struct Decoder {
+    const std::uint64_t* keys = nullptr;  ///< the sorted keys
+    Lattice_point lower{0, 0, 0};         ///< the box's lowest voxel
+    std::uint64_t nx = 1;                 ///< the box's width (x)
+    std::uint64_t ny = 1;                 ///< the box's depth (y)
+    /// Surfel i.
+    Surfel operator()(std::size_t i) const {
+      const std::uint64_t key = keys[i], linear = key / 6, row = linear / nx;
+      const int d = int(key - 6 * linear);
+      Surfel s;
+      s.voxel = {lower[0] + int(linear - row * nx), lower[1] + int(row % ny), lower[2] + int(row / ny)};
+      s.axis = d / 2;
+      s.sign = (d % 2) ? 1 : -1;
+      return s;
+    }
+  };
+  /// The decoder of this index (valid while the index, or the index it was moved to, lives).
+  Decoder decoder() const {
+    return {keys_.data(), lower_, std::uint64_t(std::max(dims_[0], 1)), std::uint64_t(std::max(dims_[1], 1))};
+  }
 
  private:
   Lattice_point lower_{0, 0, 0};
   std::array<int, 3> dims_{0, 0, 0};
   std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> row_start_;  // rows (y, z) + 1 entries
+};
+
+namespace internal {
+// What the decoded maps compute from a surfel.
+struct Surfel_itself {
+  Surfel operator()(const Surfel& s) const { return s; }
+};
+struct Surfel_centroid {
+  std::array<double, 3> origin{0.0, 0.0, 0.0}, spacing{1.0, 1.0, 1.0};
+  Point_3 operator()(const Surfel& s) const {
+    std::array<double, 3> c{double(s.voxel[0]), double(s.voxel[1]), double(s.voxel[2])};
+    c[s.axis] += 0.5 * s.sign;
+    return Point_3(origin[0] + spacing[0] * c[0], origin[1] + spacing[1] * c[1], origin[2] + spacing[2] * c[2]);
+  }
+};
+struct Surfel_trivial_normal {
+  Vector_3 operator()(const Surfel& s) const {
+    std::array<double, 3> t{0.0, 0.0, 0.0};
+    t[s.axis] = s.sign;
+    return Vector_3(t[0], t[1], t[2]);
+  }
+};
+}  // namespace internal
+
+/// A readable property map Face_index -> `Value`, computed from the face's surfel decoded from
+/// the voxel-face index: no storage per face (the keys are the index's 8 bytes a surfel), so a
+/// surface of 10^7 surfels does not hold copies of what its keys already say. Read it with
+/// `map[f]` or `get(map, f)`. Digital_surface gives three: the surfels, their centroids ṡ and
+/// their trivial normals σ e_i.
+template <class Value, class Compute>
+class Decoded_surfel_map {
+ public:
+  using key_type = Face_index;                        ///< a face
+  using value_type = Value;                           ///< what the map gives
+  using reference = Value;                            ///< by value: nothing is stored
+  using category = boost::readable_property_map_tag;  ///< read-only
+  /// A map of no surface (assign one to use it).
+  Decoded_surfel_map() = default;
+  /// The map of the surfels `decode` reads, through `compute`.
+  Decoded_surfel_map(const Surfel_index::Decoder& decode, const Compute& compute) : decode_(decode), compute_(compute) {}
+  /// The value of face `f`.
+  Value operator[](Face_index f) const { return compute_(decode_(std::size_t(f))); }
+  /// The value of face `f`.
+  friend Value get(const Decoded_surfel_map& m, Face_index f) { return m[f]; }
+
+ private:
+  Surfel_index::Decoder decode_;
+  Compute compute_;
 };
 
 namespace internal {
@@ -192,6 +277,10 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
   std::size_t n = 0;
   for (const auto& keys : slab_keys) n += keys.size();
   if (n == 0) throw Input_error("the voxel set is empty: there is no surface to build");
+  // Surface_mesh numbers its halfedges (4 a surfel) with 32-bit integers.
+  if (n >= (std::size_t(1) << 30))
+    throw Resource_error("a digital surface of " + std::to_string(n) + " surfels: more than 2^30, the most a Surface_mesh "
+                         "of quads can number (32-bit indices); process the volume in parts");
   check_memory(double(n) * internal::surface_bytes_per_surfel, "a digital surface of " + std::to_string(n) + " surfels");
   std::vector<std::uint64_t> keys;
   keys.reserve(n);
@@ -205,12 +294,13 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
 // Step 2: halfedge 4f + m is edge m of face f; opposite[e] is the halfedge across its linel,
 // following the bel adjacency.
 template <class Storage>
-std::vector<std::uint32_t> glue_surfels(const Binary_volume<Storage>& volume, const std::vector<Surfel>& surfels,
-                                        const Surfel_index& index, const Digital_surface_options& options) {
-  const std::size_t n = surfels.size();
+std::vector<std::uint32_t> glue_surfels(const Binary_volume<Storage>& volume, const Surfel_index& index,
+                                        const Digital_surface_options& options) {
+  const std::size_t n = index.size();
+  const Surfel_index::Decoder surfel = index.decoder();
   std::vector<std::uint32_t> opposite(4 * n);
   auto glue = [&](std::size_t f) {
-    const Surfel& s = surfels[f];
+    const Surfel s = surfel(f);
     for (int m = 0; m < 4; ++m) {
       const Linel_direction d = halfedge_direction(s.axis, s.sign, m);
       const Surfel t = next_surfel_across_linel(volume, s, d.axis, d.sign, options.adjacency);
@@ -236,109 +326,118 @@ std::vector<std::uint32_t> glue_surfels(const Binary_volume<Storage>& volume, co
 
 inline std::uint32_t next_halfedge(std::uint32_t h) { return (h & ~std::uint32_t(3)) | ((h + 1) & 3); }
 
-// Step 3: vertices, one per umbrella, i.e. per orbit of h -> opposite(next(h)) (halfedges into
-// the same pointel): a pointel with several umbrellas becomes several vertices. Fills the
-// target vertex of every halfedge and returns the vertex positions.
-inline std::vector<Point_3> umbrella_vertices(const std::vector<Surfel>& surfels, const std::vector<std::uint32_t>& opposite,
-                                              const std::array<double, 3>& spacing, const std::array<double, 3>& origin,
-                                              std::vector<std::uint32_t>& target) {
-  const std::size_t n = surfels.size();
-  const std::uint32_t unassigned = ~std::uint32_t(0);
-  target.assign(4 * n, unassigned);
-  std::vector<Point_3> points;
-  points.reserve(n + 16);
-  for (std::uint32_t start = 0; start < 4 * n; ++start) {
-    if (target[start] != unassigned) continue;
-    const std::uint32_t v = std::uint32_t(points.size());
-    // Target of halfedge 4f + m is corner m + 1 of face f.
-    const Surfel& s = surfels[start / 4];
-    const auto corner = surfel_corners(s.sign)[(start + 1) % 4];
-    std::array<double, 3> p;
-    for (int a = 0; a < 3; ++a) p[a] = s.voxel[a];
-    p[s.axis] += 0.5 * s.sign;
-    p[(s.axis + 1) % 3] += 0.5 * corner[0];
-    p[(s.axis + 2) % 3] += 0.5 * corner[1];
-    points.emplace_back(origin[0] + spacing[0] * p[0], origin[1] + spacing[1] * p[1], origin[2] + spacing[2] * p[2]);
-    std::uint32_t e = start;
-    do {
-      target[e] = v;
-      e = opposite[next_halfedge(e)];
-    } while (e != start);
-  }
-  return points;
+// Runs run(c, e0, e1) on the chunks [e0, e1) of 2^16 halfedges, on all cores or in order; every
+// chunk's work depends on the chunk alone, so the mesh is the same on any number of cores.
+template <class Run>
+void for_each_halfedge_chunk(std::size_t halfedges, bool parallel, Run&& run) {
+  constexpr std::size_t chunk = std::size_t(1) << 16;
+  const std::size_t chunks = (halfedges + chunk - 1) / chunk;
+  auto one = [&](std::size_t c) { run(c, c * chunk, std::min(halfedges, (c + 1) * chunk)); };
+  if (parallel)
+    internal::parallel_for_each_index(chunks, one);
+  else
+    for (std::size_t c = 0; c < chunks; ++c) one(c);
 }
 
-// Step 4: the Surface_mesh, wired directly (no search for existing edges: the gluing is known).
-inline void wire_quad_mesh(const std::vector<Point_3>& points, const std::vector<std::uint32_t>& opposite,
-                           const std::vector<std::uint32_t>& target, Surface_mesh& mesh) {
-  const std::size_t n = opposite.size() / 4;
-  mesh.clear();
-  mesh.reserve(Surface_mesh::size_type(points.size()), Surface_mesh::size_type(2 * n), Surface_mesh::size_type(n));
-  for (const Point_3& p : points) mesh.add_vertex(p);
-  for (std::size_t f = 0; f < n; ++f) mesh.add_face();
-  using Halfedge_index = Surface_mesh::Halfedge_index;
-  std::vector<Halfedge_index> halfedge(4 * n);
-  for (std::uint32_t e = 0; e < 4 * n; ++e) {
-    if (e < opposite[e]) {
-      halfedge[e] = mesh.add_edge();
-      halfedge[opposite[e]] = mesh.opposite(halfedge[e]);
+// Step 3: the Surface_mesh (cleared, possibly already sized), wired directly (no search for
+// existing edges: the gluing is known).
+// Vertices are the umbrellas, i.e. the orbits of h -> opposite(next(h)) (the halfedges into one
+// pointel): a pointel with several umbrellas becomes several vertices. Numbered as a scan of
+// the halfedges in order would meet them (by the first halfedge of each orbit), edges by their
+// first halfedge, and each vertex keeps the last halfedge into it: the mesh a serial
+// add_vertex / add_edge loop builds, here on all cores and without a copy of the points.
+inline void wire_quad_mesh(const Surfel_index& index, const std::vector<std::uint32_t>& opposite,
+                           const std::array<double, 3>& spacing, const std::array<double, 3>& origin, bool parallel,
+                           Surface_mesh& mesh) {
+  const std::size_t n = index.size(), halfedges = 4 * n;
+  const Surfel_index::Decoder surfel = index.decoder();
+  auto orbit_next = [&](std::uint32_t e) { return opposite[next_halfedge(e)]; };
+  auto first_of_orbit = [&](std::uint32_t e) {
+    for (std::uint32_t f = orbit_next(e); f != e; f = orbit_next(f))
+      if (f < e) return false;
+    return true;
+  };
+  // Vertices and edges that start in each chunk, then where each chunk's numbering starts.
+  const std::size_t chunks = (halfedges + (std::size_t(1) << 16) - 1) >> 16;
+  std::vector<std::uint32_t> first_vertex(chunks + 1, 0), first_edge(chunks + 1, 0);
+  for_each_halfedge_chunk(halfedges, parallel, [&](std::size_t c, std::size_t e0, std::size_t e1) {
+    for (std::size_t e = e0; e < e1; ++e) {
+      first_vertex[c + 1] += first_of_orbit(std::uint32_t(e)) ? 1 : 0;
+      first_edge[c + 1] += e < opposite[e] ? 1 : 0;
     }
-  }
-  for (std::uint32_t e = 0; e < 4 * n; ++e) {
-    const Face_index f{Surface_mesh::size_type(e / 4)};
-    const Vertex_index v{Surface_mesh::size_type(target[e])};
-    mesh.set_target(halfedge[e], v);
-    mesh.set_face(halfedge[e], f);
-    mesh.set_next(halfedge[e], halfedge[next_halfedge(e)]);
-    mesh.set_halfedge(v, halfedge[e]);
-    if (e % 4 == 0) mesh.set_halfedge(f, halfedge[e]);
-  }
-}
-
-// Step 5: the face properties centroid, trivial normal and surfel.
-inline void add_surfel_properties(const std::vector<Surfel>& surfels, const std::array<double, 3>& spacing,
-                                  const std::array<double, 3>& origin, Surface_mesh& mesh) {
-  auto centroids = mesh.add_property_map<Face_index, Point_3>(centroid_property).first;
-  auto normals = mesh.add_property_map<Face_index, Vector_3>(trivial_normal_property).first;
-  auto cells = mesh.add_property_map<Face_index, Surfel>(surfel_property).first;
-  for (std::size_t i = 0; i < surfels.size(); ++i) {
-    const Surfel& s = surfels[i];
-    const Face_index f{Surface_mesh::size_type(i)};
-    std::array<double, 3> c{double(s.voxel[0]), double(s.voxel[1]), double(s.voxel[2])};
-    c[s.axis] += 0.5 * s.sign;
-    centroids[f] = Point_3(origin[0] + spacing[0] * c[0], origin[1] + spacing[1] * c[1], origin[2] + spacing[2] * c[2]);
-    std::array<double, 3> t{0.0, 0.0, 0.0};
-    t[s.axis] = s.sign;
-    normals[f] = Vector_3(t[0], t[1], t[2]);
-    cells[f] = s;
-  }
+  });
+  for (std::size_t c = 0; c < chunks; ++c) first_vertex[c + 1] += first_vertex[c], first_edge[c + 1] += first_edge[c];
+  mesh.resize(Surface_mesh::size_type(first_vertex[chunks]), Surface_mesh::size_type(first_edge[chunks]),
+              Surface_mesh::size_type(n));
+  using Halfedge_index = Surface_mesh::Halfedge_index;
+  std::vector<std::uint32_t> halfedge(halfedges);  // mesh halfedge of halfedge e
+  for_each_halfedge_chunk(halfedges, parallel, [&](std::size_t c, std::size_t e0, std::size_t e1) {
+    std::uint32_t edge = first_edge[c];
+    for (std::size_t e = e0; e < e1; ++e)
+      if (e < opposite[e]) halfedge[e] = 2 * edge, halfedge[opposite[e]] = 2 * edge + 1, ++edge;
+  });
+  for_each_halfedge_chunk(halfedges, parallel, [&](std::size_t c, std::size_t e0, std::size_t e1) {
+    std::uint32_t v = first_vertex[c];
+    for (std::size_t e = e0; e < e1; ++e) {
+      const std::uint32_t start = std::uint32_t(e);
+      if (!first_of_orbit(start)) continue;
+      // The target of halfedge 4f + m is corner m + 1 of face f.
+      const Surfel s = surfel(start / 4);
+      const auto corner = surfel_corners(s.sign)[(start + 1) % 4];
+      std::array<double, 3> p{double(s.voxel[0]), double(s.voxel[1]), double(s.voxel[2])};
+      p[s.axis] += 0.5 * s.sign;
+      p[(s.axis + 1) % 3] += 0.5 * corner[0];
+      p[(s.axis + 2) % 3] += 0.5 * corner[1];
+      const Vertex_index vertex{Surface_mesh::size_type(v++)};
+      mesh.point(vertex) = Point_3(origin[0] + spacing[0] * p[0], origin[1] + spacing[1] * p[1], origin[2] + spacing[2] * p[2]);
+      std::uint32_t last = start, h = start;
+      do {
+        mesh.set_target(Halfedge_index(halfedge[h]), vertex);
+        last = std::max(last, h);
+        h = orbit_next(h);
+      } while (h != start);
+      mesh.set_halfedge(vertex, Halfedge_index(halfedge[last]));
+    }
+  });
+  // Each task writes its own halfedges' face and next, and the prev of their nexts.
+  for_each_halfedge_chunk(halfedges, parallel, [&](std::size_t, std::size_t e0, std::size_t e1) {
+    for (std::size_t e = e0; e < e1; ++e) {
+      const Halfedge_index h(halfedge[e]);
+      const Face_index f{Surface_mesh::size_type(e / 4)};
+      mesh.set_face(h, f);
+      mesh.set_next(h, Halfedge_index(halfedge[next_halfedge(std::uint32_t(e))]));
+      if (e % 4 == 0) mesh.set_halfedge(f, h);
+    }
+  });
 }
 
 }  // namespace internal
 
 /// Builds the quad mesh of ∂_h M of `volume` into `mesh` (cleared first), for any voxel
 /// storage; Digital_surface (below) owns one built this way. Face i is the i-th surfel in the
-/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Adds the
-/// face properties centroid, trivial normal and surfel. Returns the voxel-face index.
+/// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Returns
+/// the voxel-face index, which also decodes the surfel of each face (Surfel_index::surfel()).
 /// Throws Input_error when the volume has no inside voxel.
 template <class Storage>
 Surfel_index make_digital_surface_mesh(const Binary_volume<Storage>& volume, Surface_mesh& mesh,
                                        const Digital_surface_options& options = {}) {
   const Surfel_index key_maker(volume.lower(), volume.dims(), {});
-  std::vector<std::uint64_t> keys = internal::surfel_keys(volume, key_maker, options.parallel);
-  std::vector<Surfel> surfels(keys.size());
-  for (std::size_t f = 0; f < keys.size(); ++f) {
-    const int d = int(keys[f] % 6);
-    surfels[f].voxel = volume.point(std::size_t(keys[f] / 6));
-    surfels[f].axis = d / 2;
-    surfels[f].sign = (d % 2) ? 1 : -1;
+  Surfel_index index(volume.lower(), volume.dims(), internal::surfel_keys(volume, key_maker, options.parallel));
+  // The mesh's halfedges, edges and faces (a closed quad mesh has 2n edges) are allocated and
+  // cleared on one thread (Surface_mesh fills them serially) while the others glue the surfels.
+  const auto n = Surface_mesh::size_type(index.size());
+  mesh.clear();
+  auto allocate = [&] { mesh.resize(0, 2 * n, n); };
+  std::vector<std::uint32_t> opposite;
+  if (options.parallel) {
+    std::future<void> allocation = std::async(std::launch::async, allocate);
+    opposite = internal::glue_surfels(volume, index, options);
+    allocation.get();
+  } else {
+    allocate();
+    opposite = internal::glue_surfels(volume, index, options);
   }
-  Surfel_index index(volume.lower(), volume.dims(), std::move(keys));
-  const std::vector<std::uint32_t> opposite = internal::glue_surfels(volume, surfels, index, options);
-  std::vector<std::uint32_t> target;
-  const std::vector<Point_3> points = internal::umbrella_vertices(surfels, opposite, volume.spacing(), volume.origin(), target);
-  internal::wire_quad_mesh(points, opposite, target, mesh);
-  internal::add_surfel_properties(surfels, volume.spacing(), volume.origin(), mesh);
+  internal::wire_quad_mesh(index, opposite, volume.spacing(), volume.origin(), options.parallel, mesh);
   return index;
 }
 
@@ -394,17 +493,21 @@ double compute_surfel_measures(const Digital_surface& surface, const NormalMap& 
 /// (normal_estimation.h) or set_normals(), and read by the operators and estimators that need
 /// them (L_h, CNC, Ĥ); normals_info() says which estimator and radius gave them.
 ///
-/// Every per-surfel quantity lives as a face property of mesh(), found by the class itself,
-/// so copies stay consistent. Callers may add their own face properties to mesh() (for
-/// instance to write them with write_mesh); they must not remove faces or vertices.
+/// What a surfel is (its voxel, axis and sign, its centroid and trivial normal) is decoded from
+/// the voxel-face index, so it takes no face property; what is estimated on it lives as a face
+/// property of mesh(), found by the class itself, so copies stay consistent. Callers may add
+/// their own face properties to mesh() (for instance to write them with write_mesh); they
+/// must not remove faces or vertices.
 class Digital_surface {
  public:
-  /// Face index -> ṡ (world coordinates).
-  using Centroid_map = Surface_mesh::Property_map<Face_index, Point_3>;
-  /// Face index -> a Vector_3 (trivial normals σ e_i, estimated normals n̂).
+  /// Face index -> ṡ (world coordinates), read-only, decoded.
+  using Centroid_map = Decoded_surfel_map<Point_3, internal::Surfel_centroid>;
+  /// Face index -> σ e_i, read-only, decoded.
+  using Trivial_normal_map = Decoded_surfel_map<Vector_3, internal::Surfel_trivial_normal>;
+  /// Face index -> an estimated normal n̂ (a face property).
   using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
-  /// Face index -> the surfel.
-  using Surfel_map = Surface_mesh::Property_map<Face_index, Surfel>;
+  /// Face index -> the surfel, read-only, decoded.
+  using Surfel_map = Decoded_surfel_map<Surfel, internal::Surfel_itself>;
   /// Face index -> μ(s).
   using Measure_map = Surface_mesh::Property_map<Face_index, double>;
 
@@ -457,11 +560,11 @@ class Digital_surface {
   static Face_index face(std::size_t i) { return Face_index(Surface_mesh::size_type(i)); }
 
   /// ṡ of every face.
-  Centroid_map centroid_map() const { return find<Point_3>(internal::centroid_property); }
+  Centroid_map centroid_map() const { return Centroid_map(decoder(), {grid_.origin, grid_.spacing}); }
   /// σ e_i of every face.
-  Normal_map trivial_normal_map() const { return find<Vector_3>(internal::trivial_normal_property); }
+  Trivial_normal_map trivial_normal_map() const { return Trivial_normal_map(decoder(), {}); }
   /// The surfel of every face.
-  Surfel_map surfel_map() const { return find<Surfel>(internal::surfel_property); }
+  Surfel_map surfel_map() const { return Surfel_map(decoder(), {}); }
   /// 2 (ṡ - origin) / h per axis: the integer half-lattice coordinates of every centroid.
   std::vector<std::array<int, 3>> half_lattice() const {
     const Surfel_map cells = surfel_map();
@@ -523,6 +626,10 @@ class Digital_surface {
     return 4.5 * double(volume_.count()) * s[0] * s[1] * s[2] / area;
   }
 
+  Surfel_index::Decoder decoder() const {
+    if (index_.size() == 0) throw Input_error("the digital surface is empty: it has no surfels");
+    return index_.decoder();
+  }
   template <class T>
   Surface_mesh::Property_map<Face_index, T> find(const char* name) const {
     const auto found = mesh_.property_map<Face_index, T>(name);
