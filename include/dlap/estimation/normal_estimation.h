@@ -24,12 +24,14 @@
 #include "dlap/support/parallel.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "dlap/volume/binary_volume.h"
@@ -143,6 +145,24 @@ class Row_runs {
     }
   }
 
+  // The same for balls of one row of centres: k centres (xs[j], my, mz) with increasing xs, row
+  // (y, z), x in [xs[j] + dx0, xs[j] + dx1]: the row's runs are found once and walked forward,
+  // shared by the k balls. Each ball gets the sums accumulate() would give it.
+  void accumulate_along(int y, int z, int dx0, int dx1, const int* xs, std::size_t k, int my, int mz,
+                        Ball_moments* m) const {
+    if (y < 0 || z < 0 || y >= dims_[1] || z >= dims_[2]) return;
+    const std::size_t r = std::size_t(y) + std::size_t(dims_[1]) * std::size_t(z);
+    const std::size_t end = offsets_[r + 1];
+    std::size_t i = offsets_[r];
+    for (std::size_t j = 0; j < k; ++j) {
+      const int x0 = std::max(xs[j] + dx0, 0), x1 = std::min(xs[j] + dx1, dims_[0] - 1);
+      while (i < end && runs_[i][1] < x0) ++i;  // x0 only grows with j
+      std::int64_t c = 0, sx = 0, sxx = 0;
+      for (std::size_t q = i; q < end && runs_[q][0] <= x1; ++q) add_run(q, x0, x1, xs[j], c, sx, sxx);
+      add_row(c, sx, sxx, y - my, z - mz, m[j]);
+    }
+  }
+
   // Adds the moments of the inside voxels of row (y, z) with x in [x0, x1] (box coordinates),
   // relative to the voxel (mx, my, mz).
   void accumulate(int y, int z, int x0, int x1, int mx, int my, int mz, Ball_moments& m) const {
@@ -153,18 +173,30 @@ class Row_runs {
     std::int64_t c = 0, sx = 0, sxx = 0;
     // The runs are disjoint and in order: start at the first that ends at or after x0 (a row of
     // a porous sample holds many runs, a ball's row meets one or two), stop past x1.
-    const auto first = std::partition_point(runs_.begin() + std::ptrdiff_t(offsets_[r]), runs_.begin() + std::ptrdiff_t(offsets_[r + 1]),
-                                            [x0](const std::array<int, 2>& run) { return run[1] < x0; });
-    for (std::size_t i = std::size_t(first - runs_.begin()); i < offsets_[r + 1] && runs_[i][0] <= x1; ++i) {
-      const std::int64_t a = std::max(runs_[i][0], x0) - mx, b = std::min(runs_[i][1], x1) - mx;
-      if (a > b) continue;  // [x0, x1] clipped away by the box
-      // Sums of 1, x, x^2 over the integers a..b.
-      c += b - a + 1;
-      sx += (b * (b + 1) - (a - 1) * a) / 2;
-      sxx += (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+    // Halving by conditional moves: which half holds it is unpredictable, a branch would miss.
+    std::size_t first = offsets_[r], count = offsets_[r + 1] - first;
+    while (count > 0) {
+      const std::size_t half = count / 2;
+      const bool right = runs_[first + half][1] < x0;
+      first = right ? first + half + 1 : first;
+      count = right ? count - half - 1 : half;
     }
+    for (std::size_t i = first; i < offsets_[r + 1] && runs_[i][0] <= x1; ++i) add_run(i, x0, x1, mx, c, sx, sxx);
+    add_row(c, sx, sxx, y - my, z - mz, m);
+  }
+
+ private:
+  // Sums of 1, x - mx, (x - mx)^2 over run i ∩ [x0, x1].
+  void add_run(std::size_t i, int x0, int x1, int mx, std::int64_t& c, std::int64_t& sx, std::int64_t& sxx) const {
+    const std::int64_t a = std::max(runs_[i][0], x0) - mx, b = std::min(runs_[i][1], x1) - mx;
+    if (a > b) return;  // [x0, x1] clipped away by the box
+    c += b - a + 1;
+    sx += (b * (b + 1) - (a - 1) * a) / 2;
+    sxx += (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+  }
+  // The row's moments at offsets (dy, dz) from the centre.
+  static void add_row(std::int64_t c, std::int64_t sx, std::int64_t sxx, std::int64_t dy, std::int64_t dz, Ball_moments& m) {
     if (c == 0) return;
-    const std::int64_t dy = y - my, dz = z - mz;
     m.count += c;
     m.first[0] += sx;
     m.first[1] += dy * c;
@@ -313,7 +345,52 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
   const auto& callback = np.callback_value();
+  // The centroid balls of the surfels of one axis whose lower voxels lie on one row (y, z) read
+  // the same rows of runs at centres along x: grouped, each ball row's runs are walked once for
+  // the group (Row_runs::accumulate_along), with the same integer sums as one ball at a time.
+  struct Centre {
+    int axis, z, y, x;
+    std::size_t i;
+    bool operator<(const Centre& o) const { return std::tie(axis, z, y, x) < std::tie(o.axis, o.z, o.y, o.x); }
+  };
+  auto estimate_grouped = [&](std::size_t first, std::size_t last) {
+    std::vector<Centre> centres;
+    centres.reserve(last - first);
+    for (std::size_t i = first; i < last; ++i) {
+      const Surfel s = cells[Digital_surface::face(i)];
+      const Lattice_point m = lower_voxel(s);
+      centres.push_back({s.axis, m[2] - lower[2], m[1] - lower[1], m[0] - lower[0], i});
+    }
+    std::sort(centres.begin(), centres.end());
+    std::vector<int> xs;
+    std::vector<Ball_moments> moments;
+    for (std::size_t g = 0, e = 0; g < centres.size() && !cancelled; g = e) {
+      const Centre& c = centres[g];
+      for (e = g; e < centres.size() && centres[e].axis == c.axis && centres[e].z == c.z && centres[e].y == c.y;) ++e;
+      xs.clear();
+      for (std::size_t j = g; j < e; ++j) xs.push_back(centres[j].x);
+      moments.assign(e - g, Ball_moments{});
+      for (const auto& row : centroid_balls[c.axis].rows)
+        runs->accumulate_along(c.y + row.dy, c.z + row.dz, row.x0, row.x1, xs.data(), xs.size(), c.y, c.z, moments.data());
+      for (std::size_t j = g; j < e; ++j) {
+        const Surfel s = cells[Digital_surface::face(centres[j].i)];
+        Eigen::Vector3d mean;
+        const Eigen::Matrix3d J = centred_covariance(moments[j - g], mean);
+        Eigen::Vector3d towards_centroid = -mean;  // ṡ - b, about the lower voxel
+        towards_centroid[s.axis] += 0.5;
+        visit_in_units_of_h(centres[j].i, s, J, towards_centroid, double(moments[j - g].count));
+      }
+    }
+  };
   auto estimate_range = [&](std::size_t first, std::size_t last) {
+    if constexpr (!brute_force) {
+      if (kernel == II_kernel::centroid) {
+        estimate_grouped(first, last);
+        const std::size_t total = done += last - first;
+        if (callback && *callback && !(*callback)(double(total) / double(n))) cancelled = true;
+        return;
+      }
+    }
     for (std::size_t i = first; i < last && !cancelled; ++i) {
       const Surfel s = cells[Digital_surface::face(i)];
       Eigen::Vector3d mean;
