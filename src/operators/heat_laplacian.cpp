@@ -102,7 +102,12 @@ Window window_of(const Lattice_plane& p, const Band& b, const std::array<int, 3>
 }
 
 // The GEMM's blocks of columns: this many x-cells (about 256 columns).
-int block_cells_for(double signals) { return int(std::max(1.0, std::floor(256.0 / signals))); }
+// A power of two, so that the z-pass finds a target's block by a shift.
+int block_cells_for(double signals) {
+  int cells = 1;
+  while (2.0 * cells * signals <= 256.0) cells *= 2;
+  return cells;
+}
 
 // A tile of a plane's y-pass: rows [y0, y1) of Y, reading the rows [j0, j1) of X (the plane's
 // rows within the reach), and which of its blocks of x-cells a source of those rows reaches:
@@ -229,12 +234,12 @@ void y_pass_tiles(const std::vector<int>& rows, const std::vector<Tile>& tiles, 
 }
 
 // z-pass of the planes [g0, g1) (their Y in y_planes): every target within their reach adds
-// K(z - z_p) Y_p(y, x) to its sums, plane after plane in order. By blocks of rows of Y small
-// enough to stay in cache while every target plane reads them (the targets are by (z, y, x));
-// each target is in one block, so the blocks run in parallel. Within a row of targets, one
-// plane at a time: its tile and row of Y are found once per row, and the loop over the row's
-// targets is a few multiply-adds each. S > 0: the number of signals, fixed at compile time for
-// the common counts; 0: any.
+// Σ_p K(z - z_p) Y_p(y, x) to its sums, once for the group. By blocks of rows of Y small enough
+// to stay in cache while every target plane reads them (the targets are by (z, y, x)); each
+// target is in one block, so the blocks run in parallel. For each row of targets, what each
+// plane of the group offers that row (weight, row of Y, window, active blocks) is found once;
+// each target then sums over those planes in registers. S > 0: the number of signals, fixed at
+// compile time for the common counts; 0: any.
 template <int S>
 void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, int z_reach, std::size_t g0,
                   std::size_t g1, const std::vector<Window>& windows, const std::vector<std::unique_ptr<double[]>>& y_planes,
@@ -247,12 +252,26 @@ void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, i
     const Window& w = windows[p];
     ya = std::min(ya, w.y0), yb = std::max(yb, w.y1), width = std::max(width, std::size_t(w.x1 - w.x0));
   }
+  int block_shift = 0;
+  while ((1 << block_shift) < block_cells) ++block_shift;
   const int block_rows = int(std::max<std::size_t>(1, 32768 / (group * width * stride)));
   const int z_first = std::max(0, layout.planes[g0].z - z_reach);
   const int z_last = std::min(layout.extent[2] - 1, layout.planes[g1 - 1].z + z_reach);
   const std::size_t blocks = std::size_t((yb - ya + block_rows - 1) / block_rows);
+  // What plane p offers a row of targets: its weight, Y's row, its window in x, and its
+  // tile's active blocks (null when all are).
+  struct Source {
+    double k;
+    const double* row;
+    int x0, x1;
+    const char* active;
+  };
   internal::parallel_for_each_index(blocks, [&](std::size_t b) {
     const int y_lo = ya + int(b) * block_rows, y_hi = std::min(yb, y_lo + block_rows);
+    std::vector<Source> sources(group);
+    std::array<double, (S > 0 ? S : 1)> fixed{};
+    std::vector<double> dynamic(S > 0 ? 0 : stride);
+    double* const acc = S > 0 ? fixed.data() : dynamic.data();
     for (int zt = z_first; zt <= z_last; ++zt) {
       // The targets of plane zt with y in [y_lo, y_hi): whole rows, found in the plane's row list.
       const auto rows_begin = layout.row_y.begin() + std::ptrdiff_t(layout.z_row_start[std::size_t(zt)]);
@@ -260,25 +279,31 @@ void z_pass_group(const Lattice_layout& layout, const std::vector<double>& kz, i
       const auto row_lo = std::lower_bound(rows_begin, rows_end, y_lo), row_hi = std::lower_bound(row_lo, rows_end, y_hi);
       for (auto row = row_lo; row != row_hi; ++row) {
         const int y = *row;
-        const std::size_t r = std::size_t(row - layout.row_y.begin());
-        const std::size_t first = layout.row_first[r], last = layout.row_first[r + 1];
+        std::size_t count = 0;
         for (std::size_t p = g0; p < g1; ++p) {
           const int d = std::abs(zt - layout.planes[p].z);
           const Window& w = windows[p];
           if (d > z_reach || kz[std::size_t(d)] == 0.0 || y < w.y0 || y >= w.y1) continue;
           const Tile& tile = y_tiles[p - g0][std::size_t((y - w.y0) / tile_rows)];
           if (tile.active_blocks == 0) continue;
-          const bool every_block = tile.active_blocks == tile.active.size();
           const double* y_row = y_planes[p - g0].get() + std::size_t(y - w.y0) * std::size_t(w.x1 - w.x0) * stride;
-          const double kr = kz[std::size_t(d)];
-          for (std::size_t t = first; t < last; ++t) {
-            const int x = layout.at[t][0];
-            if (x < w.x0 || x >= w.x1) continue;
-            if (!every_block && !tile.active[std::size_t((x - w.x0) / block_cells)]) continue;  // Y is zero there
-            const double* in = y_row + std::size_t(x - w.x0) * stride;
-            double* out = sums.row(Eigen::Index(t)).data();
-            for (std::size_t c = 0; c < stride; ++c) out[c] += kr * in[c];
+          sources[count++] = {kz[std::size_t(d)], y_row, w.x0, w.x1,
+                              tile.active_blocks == tile.active.size() ? nullptr : tile.active.data()};
+        }
+        if (count == 0) continue;
+        const std::size_t r = std::size_t(row - layout.row_y.begin());
+        for (std::size_t t = layout.row_first[r]; t < layout.row_first[r + 1]; ++t) {
+          const int x = layout.at[t][0];
+          std::fill(acc, acc + stride, 0.0);
+          for (std::size_t q = 0; q < count; ++q) {
+            const Source& src = sources[q];
+            if (x < src.x0 || x >= src.x1) continue;
+            if (src.active && !src.active[std::size_t(x - src.x0) >> block_shift]) continue;  // Y is zero there
+            const double* in = src.row + std::size_t(x - src.x0) * stride;
+            for (std::size_t c = 0; c < stride; ++c) acc[c] += src.k * in[c];
           }
+          double* out = sums.row(Eigen::Index(t)).data();
+          for (std::size_t c = 0; c < stride; ++c) out[c] += acc[c];
         }
       }
     }
