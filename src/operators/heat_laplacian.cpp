@@ -101,8 +101,8 @@ Window window_of(const Lattice_plane& p, const Band& b, const std::array<int, 3>
           std::max(0, p.y_min - b.reach[1]), std::min(extent[1], p.y_max + b.reach[1] + 1)};
 }
 
-// The GEMM's blocks of columns: this many x-cells (about 256 columns).
-// A power of two, so that the z-pass finds a target's block by a shift.
+// The y product's blocks of columns: the most x-cells within 256 columns that is a power of two
+// (the z-pass finds a target's block by a shift).
 int block_cells_for(double signals) {
   int cells = 1;
   while (2.0 * cells * signals <= 256.0) cells *= 2;
@@ -458,7 +458,7 @@ void Heat_laplacian::apply_into(const Eigen::MatrixXd& f, Eigen::MatrixXd& resul
   // count (rows, fixed tiles and column blocks, blocks of targets), so the result is the same
   // bits on any number of cores.
   std::vector<double> x_buffer(x_cells * std::size_t(signals), 0.0);  // zero outside the sources' bands
-  std::vector<std::unique_ptr<double[]>> y_buffers(group);  // written by the GEMM before it is read
+  std::vector<std::unique_ptr<double[]>> y_buffers(group);  // written by the y product before it is read
   for (auto& buffer : y_buffers) buffer.reset(new double[y_cells * std::size_t(signals)]);
   std::vector<std::vector<Tile>> y_tiles(group);
   const int block_cells = block_cells_for(double(signals));

@@ -11,11 +11,12 @@
 /// Evaluations:
 ///  - apply(): exact and fast. The centroids lie on the lattice (h/2) Z^3 and the Gaussian is
 ///    separable, so Σ_r W_rs g_r is a discrete convolution evaluated at lattice points, done
-///    plane by plane: a pass along x from the sources, a matrix product along y (GEMM), and an
+///    plane by plane: a pass along x from the sources, a product along y, and an
 ///    accumulation along z at the targets. Two ways (Heat_kernel_evaluation, chosen by plan()):
 ///    the full lattice (the bounding box, no truncation: the pairwise sum up to floating point;
-///    O(L^4) for a box of side L) and banded (every pass restricted to the reach
-///    ρ = sqrt(4 t ln(1/ε)), ε = 1e-16, per axis, and the GEMM cut into tiles of rows: every
+///    O(L^4) for a box of side L; the y product by GEMM) and banded (every pass restricted to
+///    the reach ρ = sqrt(4 t ln(1/ε)), ε = 1e-16, per axis; the y product by a SIMD kernel
+///    that reads, for each group of four rows, only the rows within reach): every
 ///    dropped weight is below ε, so the result equals the full lattice's to round-off, at a
 ///    cost that follows the kernel's reach rather than the box, for large scans with small t).
 ///  - apply_dense(): the plain double loop over pairs (parallel), the reference.
@@ -55,7 +56,7 @@ struct Heat_laplacian_plan {
   Heat_kernel_evaluation evaluation = Heat_kernel_evaluation::full_lattice;  ///< full_lattice or banded: what runs
   bool chosen_by_cost_model = true;  ///< false when the evaluation was asked for
   /// The cost model's estimate of one apply() on the full lattice: seconds on the project's
-  /// 2-core machine (multiply-adds of the GEMM and of the other passes at their measured
+  /// 2-core machine (multiply-adds of the y product and of the other passes at their measured
   /// speeds, doc/benchmarks.md). The choice takes the smaller, the full lattice on a tie.
   double full_lattice_seconds = 0;
   /// The same for the banded evaluation.
