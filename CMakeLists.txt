@@ -26,6 +26,8 @@ option(DLAP_BUILD_FUZZERS "Build the libFuzzer programs of fuzz/ (needs clang; s
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_cpu_flags.cmake)
 # DLAP_PRECOMPILED_HEADERS (ON), dlap_precompile() and dlap_reuse_precompiled(): see the file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_precompiled_headers.cmake)
+# DLAP_UNITY_BUILD (ON) and dlap_unity_build(): see the file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_unity_build.cmake)
 
 if(DLAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -121,6 +123,7 @@ if(DLAP_TBB_TARGET)
 endif()
 dlap_use_cpu_flags(dlap)
 dlap_precompile(dlap)
+dlap_unity_build(dlap 8)
 if(DLAP_USE_AVX2)
   # Part of dlap's usage requirements: every user of the headers must agree with the
   # library on Eigen's alignment (see cmake/dlap_cpu_flags.cmake).
@@ -173,6 +176,7 @@ if(DLAP_BUILD_APPS)
   target_compile_options(dlap_experiments PRIVATE -Wall -Wextra)
   dlap_use_cpu_flags(dlap_experiments)
   dlap_precompile(dlap_experiments)
+  dlap_unity_build(dlap_experiments 8)
 
   file(GLOB DLAP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
   add_executable(dlap_cli ${DLAP_APP_SOURCES})
@@ -183,6 +187,7 @@ if(DLAP_BUILD_APPS)
   target_compile_definitions(dlap_cli PRIVATE DLAP_VERSION_STRING="${PROJECT_VERSION}")
   dlap_use_cpu_flags(dlap_cli)
   dlap_reuse_precompiled(dlap_cli dlap_experiments)
+  dlap_unity_build(dlap_cli 8)
   install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -10,6 +10,7 @@ target_compile_options(_dlap PRIVATE -Wall -Wextra)
 target_compile_definitions(_dlap PRIVATE DLAP_VERSION_STRING="${PROJECT_VERSION}")
 dlap_use_cpu_flags(_dlap)
 dlap_precompile(_dlap)
+dlap_unity_build(_dlap 8)
 set(DLAP_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/dlap)
 set_target_properties(_dlap PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DLAP_PYTHON_PACKAGE_DIR})
 

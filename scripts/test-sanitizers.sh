@@ -4,8 +4,9 @@
 # whole suite: CI runs it as its own job (.github/workflows/sanitizers.yml), not in .ci/run.
 #
 #   scripts/test-sanitizers.sh                 every test
-#   scripts/test-sanitizers.sh TARGET...       only these test programs (e.g. test_volume_io
-#                                              test_mesh_input test_fuzz_regressions)
+#   scripts/test-sanitizers.sh PROGRAM...      only these test programs (test/CMakeLists.txt: e.g.
+#                                              test_volumes, the readers and shapes); GoogleTest's
+#                                              GTEST_FILTER narrows further (GTEST_FILTER='Volume_io.*')
 # Environment: DLAP_ASAN_BUILD_DIR (default build-asan), DLAP_JOBS (default nproc),
 # DLAP_SANITIZE_OPT (default -O1: sanitizer builds at -O2 take much longer to compile).
 set -euo pipefail
@@ -25,7 +26,7 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 if [ $# -gt 0 ]; then
   # A subset: build those test programs and run them directly (CTest knows the tests by their
-  # GoogleTest names, not by program).
+  # GoogleTest names, not by program); GoogleTest itself reads GTEST_FILTER.
   cmake --build "$build" -j "$jobs" --target "$@"
   status=0
   for t in "$@"; do

@@ -12,6 +12,9 @@
 #include <iterator>
 #include <string>
 
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
 namespace dlap_test {
 
 struct Result {
@@ -43,6 +46,23 @@ inline Result run(const std::string& args, std::string* err = nullptr) {
 /// The "seconds" a command reports is its own timing: positive and within the wall time of
 /// its process (a wrong unit, a missing stop or an uninitialised timer fails).
 inline bool plausible_seconds(double seconds, const Result& r) { return seconds > 0 && seconds <= r.wall_seconds; }
+
+/// The JSON of `dlap ARGS --json`; a test failure (and an empty object) when dlap fails.
+inline nlohmann::json json(const std::string& args) {
+  std::string err;
+  const Result r = run(args + " --json", &err);
+  EXPECT_EQ(r.code, 0) << args << "\n" << err;
+  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
+/// An empty folder of its own for a test: dlap_<name>_<pid> in the temporary directory.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("dlap_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
 
 }  // namespace dlap_test
 

@@ -96,6 +96,35 @@ inline double max_relative_difference(const Eigen::MatrixXd& a, const Eigen::Mat
   return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
+/// `base` moved by the rotation Q and the translation c: x -> Q x + c (the same shape in
+/// general position, off the grid's axes).
+class Moved_shape : public Implicit_shape {
+ public:
+  Moved_shape(const Implicit_shape& base, const Eigen::Matrix3d& Q, const Eigen::Vector3d& c) : base_(base), Q_(Q), c_(c) {}
+  std::string name() const override { return "moved " + base_.name(); }
+  double value(const Eigen::Vector3d& p) const override { return base_.value(local(p)); }
+  Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override { return Q_ * base_.gradient(local(p)); }
+  Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override { return Q_ * base_.hessian(local(p)) * Q_.transpose(); }
+  Eigen::Vector3d project(const Eigen::Vector3d& x) const override { return Q_ * base_.project(local(x)) + c_; }
+  Bounding_box bounding_box() const override {
+    const Bounding_box b = base_.bounding_box();
+    Bounding_box r{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d q(corner & 1 ? b.max[0] : b.min[0], corner & 2 ? b.max[1] : b.min[1], corner & 4 ? b.max[2] : b.min[2]);
+      const Eigen::Vector3d p = Q_ * q + c_;
+      r.min = r.min.cwiseMin(p);
+      r.max = r.max.cwiseMax(p);
+    }
+    return r;
+  }
+
+ private:
+  Eigen::Vector3d local(const Eigen::Vector3d& p) const { return Q_.transpose() * (p - c_); }
+  const Implicit_shape& base_;
+  Eigen::Matrix3d Q_;
+  Eigen::Vector3d c_;
+};
+
 }  // namespace dlap::test
 
 #endif

@@ -20,12 +20,7 @@ namespace fs = std::filesystem;
 using dlap_test::Result;
 using dlap_test::run;
 
-nlohmann::json json(const std::string& args) {
-  std::string err;
-  const Result r = run(args + " --json", &err);
-  EXPECT_EQ(r.code, 0) << args << "\n" << err;
-  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
-}
+using dlap_test::json;
 
 // #17's check on the command line: a ball of radius 10 digitized with 0.5 x 0.5 x 1 voxels,
 // the estimators at their defaults, on the anisotropic lattice itself (no resampling). jet and

@@ -25,18 +25,9 @@ namespace fs = std::filesystem;
 using dlap_test::Result;
 using dlap_test::run;
 
-nlohmann::json json(const std::string& args) {
-  std::string err;
-  const Result r = run(args + " --json", &err);
-  EXPECT_EQ(r.code, 0) << args << "\n" << err;
-  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
-}
+using dlap_test::json;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_laplace_" + name + "_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+using dlap_test::temp_dir;
 
 /// The faces of an ASCII PLY written by dlap: the centroid of each face's vertices and the
 /// face's scalar properties by name (the vertex index list comes first in each face line).
@@ -123,7 +114,7 @@ TEST(CliLaplace, PlyColumnsAreTheFunctionTheTruthAndTheErrorOfTheSummary) {
   // Unit sphere, u = z, tube extension: f = z(ξ(c)) and the truth Δ_S z = -2 z(ξ(c)) at the
   // radial projection ξ(c) = c / |c| of each surfel centroid c (analytic); the summary's
   // linf, mean_error and truth_linf are those of the PLY's columns, and area is Σ μ.
-  const fs::path dir = temp_dir("columns");
+  const fs::path dir = temp_dir("cli_laplace_columns");
   const fs::path out = dir / "z.ply";
   std::string err;
   const Result r = run("laplace --shape sphere --h 0.1 --normals true --function z --ascii --json -o " + out.string(), &err);
@@ -175,7 +166,7 @@ TEST(CliLaplace, FunctionAndNormalsFlags) {
 }
 
 TEST(CliLaplace, TheThreeMethodsAgree) {
-  const fs::path dir = temp_dir("methods");
+  const fs::path dir = temp_dir("cli_laplace_methods");
   auto lh = [&](const std::string& method) {
     const fs::path out = dir / (method + ".ply");
     const Result r = run("laplace --shape sphere --h 0.1 --function ex -q --ascii --method " + method + " -o " + out.string());
@@ -207,7 +198,7 @@ TEST(CliLaplace, TheThreeMethodsAgree) {
 // --convolution picks the full lattice or the band (the same values to round-off); the summary
 // says which ran and whether the cost model chose it.
 TEST(CliLaplace, ConvolutionFlagAndItsReport) {
-  const fs::path dir = temp_dir("convolution");
+  const fs::path dir = temp_dir("cli_laplace_convolution");
   const std::string base = "laplace --shape sphere --h 0.05 --t 0.003 --function ex -q --ascii";
   auto lh = [&](const std::string& convolution) {
     const fs::path out = dir / (convolution + ".ply");
@@ -243,7 +234,7 @@ TEST(CliLaplace, ConvolutionFlagAndItsReport) {
 }
 
 TEST(CliLaplace, PlyFaceProperties) {
-  const fs::path dir = temp_dir("ply");
+  const fs::path dir = temp_dir("cli_laplace_ply");
   ASSERT_EQ(run("laplace --shape sphere --h 0.2 -q -o " + (dir / "l.ply").string()).code, 0);
   std::ifstream ply(dir / "l.ply", std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(ply)), {});
@@ -303,7 +294,7 @@ TEST(CliLaplace, BadParametersExitWithCode2) {
 }
 
 TEST(CliStudy, ConsistencyWritesTheTables) {
-  const fs::path dir = temp_dir("e1");
+  const fs::path dir = temp_dir("cli_laplace_e1");
   std::string err;
   const Result r = run("study consistency --h-list 0.1,0.07 --out " + dir.string(), &err);
   ASSERT_EQ(r.code, 0) << err;
@@ -363,7 +354,7 @@ TEST(CliStudy, ConsistencyWritesTheTables) {
 
 TEST(CliStudy, MissingMatplotlibSkipsThePlot) {
   // A plotting script that fails like plot_e1.py without matplotlib: the tables are still written.
-  const fs::path dir = temp_dir("noplot");
+  const fs::path dir = temp_dir("cli_laplace_noplot");
   {
     std::ofstream script(dir / "fail.py");
     script << "import sys\nsys.stderr.write('plot_e1.py: error: matplotlib is not available\\n')\nsys.exit(3)\n";

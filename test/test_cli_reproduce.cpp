@@ -27,23 +27,18 @@ std::string read_file(const fs::path& path) {
   return s.str();
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_reproduce_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using dlap_test::temp_dir;
 
 TEST(CliReproduce, RejectsContradictoryOrUnknownChoices) {
   std::string err;
-  EXPECT_EQ(run("reproduce --quick --full --out " + temp_dir("flags").string(), &err).code, 2);
+  EXPECT_EQ(run("reproduce --quick --full --out " + temp_dir("cli_reproduce_flags").string(), &err).code, 2);
   EXPECT_NE(err.find("--quick and --full"), std::string::npos) << err;
-  EXPECT_EQ(run("reproduce --only e9 --out " + temp_dir("unknown").string(), &err).code, 2);
+  EXPECT_EQ(run("reproduce --only e9 --out " + temp_dir("cli_reproduce_unknown").string(), &err).code, 2);
   EXPECT_NE(err.find("unknown experiment 'e9'"), std::string::npos) << err;
 }
 
 TEST(CliReproduce, RunsE1AndWritesTheResultsPageAndTheManualSection) {
-  const fs::path dir = temp_dir("e1");
+  const fs::path dir = temp_dir("cli_reproduce_e1");
   const fs::path manual = dir / "manual.md";
   std::ofstream(manual) << "# Manual\n\n## Results\n\n<!-- results:begin -->\nold text\n<!-- results:end -->\n\n## After\n";
   std::string err;
@@ -96,7 +91,7 @@ TEST(CliReproduce, RunsE1AndWritesTheResultsPageAndTheManualSection) {
 }
 
 TEST(CliReproduce, AManualWithoutMarkersIsAnError) {
-  const fs::path dir = temp_dir("markers");
+  const fs::path dir = temp_dir("cli_reproduce_markers");
   const fs::path manual = dir / "manual.md";
   std::ofstream(manual) << "# No markers here\n";
   // The cheapest experiment runs; then the page step must fail, the exit be 2, the file be untouched.
@@ -113,7 +108,7 @@ TEST(CliReproduce, AManualWithoutMarkersIsAnError) {
 TEST(CliReproduce, AFailingExperimentIsReportedAndGivesExitCode2) {
   // A memory limit of 1 KiB makes the child's digitization refuse (exit 3); the parent goes on,
   // records the failure, still writes the page (the experiment listed as not run) and exits 2.
-  const fs::path dir = temp_dir("failing");
+  const fs::path dir = temp_dir("cli_reproduce_failing");
   ASSERT_EQ(::setenv("DLAP_MEMORY_LIMIT", "1K", 1), 0);
   std::string err;
   const Result r = run("reproduce --only e1 --no-plot --json --out " + dir.string(), &err);

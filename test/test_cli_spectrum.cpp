@@ -22,18 +22,9 @@ namespace fs = std::filesystem;
 using dlap_test::Result;
 using dlap_test::run;
 
-nlohmann::json json(const std::string& args) {
-  std::string err;
-  const Result r = run(args + " --json", &err);
-  EXPECT_EQ(r.code, 0) << args << "\n" << err;
-  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
-}
+using dlap_test::json;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_spectrum_" + name + "_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+using dlap_test::temp_dir;
 
 std::vector<double> eigenvalues(const nlohmann::json& j) { return j.value("eigenvalues", std::vector<double>{}); }
 
@@ -119,7 +110,7 @@ std::vector<double> face_property(const fs::path& path, const std::string& name,
 }
 
 TEST(CliSpectrum, WritesTheEigenfunctionsAsFaceProperties) {
-  const fs::path dir = temp_dir("ply");
+  const fs::path dir = temp_dir("cli_spectrum_ply");
   for (const std::string op : {"lh", "cot-p"}) {
     const fs::path out = dir / (op + ".ply");
     std::string err;
@@ -199,7 +190,7 @@ TEST(CliSpectrum, Errors) {
 }
 
 TEST(CliSpectrum, StudyWritesTablesAndClusters) {
-  const fs::path dir = temp_dir("study");
+  const fs::path dir = temp_dir("cli_spectrum_study");
   auto j = json("study spectrum --h-list 0.2,0.1 --count 9 --no-plot -q --out " + dir.string());
   EXPECT_EQ(j["out"], dir.string());
   EXPECT_EQ(j["h"], 0.1);

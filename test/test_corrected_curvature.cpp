@@ -20,43 +20,17 @@ using namespace dlap;
 using test::Scalar_map;
 using Normal_map = test::Vector_map;
 
-// F'(p) = F(Q^T (p - c)): the shape rotated by Q, then moved by c.
-class Moved_shape : public Implicit_shape {
- public:
-  Moved_shape(const Implicit_shape& base, const Eigen::Matrix3d& Q, const Eigen::Vector3d& c) : base_(base), Q_(Q), c_(c) {}
-  std::string name() const override { return "moved " + base_.name(); }
-  double value(const Eigen::Vector3d& p) const override { return base_.value(local(p)); }
-  Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override { return Q_ * base_.gradient(local(p)); }
-  Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override { return Q_ * base_.hessian(local(p)) * Q_.transpose(); }
-  Eigen::Vector3d project(const Eigen::Vector3d& x) const override { return Q_ * base_.project(local(x)) + c_; }
-  Bounding_box bounding_box() const override {
-    const Bounding_box b = base_.bounding_box();
-    Bounding_box r{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
-    for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d q(corner & 1 ? b.max[0] : b.min[0], corner & 2 ? b.max[1] : b.min[1], corner & 4 ? b.max[2] : b.min[2]);
-      const Eigen::Vector3d p = Q_ * q + c_;
-      r.min = r.min.cwiseMin(p);
-      r.max = r.max.cwiseMax(p);
-    }
-    return r;
-  }
+using test::Moved_shape;  // the shape rotated by Q, then moved by c
 
- private:
-  Eigen::Vector3d local(const Eigen::Vector3d& p) const { return Q_.transpose() * (p - c_); }
-  const Implicit_shape& base_;
-  Eigen::Matrix3d Q_;
-  Eigen::Vector3d c_;
-};
-
-struct Errors {
+struct Corrected_errors {
   double mean = 0, max = 0;
   std::size_t concave = 0, concave_wrong_sign = 0;  // surfels with true H < -0.05, and those with Ĥ >= 0
   std::size_t surfels = 0;
 };
 
-// Errors of Ĥ (CNC or ICNC) against H(ξ(ṡ)), with II normals of radius 3 h^(1/3) (DGtal's
+// Corrected_errors of Ĥ (CNC or ICNC) against H(ξ(ṡ)), with II normals of radius 3 h^(1/3) (DGtal's
 // comparison setting: the smoother normals suit the corrected measures).
-Errors corrected_errors(const Implicit_shape& shape, double h, Corrected_normal_field field, const Named_parameters& np = {}) {
+Corrected_errors corrected_errors(const Implicit_shape& shape, double h, Corrected_normal_field field, const Named_parameters& np = {}) {
   // The article's rules (L = 1), as DGtal's reference values use them.
   Digital_surface s = test::shape_surface(shape, h, Normal_estimator::ii, parameters::length_scale(1.0).radius_k(3.0));
   const Scalar_map H = test::add_scalar_map(s, "f:corrected_mean_curvature");
@@ -64,7 +38,7 @@ Errors corrected_errors(const Implicit_shape& shape, double h, Corrected_normal_
       estimate_corrected_mean_curvatures(s, H, field, np.length_scale_value() ? np : np.length_scale(1.0));
   EXPECT_EQ(summary.degenerate, 0u);
   const auto centroids = s.centroid_map();
-  Errors e;
+  Corrected_errors e;
   e.surfels = s.number_of_surfels();
   for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
@@ -146,7 +120,7 @@ TEST(CorrectedCurvature, SphereOfRadiusTwoTendsToOneHalf) {
   for (Corrected_normal_field field : {Corrected_normal_field::constant, Corrected_normal_field::interpolated}) {
     double previous_mean = 1e9, previous_max = 1e9;
     for (double h : {0.2, 0.1, 0.05}) {
-      const Errors e = corrected_errors(sphere, h, field);
+      const Corrected_errors e = corrected_errors(sphere, h, field);
       std::cout << field_name(field) << " sphere r = 2, h = " << h << ": mean " << e.mean << ", max " << e.max << "\n";
       EXPECT_LT(e.mean, previous_mean) << field_name(field) << " h = " << h;
       EXPECT_LT(e.max, previous_max) << field_name(field) << " h = " << h;
@@ -167,7 +141,7 @@ TEST(CorrectedCurvature, GoursatConvergesWithTheRightSigns) {
   for (Corrected_normal_field field : {Corrected_normal_field::constant, Corrected_normal_field::interpolated}) {
     std::vector<double> means, maxima;
     for (double h : steps) {
-      const Errors e = corrected_errors(goursat, h, field);
+      const Corrected_errors e = corrected_errors(goursat, h, field);
       std::cout << field_name(field) << " Goursat h = " << h << " (" << e.surfels << " surfels): mean " << e.mean << ", max "
                 << e.max << ", concave " << e.concave << "\n";
       means.push_back(e.mean);
@@ -192,12 +166,12 @@ TEST(CorrectedCurvature, TranslationAndRotationLeaveErrorsStable) {
   const Eigen::Matrix3d Q = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())).toRotationMatrix();
   const Moved_shape rotated(ellipsoid, Q, Eigen::Vector3d(0.05, -0.08, 0.03));
   for (Corrected_normal_field field : {Corrected_normal_field::constant, Corrected_normal_field::interpolated}) {
-    const Errors a = corrected_errors(goursat, h, field), b = corrected_errors(moved, h, field);
+    const Corrected_errors a = corrected_errors(goursat, h, field), b = corrected_errors(moved, h, field);
     std::cout << field_name(field) << " Goursat h = " << h << ": mean " << a.mean << " / moved " << b.mean << ", max "
               << a.max << " / " << b.max << "\n";
     EXPECT_NEAR(b.mean, a.mean, 0.1 * a.mean) << field_name(field);
     EXPECT_NEAR(b.max, a.max, 0.35 * a.max) << field_name(field);
-    const Errors c = corrected_errors(ellipsoid, h, field), d = corrected_errors(rotated, h, field);
+    const Corrected_errors c = corrected_errors(ellipsoid, h, field), d = corrected_errors(rotated, h, field);
     std::cout << field_name(field) << " ellipsoid h = " << h << ": mean " << c.mean << " / rotated " << d.mean << ", max "
               << c.max << " / " << d.max << "\n";
     EXPECT_NEAR(d.mean, c.mean, 0.1 * c.mean) << field_name(field);

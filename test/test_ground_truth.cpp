@@ -16,7 +16,7 @@ namespace {
 using Eigen::Vector3d;
 using Param = std::function<Vector3d(double, double)>;
 
-std::vector<Vector3d> random_points(int n, double w, unsigned seed) {
+std::vector<Vector3d> random_points_off_origin(int n, double w, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> d(-w, w);
   std::vector<Vector3d> out;
@@ -66,7 +66,7 @@ TEST(GroundTruth, UnitSphereClosedForms) {
   const dlap::Exp_function ex(0);
   const dlap::Formula_function fz("z"), fx2("x^2"), fex("exp(x)");
   double e_formula = 0;
-  for (const Vector3d& q : random_points(2000, 2.0, 1)) {
+  for (const Vector3d& q : random_points_off_origin(2000, 2.0, 1)) {
     const Vector3d p = s.project(q);
     const double x = p.x();
     EXPECT_NEAR(dlap::laplace_beltrami(s, z, p), -2 * p.z(), 1e-12);
@@ -87,7 +87,7 @@ TEST(GroundTruth, SphereOfRadiusR) {
   const dlap::Sphere_shape s(c, r);
   const dlap::Coordinate_function z(2);
   const dlap::Square_function x2(0);
-  for (const Vector3d& q : random_points(500, 3.0, 2)) {
+  for (const Vector3d& q : random_points_off_origin(500, 3.0, 2)) {
     const Vector3d p = s.project(c + q);
     const Vector3d n = (p - c) / r;
     EXPECT_NEAR(dlap::laplace_beltrami(s, z, p), -2 * n.z() / r, 1e-12);
@@ -181,7 +181,7 @@ TEST(GroundTruth, EmbeddingGivesMeanCurvatureVector) {
   const dlap::Ellipsoid_shape ell(Vector3d::Zero(), Vector3d(1.5, 1.0, 0.6));
   const dlap::Implicit_shape* shapes[] = {&tor, &gou, &ell};
   for (const dlap::Implicit_shape* sh : shapes)
-    for (const Vector3d& q : random_points(100, 3.0, 5)) {
+    for (const Vector3d& q : random_points_off_origin(100, 3.0, 5)) {
       const Vector3d p = sh->project(q);
       const Vector3d n = sh->normal(p);
       const double H = sh->mean_curvature(p);
@@ -194,7 +194,7 @@ TEST(GroundTruth, FormulaShapeAndFunction) {
   const dlap::Formula_shape f("x^2+y^2+z^2-1");
   const dlap::Formula_function u("exp(x)");
   double e = 0;
-  for (const Vector3d& q : random_points(300, 2.0, 6)) {
+  for (const Vector3d& q : random_points_off_origin(300, 2.0, 6)) {
     const Vector3d p = q / q.norm();
     const double x = p.x();
     e = std::max(e, std::abs(dlap::laplace_beltrami(f, u, p) - std::exp(x) * (1 - 2 * x - x * x)));

@@ -20,9 +20,9 @@ namespace {
 
 using namespace dlap;
 
-struct Sphere_setup {
+struct Diffusion_sphere {
   Digital_surface surface;
-  explicit Sphere_setup(double h) : surface(test::sphere_surface(h)) {}
+  explicit Diffusion_sphere(double h) : surface(test::sphere_surface(h)) {}
   Heat_laplacian laplacian(double t) const { return Heat_laplacian(surface, parameters::t(t)); }
 };
 
@@ -53,7 +53,7 @@ void expect_conservative_and_dissipative(const Heat_diffusion& diffusion, Eigen:
 }
 
 TEST(HeatDiffusion, SparseHeatLaplacianConservesHeatAndDissipatesEnergy) {
-  const Sphere_setup s(0.1);
+  const Diffusion_sphere s(0.1);
   const Heat_laplacian L = s.laplacian(0.01);
   const Heat_diffusion diffusion(L.symmetric_matrix(), L.measures(), 0.01);
   expect_conservative_and_dissipative(diffusion, initial_state(s.surface), 20);
@@ -63,7 +63,7 @@ TEST(HeatDiffusion, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
   // Real images give surfels of μ = 0 (their II normal orthogonal to their own). Zero three
   // measures: each step must still satisfy the implicit Euler equation u' - τ L_h u' = u at
   // every surfel, the massless ones included, and conserve the heat of the others.
-  const Sphere_setup s(0.2);
+  const Diffusion_sphere s(0.2);
   const std::vector<std::size_t> zeroed = {3, 100, 250};
   std::vector<double> measures = s.surface.measures();
   for (std::size_t i : zeroed) measures[i] = 0;
@@ -85,7 +85,7 @@ TEST(HeatDiffusion, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
 }
 
 TEST(HeatDiffusion, MatrixFreeHeatLaplacianMatchesTheSparseSolver) {
-  const Sphere_setup s(0.1);
+  const Diffusion_sphere s(0.1);
   const Heat_laplacian L = s.laplacian(0.01);
   const Heat_diffusion sparse(L.symmetric_matrix(1e-15), L.measures(), 0.02);
   const Heat_diffusion free(L, 0.02);
@@ -128,7 +128,7 @@ TEST(HeatDiffusion, CotangentOnProjectedGammaDecaysTheFirstHarmonics) {
 
 TEST(HeatDiffusion, PredictsTheFactorSize) {
   // The elimination-tree count equals the nonzeros Eigen allocates for the factor.
-  const Sphere_setup s(0.2);
+  const Diffusion_sphere s(0.2);
   const Surface_mesh gamma = make_dual_triangulation(s.surface);
   Eigen::SparseMatrix<double> Q;
   Eigen::VectorXd D;
@@ -144,7 +144,7 @@ TEST(HeatDiffusion, PredictsTheFactorSize) {
 }
 
 TEST(HeatDiffusion, Errors) {
-  const Sphere_setup s(0.2);
+  const Diffusion_sphere s(0.2);
   const Heat_laplacian L = s.laplacian(0.05);
   const Eigen::SparseMatrix<double> A = L.symmetric_matrix();
   EXPECT_THROW(Heat_diffusion(A, L.measures(), 0.0), Input_error);

@@ -21,46 +21,20 @@ using namespace dlap;
 using Scalar_map = Surface_mesh::Property_map<Face_index, double>;
 using Normal_map = Surface_mesh::Property_map<Face_index, Vector_3>;
 
-// F'(p) = F(Q^T (p - c)): the shape rotated by Q, then moved by c.
-class Moved_shape : public Implicit_shape {
- public:
-  Moved_shape(const Implicit_shape& base, const Eigen::Matrix3d& Q, const Eigen::Vector3d& c) : base_(base), Q_(Q), c_(c) {}
-  std::string name() const override { return "moved " + base_.name(); }
-  double value(const Eigen::Vector3d& p) const override { return base_.value(local(p)); }
-  Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override { return Q_ * base_.gradient(local(p)); }
-  Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override { return Q_ * base_.hessian(local(p)) * Q_.transpose(); }
-  Eigen::Vector3d project(const Eigen::Vector3d& x) const override { return Q_ * base_.project(local(x)) + c_; }
-  Bounding_box bounding_box() const override {
-    const Bounding_box b = base_.bounding_box();
-    Bounding_box r{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
-    for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d q(corner & 1 ? b.max[0] : b.min[0], corner & 2 ? b.max[1] : b.min[1], corner & 4 ? b.max[2] : b.min[2]);
-      const Eigen::Vector3d p = Q_ * q + c_;
-      r.min = r.min.cwiseMin(p);
-      r.max = r.max.cwiseMax(p);
-    }
-    return r;
-  }
+using test::Moved_shape;  // the shape rotated by Q, then moved by c
 
- private:
-  Eigen::Vector3d local(const Eigen::Vector3d& p) const { return Q_.transpose() * (p - c_); }
-  const Implicit_shape& base_;
-  Eigen::Matrix3d Q_;
-  Eigen::Vector3d c_;
-};
-
-struct Errors {
+struct Jet_errors {
   double mean = 0, max = 0;
   std::size_t concave = 0, concave_right_sign = 0;  // surfels with true H < -0.05, and those with Ĥ < 0
 };
 
-Errors jet_errors(const Implicit_shape& shape, double h, const Named_parameters& np = {}) {
+Jet_errors jet_errors(const Implicit_shape& shape, double h, const Named_parameters& np = {}) {
   Digital_surface s = test::shape_surface(shape, h);  // II normals orient the fits
   const Scalar_map H = test::add_scalar_map(s, "f:jet_mean_curvature");
   const Jet_curvature_summary summary = estimate_jet_mean_curvatures(s, H, np);
   EXPECT_EQ(summary.failures, 0u);
   const auto centroids = s.centroid_map();
-  Errors r;
+  Jet_errors r;
   for (auto f : s.mesh().faces()) {
     const Point_3& p = centroids[f];
     const double truth = shape.mean_curvature(shape.project(Eigen::Vector3d(p.x(), p.y(), p.z())));
@@ -82,7 +56,7 @@ TEST(JetCurvature, SphereOfRadiusTwoTendsToOneHalf) {
   const Sphere_shape sphere(Eigen::Vector3d::Zero(), 2.0);
   double previous_mean = 1e9;
   for (double h : {0.2, 0.1, 0.05}) {
-    const Errors e = jet_errors(sphere, h);
+    const Jet_errors e = jet_errors(sphere, h);
     std::cout << "jet, sphere r = 2, h = " << h << ": mean " << e.mean << ", max " << e.max << "\n";
     EXPECT_LT(e.mean, previous_mean) << "h = " << h;
     previous_mean = e.mean;
@@ -91,7 +65,7 @@ TEST(JetCurvature, SphereOfRadiusTwoTendsToOneHalf) {
   double previous_max = 1e9;
   previous_mean = 1e9;
   for (double h : {0.2, 0.14, 0.1}) {
-    const Errors e = jet_errors(sphere, h, parameters::radius_k(1.5));
+    const Jet_errors e = jet_errors(sphere, h, parameters::radius_k(1.5));
     std::cout << "jet R = 1.5 h^(1/3), sphere r = 2, h = " << h << ": mean " << e.mean << ", max " << e.max << "\n";
     EXPECT_LT(e.mean, previous_mean) << "h = " << h;
     EXPECT_LT(e.max, previous_max) << "h = " << h;
@@ -149,7 +123,7 @@ TEST(JetCurvature, GoursatConvergesAndWiderBallsGetTheConcaveSigns) {
   const std::vector<double> steps{0.3, 0.2, 0.14};
   std::vector<double> means, maxima;
   for (double h : steps) {
-    const Errors e = jet_errors(goursat, h);
+    const Jet_errors e = jet_errors(goursat, h);
     std::cout << "jet, Goursat h = " << h << ": mean " << e.mean << ", max " << e.max << ", concave right "
               << e.concave_right_sign << " / " << e.concave << "\n";
     means.push_back(e.mean);
@@ -157,7 +131,7 @@ TEST(JetCurvature, GoursatConvergesAndWiderBallsGetTheConcaveSigns) {
   }
   EXPECT_GT(fitted_rate(steps, means), 0.3);
   EXPECT_GT(fitted_rate(steps, maxima), 0.1);
-  const Errors wide = jet_errors(goursat, 0.4, parameters::length_scale(1.0).radius_k(2.5));  // the article's rule
+  const Jet_errors wide = jet_errors(goursat, 0.4, parameters::length_scale(1.0).radius_k(2.5));  // the article's rule
   std::cout << "jet, Goursat h = 0.4, R = 2.5 h^(1/3): mean " << wide.mean << ", max " << wide.max << ", concave right "
             << wide.concave_right_sign << " / " << wide.concave << "\n";
   EXPECT_GT(wide.concave, 500u);
@@ -172,7 +146,7 @@ TEST(JetCurvature, TranslationAndRotationLeaveErrorsStable) {
   const Moved_shape moved(ellipsoid, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.123, 0.456, 0.789) * h);
   const Eigen::Matrix3d Q = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())).toRotationMatrix();
   const Moved_shape rotated(ellipsoid, Q, Eigen::Vector3d(0.05, -0.08, 0.03));
-  const Errors a = jet_errors(ellipsoid, h), b = jet_errors(moved, h), c = jet_errors(rotated, h);
+  const Jet_errors a = jet_errors(ellipsoid, h), b = jet_errors(moved, h), c = jet_errors(rotated, h);
   std::cout << "jet, ellipsoid h = " << h << ": mean " << a.mean << " / translated " << b.mean << " / rotated " << c.mean
             << "; max " << a.max << " / " << b.max << " / " << c.max << "\n";
   EXPECT_NEAR(b.mean, a.mean, 0.15 * a.mean);

@@ -66,36 +66,10 @@ TEST(HeatLaplacianMeanCurvature, WrongOperatorIsRejected) {
 using test::Scalar_map;
 using Normal_map = test::Vector_map;
 
-// F'(p) = F(Q^T (p - c)): the shape rotated by Q, then moved by c.
-class Moved_shape : public Implicit_shape {
- public:
-  Moved_shape(const Implicit_shape& base, const Eigen::Matrix3d& Q, const Eigen::Vector3d& c) : base_(base), Q_(Q), c_(c) {}
-  std::string name() const override { return "moved " + base_.name(); }
-  double value(const Eigen::Vector3d& p) const override { return base_.value(local(p)); }
-  Eigen::Vector3d gradient(const Eigen::Vector3d& p) const override { return Q_ * base_.gradient(local(p)); }
-  Eigen::Matrix3d hessian(const Eigen::Vector3d& p) const override { return Q_ * base_.hessian(local(p)) * Q_.transpose(); }
-  Eigen::Vector3d project(const Eigen::Vector3d& x) const override { return Q_ * base_.project(local(x)) + c_; }
-  Bounding_box bounding_box() const override {
-    const Bounding_box b = base_.bounding_box();
-    Bounding_box r{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
-    for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d q(corner & 1 ? b.max[0] : b.min[0], corner & 2 ? b.max[1] : b.min[1], corner & 4 ? b.max[2] : b.min[2]);
-      const Eigen::Vector3d p = Q_ * q + c_;
-      r.min = r.min.cwiseMin(p);
-      r.max = r.max.cwiseMax(p);
-    }
-    return r;
-  }
-
- private:
-  Eigen::Vector3d local(const Eigen::Vector3d& p) const { return Q_.transpose() * (p - c_); }
-  const Implicit_shape& base_;
-  Eigen::Matrix3d Q_;
-  Eigen::Vector3d c_;
-};
+using test::Moved_shape;  // the shape rotated by Q, then moved by c
 
 // Error statistics of one estimate against H(ξ(ṡ)).
-struct Errors {
+struct Estimator_errors {
   double mean = 0, max = 0;
   std::size_t concave = 0, concave_right_sign = 0;  // surfels with true H < -0.05, and those with Ĥ < 0
 };
@@ -103,7 +77,7 @@ struct Errors {
 // Ĥ_{L_h} (one call, t = c h^(1/3)) and Ĥ_II (R = ii_k h^(1/3)) of one digitization: the
 // article's rules (length_scale 1), whose c and k these tests study.
 struct Both {
-  Errors heat, ii;
+  Estimator_errors heat, ii;
   std::size_t surfels = 0;
 };
 
@@ -120,7 +94,7 @@ Both heat_and_ii_errors(const Implicit_shape& shape, double h, double c, double 
   const auto centroids = s.centroid_map();
   Both b;
   b.surfels = s.number_of_surfels();
-  auto add = [](Errors& e, double estimate, double truth) {
+  auto add = [](Estimator_errors& e, double estimate, double truth) {
     e.mean += std::abs(estimate - truth);
     e.max = std::max(e.max, std::abs(estimate - truth));
     if (truth < -0.05) {

@@ -132,7 +132,6 @@ Eigen::Vector3d tref_tube_point() {
   return c;
 }
 
-}  // namespace
 
 // ------------------------------------------------------------------ tref.off
 TEST(Mesh_input_tref, welds_bridges_the_seam_and_is_a_closed_outward_torus) {
@@ -399,7 +398,6 @@ TEST(Mesh_shape_input, rejects_empty_and_open_meshes) {
 // ------------------------------------------------------------------ strict parsing (issue 8)
 // Every reader rejects truncated files, wrong magic or header, counts that overflow, sizes that
 // disagree with the data, NaN and infinities, with a message naming the file and the problem.
-namespace {
 
 struct Bad_case {
   std::string name, content, message;
@@ -463,7 +461,6 @@ std::string prism_off(const std::vector<std::array<double, 2>>& base) {
   return s;
 }
 
-}  // namespace
 
 TEST_F(Mesh_input, off_rejects_every_malformed_file_with_a_precise_message) {
   const std::string cube = cube_off();
@@ -704,3 +701,5 @@ TEST(Mesh_input_arrays, repairs_like_the_file_reader) {
   inward.pop_back();
   EXPECT_THROW(make_closed_mesh(points, inward, "open cube"), Input_error);
 }
+
+}  // namespace

@@ -22,9 +22,9 @@ namespace {
 using namespace dlap;
 
 // The unit sphere at step h with μ from II normals.
-struct Sphere_setup {
+struct Spectrum_sphere {
   Digital_surface surface;
-  explicit Sphere_setup(double h) : surface(test::sphere_surface(h)) {}
+  explicit Spectrum_sphere(double h) : surface(test::sphere_surface(h)) {}
   Heat_laplacian laplacian(double t) const { return Heat_laplacian(surface, parameters::t(t)); }
   Surface_mesh projected_gamma() const {
     const Sphere_shape sphere;
@@ -55,7 +55,7 @@ void expect_eigenvalues(const Eigenpairs& e, const Eigen::VectorXd& reference, d
 }
 
 TEST(Spectrum, MatchesDenseReferenceForAllSolvers) {
-  const Sphere_setup s(0.2);
+  const Spectrum_sphere s(0.2);
   const Heat_laplacian L = s.laplacian(0.05);
   const Eigen::SparseMatrix<double> A = L.symmetric_matrix(1e-15);
   const Eigen::VectorXd reference = dense_eigenvalues(A, L.measures());
@@ -95,7 +95,7 @@ TEST(Spectrum, MatchesDenseReferenceForAllSolvers) {
 TEST(Spectrum, UnitSphereHeatLaplacianAtTEqualsH) {
   // h = 0.05, t = h (α = 1, c = 1), II normals: 7542 surfels.
   const double h = 0.05;
-  const Sphere_setup s(h);
+  const Spectrum_sphere s(h);
   const Heat_laplacian L(s.surface, parameters::length_scale(1.0).alpha(1.0).t_coefficient(1.0));
   ASSERT_DOUBLE_EQ(L.t(), h);
   Spectrum_options o;
@@ -128,7 +128,7 @@ TEST(Spectrum, UnitSphereHeatLaplacianAtTEqualsH) {
 }
 
 TEST(Spectrum, UnitSphereCotangentOnProjectedGamma) {
-  const Sphere_setup s(0.05);
+  const Spectrum_sphere s(0.05);
   Spectrum_options o;
   o.count = 16;
   const Eigenpairs e = cotangent_eigenpairs(s.projected_gamma(), o);
@@ -144,7 +144,7 @@ TEST(Spectrum, UnitSphereCotangentOnProjectedGamma) {
 }
 
 TEST(Spectrum, AutomaticModeFallsBackToCholeskyForCostlyFactors) {
-  const Sphere_setup s(0.2);
+  const Spectrum_sphere s(0.2);
   const Heat_laplacian L = s.laplacian(0.2);  // wide kernel: the truncated matrix is dense
   const Eigen::SparseMatrix<double> A = L.symmetric_matrix();
   Spectrum_options o;
@@ -165,7 +165,7 @@ TEST(Spectrum, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
   // Real images give surfels whose II normal is orthogonal to their own (μ = 0, bunny-64 at
   // R = 2 voxels). Zero three measures on the sphere: the pairs must still satisfy
   // L_h φ = λ φ at every surfel, the massless ones included, for both evaluations.
-  const Sphere_setup s(0.2);
+  const Spectrum_sphere s(0.2);
   const std::vector<std::size_t> zeroed = {3, 100, 250};
   std::vector<double> measures = s.surface.measures();
   for (std::size_t i : zeroed) measures[i] = 0;
@@ -193,7 +193,7 @@ TEST(Spectrum, SurfelsOfMeasureZeroAreSolvedForFromTheirOwnRow) {
 }
 
 TEST(Spectrum, Errors) {
-  const Sphere_setup s(0.2);
+  const Spectrum_sphere s(0.2);
   const Heat_laplacian L = s.laplacian(0.05);
   const std::size_t n = L.size();
   Spectrum_options o;
@@ -245,7 +245,7 @@ TEST(Spectrum, Errors) {
 // exact convolution over the whole lattice box; a kernel as wide as the sphere does not (every
 // row full), nor does a matrix that would not fit in the memory limit.
 TEST(Spectrum, EvaluationCostModelPicksTheCheaperForm) {
-  const Sphere_setup s(0.05);  // 7542 surfels, a box of 81^3 half-lattice points
+  const Spectrum_sphere s(0.05);  // 7542 surfels, a box of 81^3 half-lattice points
   // t = 0.002: cut-off ρ = sqrt(4 t ln 10^12) = 0.47 = 9.4 voxels, 1.5 π ρ² = 416 per row.
   const Heat_laplacian narrow = s.laplacian(0.002);
   const Heat_laplacian_evaluation_choice a = choose_heat_laplacian_evaluation(narrow, 8);

@@ -94,7 +94,6 @@ void expect_vol_error(const std::string& path, const std::string& what) {
   expect_error([&] { read_voxel_image(path); }, path, what);
 }
 
-}  // namespace
 
 // ------------------------------------------------------------------ the real images
 // Expected counts were obtained once with an independent decoder: Python's zlib on the
@@ -261,7 +260,6 @@ TEST_F(Volume_io, longvol_versions_2_and_3) {
 }
 
 // ------------------------------------------------------------------ CGAL ImageIO (.inr)
-namespace {
 /// An Inrimage-4 header (256 bytes) as CGAL's writer lays it out.
 std::string inr_header(int x, int y, int z, const std::string& type, int bits, const std::string& cpu, int vdim = 1) {
   std::string h = "#INRIMAGE-4#{\nXDIM=" + std::to_string(x) + "\nYDIM=" + std::to_string(y) + "\nZDIM=" +
@@ -270,7 +268,6 @@ std::string inr_header(int x, int y, int z, const std::string& type, int bits, c
   h.append(252 - h.size(), '\n');
   return h + "##}\n";
 }
-}  // namespace
 
 TEST_F(Volume_io, inrimage_8_bit_16_bit_big_endian_float_and_gzip) {
   // 8-bit unsigned.
@@ -335,7 +332,6 @@ TEST_F(Volume_io, inrimage_errors) {
 }
 
 // ------------------------------------------------------------------ raw volumes
-namespace {
 template <class T>
 std::string raw_bytes(const std::vector<T>& values, bool big_endian) {
   std::string out;
@@ -367,7 +363,6 @@ void check_raw(const std::string& path, Raw_type type, bool big_endian, const st
   EXPECT_EQ(info.min_value, lo) << info.format;
   EXPECT_EQ(info.max_value, hi) << info.format;
 }
-}  // namespace
 
 TEST_F(Volume_io, raw_volumes_of_every_type_and_endianness) {
   const std::uint16_t one = 1;
@@ -634,3 +629,5 @@ TEST_F(Volume_io, a_compressed_payload_is_counted_before_the_volume_is_allocated
   const std::string bomb = write("bomb.vol", vol_header(512, 512, 512, "3") + zlib_compress(noise));
   expect_vol_error(bomb, "truncated compressed payload: the stream holds 204800 bytes, not the 134217728 declared");
 }
+
+}  // namespace

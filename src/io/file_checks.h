@@ -11,7 +11,14 @@
 #include <string>
 #include <string_view>
 
+#include "dlap/support/errors.h"
+
 namespace dlap::io_detail {
+
+/// Throws Input_error("<path>: <problem>"): every reader's message names its file.
+[[noreturn]] inline void fail(const std::string& path, const std::string& problem) {
+  throw Input_error(path + ": " + problem);
+}
 
 /// "no such file" when nothing is there; else the system's reason (a symbolic link loop, a
 /// folder without permission, a name too long), which a bare "no such file" would hide.

@@ -37,8 +37,7 @@ struct Polygon_soup {
   std::vector<std::vector<std::size_t>> polygons;
 };
 
-/// Throws Input_error("<path>: <problem>").
-[[noreturn]] void fail(const std::string& path, const std::string& problem);
+using io_detail::fail;  // Input_error("<path>: <problem>")
 
 /// OFF, ASCII or binary (off_reader.cpp).
 Polygon_soup parse_off(const std::string& path, std::string_view text);

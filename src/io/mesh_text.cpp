@@ -15,8 +15,6 @@ namespace dlap {
 namespace internal {
 namespace mesh_input {
 
-void fail(const std::string& path, const std::string& problem) { throw Input_error(path + ": " + problem); }
-
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> tokens;
   std::size_t i = 0;

@@ -16,7 +16,7 @@ namespace {
 
 std::mutex nifti_mutex;  // nifti2_io keeps its options (the debug level) in globals
 
-Value_kind kind_of(int datatype, std::size_t& bytes) {
+Value_kind nifti_kind_of(int datatype, std::size_t& bytes) {
   switch (datatype) {
     case DT_UINT8: bytes = 1; return Value_kind::unsigned_int;
     case DT_INT8: bytes = 1; return Value_kind::signed_int;
@@ -71,7 +71,7 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
   const std::array<int, 3> dims{checked_dimension(path, "dim[1]", nim->nx), checked_dimension(path, "dim[2]", nim->ny),
                                 checked_dimension(path, "dim[3]", nim->nz)};
   std::size_t bytes = 0;
-  const Value_kind kind = kind_of(nim->datatype, bytes);
+  const Value_kind kind = nifti_kind_of(nim->datatype, bytes);
   if (bytes == 0 || std::size_t(nim->nbyper) != bytes)
     fail(path, std::string("unsupported datatype ") + nifti_datatype_string(nim->datatype) +
                    " (scalar integers and floats are read; RGB and complex are not)");

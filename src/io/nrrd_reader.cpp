@@ -32,7 +32,7 @@ std::string teem_error() {
   return last == std::string::npos ? message : message.substr(last + 1);
 }
 
-Value_kind kind_of(int type, std::size_t& bytes) {
+Value_kind nrrd_kind_of(int type, std::size_t& bytes) {
   switch (type) {
     case nrrdTypeChar: bytes = 1; return Value_kind::signed_int;
     case nrrdTypeUChar: bytes = 1; return Value_kind::unsigned_int;
@@ -150,7 +150,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   for (unsigned a = 0; a < h.dim; ++a)
     dims[a] = checked_dimension(path, "sizes[" + std::to_string(a) + "]", (long long)h.axis[a].size);
   std::size_t bytes = 0;
-  const Value_kind kind = kind_of(h.type, bytes);
+  const Value_kind kind = nrrd_kind_of(h.type, bytes);
   if (bytes == 0) fail(path, "unsupported NRRD type (block): scalar integers and floats are read");
   check_volume_memory(path, dims, double(bytes));  // teem may read the data into its own buffer
 

@@ -17,14 +17,15 @@
 #include <vector>
 
 #include "dlap/io/volume_io.h"
+#include "dlap/support/errors.h"  // number_text
+#include "file_checks.h"          // fail
 
 namespace dlap::volume_detail {
 
 constexpr std::size_t chunk_bytes = std::size_t(1) << 16;  // a multiple of every word size
 
-[[noreturn]] void fail(const std::string& path, const std::string& problem);
+using io_detail::fail;
 std::string dims_text(const std::array<int, 3>& d);
-std::string number_text(double v);  // %g
 /// Size of a regular, readable file; Input_error otherwise.
 std::uintmax_t regular_file_size(const std::string& path);
 void open_input(const std::string& path, std::ifstream& in);

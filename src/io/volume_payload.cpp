@@ -23,24 +23,16 @@ bool Voxel_selection::selects(double v) const {
 }
 
 std::string Voxel_selection::describe() const {
-  if (labels.empty()) return "[" + volume_detail::number_text(lower) + ", " + volume_detail::number_text(upper) + "]";
+  if (labels.empty()) return "[" + number_text(lower) + ", " + number_text(upper) + "]";
   std::string s = labels.size() == 1 ? "label " : "labels ";
-  for (std::size_t i = 0; i < labels.size(); ++i) s += (i ? ", " : "") + volume_detail::number_text(labels[i]);
+  for (std::size_t i = 0; i < labels.size(); ++i) s += (i ? ", " : "") + number_text(labels[i]);
   return s;
 }
 
 namespace volume_detail {
 
-void fail(const std::string& path, const std::string& problem) { throw Input_error(path + ": " + problem); }
-
 std::string dims_text(const std::array<int, 3>& d) {
   return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
-}
-
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
 }
 
 void check_selection(const std::string& path, const Voxel_selection& sel) {
