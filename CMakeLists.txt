@@ -31,6 +31,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dlap_unity_build.cmake)
 
 if(DLAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's flow analysis through the sanitizers' checks reports copies of std::optional and
+  # boost::optional (dlap's named parameters, CGAL's ray casting) as maybe uninitialised; the
+  # Release build, which has none of those checks, is warning-free.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
