@@ -16,14 +16,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using dlap_test::json;
 using dlap_test::Result;
 using dlap_test::run;
-
-fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+using dlap_test::temp_dir;
 
 TEST(Cli, SurfaceJsonOnTheDefaultSphere) {
   const Result r = run("surface --shape sphere --json");
@@ -46,11 +42,6 @@ TEST(Cli, VersionIsTheProjectVersion) {
 }
 
 TEST(Cli, SurfaceOfShapesFormulaImageAndMesh) {
-  auto json = [](const std::string& args) {
-    const Result r = run(args + " --json");
-    EXPECT_EQ(r.code, 0) << args;
-    return nlohmann::json::parse(r.out);
-  };
   EXPECT_EQ(json("surface --shape torus --h 0.05")["euler_characteristic"], 0);
   EXPECT_EQ(json("surface --shape ellipsoid --h 0.05")["euler_characteristic"], 2);
   EXPECT_EQ(json("surface --shape goursat --h 0.25")["components"], 1);
@@ -65,7 +56,7 @@ TEST(Cli, SurfaceOfAVoxelBoxIsKnownExactly) {
   // A 3 x 4 x 5 box of voxels in a 7^3 DGtal .vol (version 2, raw bytes): its surface has
   // 2 (3*4 + 4*5 + 3*5) = 94 surfels whatever the axis order of the file (the grid is a cube),
   // and --h is the physical voxel size, so the trivial area is 94 h^2.
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   const int n = 7;
   std::string voxels(std::size_t(n * n * n), '\0');
   for (int z = 1; z < 6; ++z)
@@ -85,7 +76,7 @@ TEST(Cli, SurfaceOfAVoxelBoxIsKnownExactly) {
 }
 
 TEST(Cli, WritesPlyAndOffAtomically) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   const Result r = run("surface --shape sphere --h 0.2 -q -o " + (dir / "s.ply").string() + " --dual " + (dir / "g.off").string() +
                        " --dual-projected " + (dir / "gp.ply").string());
   ASSERT_EQ(r.code, 0);
@@ -108,7 +99,7 @@ TEST(Cli, WritesPlyAndOffAtomically) {
 }
 
 TEST(Cli, BadInputGivesAClearErrorAndExitCode) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   struct Case {
     std::string args;
     int code;
@@ -163,7 +154,7 @@ TEST(Cli, NoInputPrintsTheHelpInsteadOfComputingASphere) {
 }
 
 TEST(Cli, AFlagThatDoesNotApplyIsAnErrorNamingIt) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   const std::string bunny = "--input " DLAP_DATA_DIR "/bunny-32.vol";
   const std::string mesh = "--input " DLAP_DATA_DIR "/tref.off";
   const std::pair<std::string, std::string> cases[] = {
@@ -200,7 +191,7 @@ TEST(Cli, AFlagThatDoesNotApplyIsAnErrorNamingIt) {
 }
 
 TEST(Cli, ValuesAreNotWrittenToAFormatThatCannotHoldThem) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   for (const char* command : {"normals", "laplace", "curvature", "spectrum --count 2"}) {
     std::string err;
     const fs::path off = dir / "values.off";
@@ -260,11 +251,7 @@ TEST(Cli, EverySummaryHasAWarningsListThatNamesDegenerateChoices) {
 // One parameter model (scale_rules.h): L measured (auto), the article's (L = 1) or given, and
 // lengths in the input's units or in voxels.
 TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
-  auto json = [](const std::string& args) {
-    const Result r = run(args + " --json -q");
-    EXPECT_EQ(r.code, 0) << args;
-    return nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
-  };
+  auto json = [](const std::string& args) { return dlap_test::json(args + " -q"); };
   const std::string sphere = "curvature --shape sphere --h 0.1 ";
   // auto: L = 3V/A of the unit ball, about 1; t = 0.3 L^(5/3) h^(1/3); II normals' R = 1.5 L^(2/3) h^(1/3).
   const auto automatic = json(sphere);
@@ -301,11 +288,6 @@ TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
 }
 
 TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
-  auto json = [](const std::string& args) {
-    const Result r = run(args + " --json");
-    EXPECT_EQ(r.code, 0) << args;
-    return nlohmann::json::parse(r.out);
-  };
   const auto ii = json("normals --shape sphere --h 0.05");
   EXPECT_EQ(ii["surfels"], 7542);
   EXPECT_LT(std::abs(ii["area"].get<double>() / (4 * M_PI) - 1), 0.02);
@@ -326,7 +308,7 @@ TEST(Cli, NormalsJsonWithTruthAndOnAnImage) {
 }
 
 TEST(Cli, NormalsPlyAndErrors) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = temp_dir("cli_test");
   const Result r = run("normals --shape sphere --h 0.1 -q -o " + (dir / "n.ply").string());
   ASSERT_EQ(r.code, 0);
   std::ifstream ply(dir / "n.ply", std::ios::binary);

@@ -71,8 +71,7 @@ TEST(CliCurvature, EveryEstimatorOnASphereOfRadiusTwo) {
 }
 
 TEST(CliCurvature, VoxelImagesAndPlyOutput) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_curvature_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = dlap_test::temp_dir("cli_curvature");
   const std::string out = (dir / "bunny.ply").string();
   auto j = json("curvature --input " DLAP_DATA_DIR "/bunny-32.vol --estimator cnc -o " + out);
   EXPECT_FALSE(j.contains("linf"));  // no truth for an image
@@ -97,8 +96,7 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
 // w = e^(-d²/4t) = 0.71 of a face's own mass with the opposite normal, c = (1 - w) / (1 + w) =
 // 0.17: flagged. A sphere of radius 2 at h = 0.1: c = 1 - 2t/r² = 0.78 everywhere: not flagged.
 TEST(CliCurvature, LhReportsWhereItsKernelMixesFacingSheets) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_coherence_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = dlap_test::temp_dir("cli_coherence");
   const std::string out = (dir / "plate.ply").string();
   const std::string plate = "curvature --formula 'max(abs(z)-0.1,max(abs(x),abs(y))-1)' --bbox -1.2,-1.2,-0.3,1.2,1.2,0.3 --h 0.05";
   const nlohmann::json j = json(plate + " -o " + out);
@@ -139,8 +137,7 @@ TEST(CliCurvature, BadRequestsAreRejected) {
 }
 
 TEST(CliCurvature, CurvatureStudyWritesTablesAndRates) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_e3_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = dlap_test::temp_dir("cli_e3");
   auto j = json("study curvature --shapes goursat,sphere --estimators lh,ii,cnc --goursat-h 0.5,0.4,0.3 "
                       "--h-list 0.2,0.14,0.1 --picture-h 0.5 --no-plot --out " + dir.string());
   EXPECT_EQ(j["rows"], 18);  // 2 shapes x 3 h x 3 estimators

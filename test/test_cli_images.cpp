@@ -52,11 +52,7 @@ class Cli_images : public ::testing::Test {
     dlap::test::write_file(path, dlap::test::nifti1_bytes(dims, labelled_voxels(), pixdim, sform));
     return path;
   }
-  nlohmann::json surface(const std::string& args) {
-    const Result r = run("surface --json " + args);
-    EXPECT_EQ(r.code, 0) << args;
-    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
-  }
+  nlohmann::json surface(const std::string& args) { return dlap_test::json("surface " + args); }
   fs::path dir_;
 };
 

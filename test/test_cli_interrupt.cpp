@@ -17,17 +17,14 @@
 #include <thread>
 #include <vector>
 
+#include "cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_interrupt_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return dlap_test::temp_dir("cli_interrupt_" + name); }
 
 /// Starts `dlap ARGS` with stdout to /dev/null, stderr to `err_file` (or /dev/null) and the
 /// default signal actions.

@@ -23,10 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using dlap_test::Result;
-using dlap_test::run;
-
 using dlap_test::json;
-
+using dlap_test::run;
 using dlap_test::temp_dir;
 
 /// The faces of an ASCII PLY written by dlap: the centroid of each face's vertices and the

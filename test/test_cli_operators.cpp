@@ -69,8 +69,7 @@ TEST(CliOperators, BadOperatorRequestsAreRejected) {
 }
 
 TEST(CliOperators, ComparisonStudyWritesTablesAndRates) {
-  const fs::path dir = fs::temp_directory_path() / ("dlap_cli_e2_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = dlap_test::temp_dir("cli_e2");
   auto j = json("study comparison --h-list 0.2,0.15,0.1 --operators lh,cot,mesh-p --c 0.1 --no-plot --out " +
                       dir.string());
   EXPECT_EQ(j["rows"], 27);  // 3 h x 3 operators x 3 functions

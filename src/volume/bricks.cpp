@@ -13,9 +13,9 @@ namespace dlap {
 std::vector<Brick> make_bricks(const Lattice_point& lower, const std::array<int, 3>& dims, int brick,
                                const std::array<int, 3>& halo) {
   if (brick < 1) throw Input_error("bricks: the brick size must be at least one voxel (got " + std::to_string(brick) + ")");
-  for (int a = 0; a < 3; ++a) {
-    if (dims[std::size_t(a)] < 1) throw Input_error("bricks: the volume's dimensions must be positive");
-    if (halo[std::size_t(a)] < 0) throw Input_error("bricks: the halo cannot be negative");
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (dims[a] < 1) throw Input_error("bricks: the volume's dimensions must be positive");
+    if (halo[a] < 0) throw Input_error("bricks: the halo cannot be negative");
   }
   std::array<int, 3> count{};
   for (std::size_t a = 0; a < 3; ++a) count[a] = (dims[a] + brick - 1) / brick;

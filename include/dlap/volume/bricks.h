@@ -38,9 +38,8 @@ struct Brick {
 
   /// True when `voxel` is in the owned box.
   bool owns(const Lattice_point& voxel) const {
-    for (int a = 0; a < 3; ++a)
-      if (voxel[std::size_t(a)] < lower[std::size_t(a)] || voxel[std::size_t(a)] >= lower[std::size_t(a)] + dims[std::size_t(a)])
-        return false;
+    for (std::size_t a = 0; a < 3; ++a)
+      if (voxel[a] < lower[a] || voxel[a] >= lower[a] + dims[a]) return false;
     return true;
   }
   /// True when the brick owns the surfel: its inside voxel is in the owned box.
