@@ -192,6 +192,22 @@ if(DLAP_BUILD_APPS)
   dlap_use_cpu_flags(dlap_cli)
   dlap_reuse_precompiled(dlap_cli dlap_experiments)
   dlap_unity_build(dlap_cli 8)
+  # MPI (issue #20): `mpirun -np P dlap curvature` shares slabs among the ranks; only
+  # apps/processes.cpp sees MPI, the rest of the tool and the library never do.
+  option(DLAP_WITH_MPI "Share dlap curvature's slabs among MPI ranks when MPI is found" ON)
+  if(DLAP_WITH_MPI)
+    find_package(MPI COMPONENTS CXX QUIET)
+  endif()
+  if(DLAP_WITH_MPI AND MPI_CXX_FOUND)
+    message(STATUS "dlap: MPI ${MPI_CXX_VERSION}: mpirun -np P dlap curvature shares slabs (${MPIEXEC_EXECUTABLE})")
+    target_link_libraries(dlap_cli PRIVATE MPI::MPI_CXX)
+    set_source_files_properties(apps/processes.cpp PROPERTIES COMPILE_DEFINITIONS DLAP_WITH_MPI SKIP_UNITY_BUILD_INCLUSION ON
+                                SKIP_PRECOMPILE_HEADERS ON)
+    set(DLAP_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+  else()
+    message(STATUS "dlap: MPI off or not found: dlap runs as one process (libopenmpi-dev brings MPI)")
+    set(DLAP_MPIEXEC "")
+  endif()
   install(TARGETS dlap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

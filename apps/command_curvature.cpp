@@ -2,7 +2,10 @@
 // as a face property of a PLY surface; compared with the true H(ξ(ṡ)) for implicit shapes.
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <numeric>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -10,9 +13,17 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/io/mesh_output.h"
+#include "dlap/io/slab_ply.h"
+#include "dlap/operators/heat_laplacian.h"
+#include "dlap/applications/mean_curvature.h"
+#include "dlap/support/resources.h"
+#include "dlap/support/scale_rules.h"
+#include "dlap/volume/bricks.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
+#include "processes.h"
 #include "reports.h"
+#include "slabs.h"
 
 namespace dlap::cli {
 namespace {
@@ -27,6 +38,7 @@ struct Curvature_command {
   std::string estimator = "lh";
   std::string normals = "ii";
   std::string kernel_coherence = "auto";  // lh: auto (within kernel_coherence_budget_seconds), on, off
+  std::string brick = "auto";             // --brick: auto, off or voxel layers per slab
   bool ascii = false;
 
   int run() const {
@@ -42,30 +54,114 @@ struct Curvature_command {
     Loaded_input in = load_input(input, progress);
     if (normals == "true" && !in.shape && !in.mesh)
       throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
+    Slab_plan plan;
+    plan.reason = "--brick off";
+    const std::string refusal = slab_refusal(in.volume);
+    if (brick != "auto" && brick != "off" && !refusal.empty()) throw Input_error("--brick " + brick + ": " + refusal);
+    if (brick != "off" && refusal.empty()) {
+      const double h = in.volume.h();
+      const Layer_counts counts(in.volume);
+      const double L = chosen_length_scale(input, volume_to_area_length(counts.total_voxels(), counts.total_surfels(), h), h);
+      const int halo = slab_halo(flags.resolve(h, L), h);
+      bool coherence_off = false;  // auto: checked only when slabs with room for the check are fine
+      try {
+        plan = plan_slabs(in.volume, counts, brick, halo, slab_bytes_per_surfel(estimator, kernel_coherence));
+      } catch (const Resource_error& refused) {
+        if (estimator != "lh" || kernel_coherence != "auto") throw;
+        plan = plan_slabs(in.volume, counts, brick, halo, slab_bytes_per_surfel(estimator, "off"));
+        coherence_off = true;
+      }
+      // Every rank computes the slabs rank 0 planned.
+      if (const int thickness = broadcast_from_rank_0(plan.thickness); thickness != plan.thickness) {
+        plan.thickness = thickness;
+        plan.slabs = thickness > 0 ? make_slabs(in.volume.lower(), in.volume.dims(), thickness, plan.halo) : std::vector<Brick>{};
+      }
+      if (!plan.slabs.empty()) return run_in_slabs(in, plan, coherence_off, progress);
+    } else if (!refusal.empty()) {
+      plan.reason = "no slabs: " + refusal;
+    }
+    if (processes().rank != 0) return 0;  // one surface, computed by rank 0
     Digital_surface surface(std::move(in.volume), surface_options(input));
     Surface_mesh& mesh = surface.mesh();  // carries the output face properties
     const std::size_t n = surface.number_of_surfels();
     progress.step("built the digital surface: " + std::to_string(n) + " surfels");
-    const double h = surface.sampling_step();
+    nlohmann::json summary = start_summary(in, surface.sampling_step(), n);
+    report_slab_plan(summary, plan);
+    if (processes().distributed())
+      add_warning(summary, "one surface, no slabs: ranks 1 to " + std::to_string(processes().size - 1) +
+                               " had nothing to do (--brick N shares slabs of N layers among the ranks)");
+    const Mean_curvature_parameters parameters =
+        flags.resolve(surface.sampling_step(), report_length_scale(summary, input, surface));
+    const double start = progress.seconds();
+    const Estimate e = estimate(surface, in, parameters, kernel_coherence_choice(), progress);
+    summary.update(e.report);
+    if (estimator == "lh") report_kernel_coherence(summary, n, kernel_coherence);
+    report_normals(summary, surface);
+    report_radii(summary, surface.sampling_step(), largest_extent(surface));
+    finish_timing(summary, progress, start);
+    add_truth(surface, in);
+    const Owned_values values = owned_values(mesh, 0, n);
+    add_values(summary, values, in.shape != nullptr);
+    if (!output.output.empty()) {
+      write_mesh(output.output, mesh, ascii, output_comment(in));
+      summary["output"] = output.output;
+      progress.step("wrote " + output.output);
+    }
+    print_summary(summary, output);
+    return 0;
+  }
+
+ private:
+  // What estimate() gives besides the face properties: the estimator's report.
+  struct Estimate {
+    nlohmann::json report;
+  };
+  // Sums over a run of faces (the owned ones of a slab, or all).
+  struct Owned_values {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    double linf = 0, error_sum = 0, truth_sum = 0;
+    std::size_t faces = 0, massless = 0, incoherent = 0;
+    double least_coherence = 1.0;
+    void add(const Owned_values& o) {
+      lo = std::min(lo, o.lo), hi = std::max(hi, o.hi), linf = std::max(linf, o.linf);
+      error_sum += o.error_sum, truth_sum += o.truth_sum, faces += o.faces, massless += o.massless;
+      incoherent += o.incoherent, least_coherence = std::min(least_coherence, o.least_coherence);
+    }
+  };
+
+  std::optional<bool> kernel_coherence_choice() const {
+    if (estimator != "lh" || kernel_coherence == "auto") return std::nullopt;
+    return kernel_coherence == "on";
+  }
+
+  std::string output_comment(const Loaded_input& in) const { return "dlap curvature (" + estimator + "): " + in.description; }
+
+  nlohmann::json start_summary(const Loaded_input& in, double h, std::size_t n) const {
     nlohmann::json summary = {{"input", in.description}, {"h", h}, {"surfels", n}, {"estimator", estimator},
                               {"normals", normals}};
     report_input_geometry(summary, in);
-    const Mean_curvature_parameters parameters = flags.resolve(h, report_length_scale(summary, input, surface));
     if (!in.shape && !in.mesh)
       summary["units"] = !in.length_unit.empty() ? "1/" + in.length_unit + " (the file's unit)"
                          : h == 1 ? std::string("1/voxel (the file gives no voxel size; --spacing sets one)")
                                   : "1/length, in the unit of the voxel size h = " + nlohmann::json(h).dump();
+    return summary;
+  }
 
+  // The normals, then Ĥ of the estimator into the face property f:mean_curvature (with
+  // f:ii_mean_curvature, f:kernel_coherence, f:truth and f:error where they apply).
+  Estimate estimate(Digital_surface& surface, const Loaded_input& in, const Mean_curvature_parameters& parameters,
+                    std::optional<bool> coherence, const Progress& progress) const {
+    Surface_mesh& mesh = surface.mesh();
+    Estimate e;
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II at
     // their radius (K = 1.5 by default; the ii estimator's own default is K = 2).
-    const double start = progress.seconds();
     if (normals == "ii") {
       Named_parameters ii = parameters::length_scale(*parameters.length_scale);
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
       auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
       auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
       const II_summary s = estimate_ii_normals(surface, ii_normals, ii_map, ii.callback(progress.percent("II normals")));
-      summary["ii_radius"] = s.radius;
+      e.report["ii_radius"] = s.radius;
       surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
       mesh.remove_property_map(ii_normals);
     } else {
@@ -79,18 +175,71 @@ struct Curvature_command {
     Mean_curvature_parameters with_ii = parameters;
     if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second && parameters.radius_k)
       with_ii.ii_mean_curvature = ii_map.first;
-    if (estimator == "lh" && kernel_coherence != "auto") with_ii.kernel_coherence = kernel_coherence == "on";
-    if (estimator == "lh" && kernel_coherence != "off")
+    if (estimator == "lh") with_ii.kernel_coherence = coherence;
+    if (estimator == "lh" && coherence != false)
       with_ii.kernel_coherence_map = mesh.add_property_map<Face_index, double>("f:kernel_coherence").first;
-    add_report(summary, estimate_mean_curvature(estimator, surface, with_ii, H));
-    if (estimator == "lh") report_kernel_coherence(summary, n, kernel_coherence);
-    if (with_ii.kernel_coherence_map && !summary["kernel_coherence_checked"].get<bool>())
+    add_report(e.report, estimate_mean_curvature(estimator, surface, with_ii, H));
+    if (with_ii.kernel_coherence_map && !e.report["kernel_coherence_checked"].get<bool>())
       mesh.remove_property_map(*with_ii.kernel_coherence_map);
-    report_normals(summary, surface);
-    if (summary.contains("ii_radius")) report_radius(summary, "the II radius R", summary["ii_radius"].get<double>(), surface);
+    // Ĥ_II comes for free with the II normals: kept in the output for comparison, except where
+    // it is the estimate itself (then it is mean_curvature).
+    if (estimator == "ii" || normals != "ii")
+      if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
+        mesh.remove_property_map(ii_map.first);
+    return e;
+  }
+
+  // The true H and the error of the estimate as face properties f:truth and f:error (implicit shapes).
+  static void add_truth(Digital_surface& surface, const Loaded_input& in) {
+    if (!in.shape) return;
+    Surface_mesh& mesh = surface.mesh();
+    mean_curvature_error(surface, *in.shape, mesh.property_map<Face_index, double>("f:mean_curvature").first,
+                         mesh.add_property_map<Face_index, double>("f:truth").first,
+                         mesh.add_property_map<Face_index, double>("f:error").first);
+  }
+
+  // Extremes of Ĥ, errors against the truth, massless and incoherent surfels over faces [f0, f1).
+  Owned_values owned_values(const Surface_mesh& mesh, std::size_t f0, std::size_t f1) const {
+    Owned_values v;
+    const auto H = mesh.property_map<Face_index, double>("f:mean_curvature").first;
+    const auto truth = mesh.property_map<Face_index, double>("f:truth");
+    const auto mu = mesh.property_map<Face_index, double>("f:mu");
+    const auto coherence = mesh.property_map<Face_index, double>("f:kernel_coherence");
+    for (std::size_t i = f0; i < f1; ++i) {
+      const Face_index f{Surface_mesh::size_type(i)};
+      if (!std::isfinite(H[f])) throw Error("the " + estimator + " estimate is not finite at surfel " + std::to_string(i));
+      v.lo = std::min(v.lo, H[f]), v.hi = std::max(v.hi, H[f]);
+      if (truth.second) {
+        const double error = std::abs(H[f] - truth.first[f]);
+        v.linf = std::max(v.linf, error), v.error_sum += error, v.truth_sum += std::abs(truth.first[f]);
+      }
+      if (mu.second) v.massless += mu.first[f] == 0.0 ? 1 : 0;
+      if (coherence.second) {
+        v.incoherent += coherence.first[f] < least_kernel_coherence ? 1 : 0;
+        v.least_coherence = std::min(v.least_coherence, coherence.first[f]);
+      }
+    }
+    v.faces = f1 - f0;
+    return v;
+  }
+
+  void add_values(nlohmann::json& summary, const Owned_values& v, bool has_truth) const {
+    summary["min"] = v.lo;
+    summary["max"] = v.hi;
+    if (has_truth && v.faces > 0) {
+      summary["linf"] = v.linf;
+      const double mean = v.error_sum / double(v.faces), mean_abs_truth = v.truth_sum / double(v.faces);
+      summary["mean_error"] = mean;
+      summary["mean_abs_truth"] = mean_abs_truth;
+      if (mean_abs_truth > 0) summary["relative_mean_error"] = mean / mean_abs_truth;
+    }
+  }
+
+  void report_radii(nlohmann::json& summary, double h, double extent) const {
+    if (summary.contains("ii_radius")) report_radius(summary, "the II radius R", summary["ii_radius"].get<double>(), h, extent);
     if (estimator == "lh") report_heat_kernel(summary, "lh", summary["t"].get<double>(), h);
     for (const char* key : {"radius", "r"})
-      if (summary.contains(key)) report_radius(summary, "the " + estimator + " radius", summary[key].get<double>(), surface);
+      if (summary.contains(key)) report_radius(summary, "the " + estimator + " radius", summary[key].get<double>(), h, extent);
     if (estimator == "cnc" || estimator == "icnc") {
       const auto degenerate = summary["degenerate_balls"].get<std::size_t>(), small = summary["small_area_balls"].get<std::size_t>();
       if (degenerate > 0)
@@ -106,40 +255,177 @@ struct Curvature_command {
         add_warning(summary, std::to_string(summary["failures"].get<std::size_t>()) +
                                  " surfels: the jet fit failed (Ĥ = 0 there)");
     }
+  }
+
+  void finish_timing(nlohmann::json& summary, const Progress& progress, double start) const {
     const double seconds = progress.seconds() - start;
     summary["seconds"] = seconds;
     progress.step("estimated the mean curvature (" + estimator + ") in " + std::to_string(seconds) + " s");
+  }
 
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (Face_index f : mesh.faces()) {
-      if (!std::isfinite(H[f])) throw Error("the " + estimator + " estimate is not finite at surfel " + std::to_string(std::size_t(f)));
-      lo = std::min(lo, H[f]), hi = std::max(hi, H[f]);
+  // The layers a slab reads beyond those it owns: the reach of every estimate of an owned
+  // surfel (normals' radius, then the estimator's radius or L_h's reach) in voxels, + 2.
+  int slab_halo(const Mean_curvature_parameters& p, double h) const {
+    const double L = *p.length_scale;
+    const double normal_radius =
+        normals == "ii" ? scaled_radius(p.radius_k.value_or(Scale_rule_defaults::ii_normal_radius_k), h, L) : 0.0;
+    double reach = normal_radius, t = 0;
+    if (estimator == "lh") {
+      Named_parameters np = parameters::length_scale(L);
+      if (p.t) np = np.t(*p.t);
+      if (p.c) np = np.t_coefficient(*p.c);
+      if (p.alpha) np = np.alpha(*p.alpha);
+      t = heat_kernel_time(h, np);
+    } else if (estimator == "ii") {
+      reach = std::max(reach, scaled_radius(p.radius_k.value_or(Scale_rule_defaults::ii_radius_k), h, L));
+    } else {  // cnc, icnc: the ball, holding surfels with their normals
+      reach += p.radius ? *p.radius : scaled_radius(Scale_rule_defaults::radius_k, h, L);
     }
-    summary["min"] = lo;
-    summary["max"] = hi;
-    if (in.shape) {
-      const Mean_curvature_error e =
-          mean_curvature_error(surface, *in.shape, H, mesh.add_property_map<Face_index, double>("f:truth").first,
-                               mesh.add_property_map<Face_index, double>("f:error").first);
-      summary["linf"] = e.linf;
-      summary["mean_error"] = e.mean;
-      summary["mean_abs_truth"] = e.mean_abs_truth;
-      if (e.mean_abs_truth > 0) summary["relative_mean_error"] = e.mean / e.mean_abs_truth;
-    }
-    // Ĥ_II comes for free with the II normals: kept in the output for comparison, except where
-    // it is the estimate itself (then it is mean_curvature).
-    if (estimator == "ii" || normals != "ii")
-      if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second)
-        mesh.remove_property_map(ii_map.first);
-    if (!output.output.empty()) {
-      write_mesh(output.output, mesh, ascii, "dlap curvature (" + estimator + "): " + in.description);
-      summary["output"] = output.output;
-      progress.step("wrote " + output.output);
-    }
-    print_summary(summary, output);
-    return 0;
+    return std::max(3, brick_halo_voxels(reach, t, {h, h, h})[2]);
+  }
+
+  // `coherence_off`: --kernel-coherence auto, and slabs with room for the check were refused.
+  int run_in_slabs(Loaded_input& in, const Slab_plan& plan, bool coherence_off, const Progress& progress) const;
+
+  // Why this run cannot be computed in slabs (empty: it can).
+  std::string slab_refusal(const Binary_volume<>& volume) const {
+    if (estimator == "jet") return "--estimator jet cannot be computed in slabs (its fit widens to the nearest centroids, beyond any halo)";
+    if (estimator == "rloc") return "--estimator rloc cannot be computed in slabs (L_R-LOC runs on the dual triangulation of the whole surface)";
+    if (!volume.is_isotropic()) return "slabs need cubic voxels (--resample makes them)";
+    return {};
+  }
+
+  // What a rank sends rank 0 with a slab's records: its sums and the layout of its records.
+  static std::string slab_text(const Owned_values& v, std::size_t fallbacks, const Ply_slab_layout& layout) {
+    const nlohmann::json text = {{"lo", v.lo}, {"hi", v.hi}, {"linf", v.linf}, {"error_sum", v.error_sum},
+                                 {"truth_sum", v.truth_sum}, {"faces", v.faces}, {"massless", v.massless},
+                                 {"incoherent", v.incoherent}, {"least_coherence", v.least_coherence},
+                                 {"fallbacks", fallbacks}, {"header", layout.header},
+                                 {"vertex_record", layout.vertex_record}, {"face_record", layout.face_record},
+                                 {"first_vertex", layout.first_vertex}, {"vertices", layout.vertices},
+                                 {"first_face", layout.first_face}, {"slab_faces", layout.faces},
+                                 {"slab_vertices", layout.slab_vertices}};
+    return text.dump();
+  }
+  static Owned_values values_of(const nlohmann::json& t) {
+    Owned_values v;
+    v.lo = t["lo"], v.hi = t["hi"], v.linf = t["linf"], v.error_sum = t["error_sum"], v.truth_sum = t["truth_sum"];
+    v.faces = t["faces"], v.massless = t["massless"], v.incoherent = t["incoherent"], v.least_coherence = t["least_coherence"];
+    return v;
+  }
+  static Ply_slab_layout layout_of(const nlohmann::json& t) {
+    Ply_slab_layout l;
+    l.header = t["header"], l.vertex_record = t["vertex_record"], l.face_record = t["face_record"];
+    l.first_vertex = t["first_vertex"], l.vertices = t["vertices"], l.first_face = t["first_face"];
+    l.faces = t["slab_faces"], l.slab_vertices = t["slab_vertices"];
+    return l;
   }
 };
+
+int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, bool coherence_off,
+                                    const Progress& progress) const {
+  if (ascii) throw Input_error("--ascii: slabs (--brick) write binary PLY only");
+  const Processes& ranks = processes();
+  const bool writes = ranks.rank == 0;  // rank 0 gathers, writes and reports
+  const double h = in.volume.h();
+  nlohmann::json summary = start_summary(in, h, plan.surfels);
+  const double L = report_length_scale(summary, input, volume_to_area_length(plan.voxels, plan.surfels, h), h);
+  const Mean_curvature_parameters parameters = flags.resolve(h, L);
+  report_slab_plan(summary, plan);
+  summary["processes"] = ranks.size;
+  progress.step("computing " + std::to_string(plan.surfels) + " surfels in " + std::to_string(plan.slabs.size()) +
+                " slabs of " + std::to_string(plan.thickness) + " voxel layers (halo " + std::to_string(plan.halo) +
+                (ranks.distributed() ? ", on " + std::to_string(ranks.size) + " processes" : std::string()) +
+                "): " + plan.reason);
+  const Progress quiet(true);
+  std::optional<Ply_slab_writer> writer;
+  if (writes && !output.output.empty()) writer.emplace(output.output);
+  std::optional<bool> coherence = coherence_off ? std::optional<bool>(false) : kernel_coherence_choice();
+  if (coherence_off)
+    add_warning(summary, "lh: the kernel's coherence was not checked: the thinner slabs that leave memory for it would "
+                         "compute more than " + number_text(max_slab_work) + " times the surface; --kernel-coherence on "
+                         "checks it anyway (with --brick N)");
+  Owned_values values;
+  Normals_info normals_info;
+  std::size_t fallbacks = 0;
+  const double start = progress.seconds();
+  for (std::size_t i = 0; i < plan.slabs.size(); ++i) {
+    const int owner = int(i % std::size_t(ranks.size));  // static, round robin
+    if (owner == ranks.rank) {
+      const Brick& slab = plan.slabs[i];
+      Digital_surface surface(brick_volume(in.volume, slab), surface_options(input));
+      const auto [f0, f1] = slab_owned_faces(surface, slab);
+      const std::size_t read = surface.number_of_surfels();
+      Estimate e = estimate(surface, in, parameters, coherence, quiet);
+      if (estimator == "lh" && !coherence) {
+        // auto: the whole surface's choice, from this first slab's estimate scaled to the whole.
+        const double whole = e.report["kernel_coherence_estimated_seconds"].get<double>() * double(plan.surfels) /
+                             double(std::max<std::size_t>(1, read));
+        coherence = whole <= kernel_coherence_budget_seconds;
+        if (*coherence != e.report["kernel_coherence_checked"].get<bool>()) {
+          surface = Digital_surface(brick_volume(in.volume, slab), surface_options(input));
+          e = estimate(surface, in, parameters, coherence, quiet);
+        }
+        e.report["kernel_coherence_estimated_seconds"] = whole;
+      }
+      add_truth(surface, in);
+      if (i == 0) {
+        summary.update(e.report);
+        normals_info = surface.normals_info();
+      }
+      const Owned_values mine = owned_values(surface.mesh(), f0, f1);
+      const std::size_t slab_fallbacks = surface.normals_info().fallbacks;
+      std::optional<Ply_slab_part> part;
+      if (!output.output.empty()) part.emplace(surface.mesh(), f0, f1, output_comment(in), output.output);
+      surface = Digital_surface();
+      release_free_memory();  // the next slab's checks see the memory this one freed as free
+      if (writes) {
+        values.add(mine);
+        fallbacks += slab_fallbacks;
+        if (part) writer->append(*part);
+      } else {
+        const Ply_slab_layout layout = part ? part->layout() : Ply_slab_layout{};
+        send_slab(slab_text(mine, slab_fallbacks, layout), layout.owned_bytes(),
+                  part ? part->owned_reader() : std::function<void(char*, std::size_t)>());
+      }
+      progress.step("slab " + std::to_string(i + 1) + "/" + std::to_string(plan.slabs.size()) + ": " +
+                    std::to_string(f1 - f0) + " surfels (" + std::to_string(read) + " read)");
+    } else if (writes) {
+      const nlohmann::json text = nlohmann::json::parse(receive_slab_text(owner));
+      values.add(values_of(text));
+      fallbacks += text["fallbacks"].get<std::size_t>();
+      if (writer) writer->append(layout_of(text), receive_slab_records(owner));
+      progress.step("slab " + std::to_string(i + 1) + "/" + std::to_string(plan.slabs.size()) + " (rank " +
+                    std::to_string(owner) + "): " + std::to_string(text["faces"].get<std::size_t>()) + " surfels");
+    }
+    // The first slab's choice of the kernel-coherence check holds for every slab, on every rank.
+    if (i == 0 && estimator == "lh" && kernel_coherence == "auto" && !coherence_off)
+      coherence = broadcast_from_rank_0(coherence.value_or(false) ? 1 : 0) == 1;
+  }
+  if (!writes) return 0;
+  if (values.faces != plan.surfels)
+    throw Error("slabs: " + std::to_string(values.faces) + " surfels computed, the volume has " + std::to_string(plan.surfels));
+  for (const char* key : {"incoherent_kernel_surfels", "min_kernel_coherence", "degenerate_balls", "small_area_balls"})
+    summary.erase(key);
+  if (summary.value("kernel_coherence_checked", false)) {
+    summary["incoherent_kernel_surfels"] = values.incoherent;
+    summary["min_kernel_coherence"] = values.least_coherence;
+  }
+  if (estimator == "cnc" || estimator == "icnc") summary["degenerate_balls"] = 0, summary["small_area_balls"] = 0;
+  if (estimator == "lh") report_kernel_coherence(summary, plan.surfels, coherence_off ? "off" : kernel_coherence);
+  report_normal_counts(summary, normals_info, fallbacks, values.massless, plan.surfels);
+  summary["normal_fallbacks_counted_in"] = "the slabs' read boxes (halo surfels counted by each slab reading them)";
+  report_radii(summary, h, largest_extent(in.volume));
+  finish_timing(summary, progress, start);
+  add_values(summary, values, in.shape != nullptr);
+  if (writer) {
+    writer->commit();
+    summary["output"] = output.output;
+    progress.step("wrote " + output.output);
+  }
+  print_summary(summary, output);
+  return 0;
+}
 
 }  // namespace
 
@@ -150,6 +436,7 @@ Command add_curvature_command(CLI::App& app) {
   add_output_options(*sub, command->output,
                      "write the surface (.ply: face properties mean_curvature [ii_mean_curvature kernel_coherence truth error])");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
+  add_brick_option(*sub, command->brick);
   sub->add_option("--estimator", command->estimator, "the estimator:" + registry_help(mean_curvature_estimator_names(), mean_curvature_estimator_description))
       ->check(CLI::IsMember(mean_curvature_estimator_names()))->capture_default_str()->group("Estimator");
   sub->add_option("--normals", command->normals, "normals that orient the estimate (and give μ for lh): ii, true, trivial")

@@ -162,10 +162,14 @@ std::string length_scale_rule(const Input_options& o) {
 }
 
 double chosen_length_scale(const Input_options& o, const Digital_surface& surface) {
+  return chosen_length_scale(o, surface.length_scale(), surface.sampling_step());
+}
+
+double chosen_length_scale(const Input_options& o, double measured, double h) {
   const std::string rule = length_scale_rule(o);
-  if (rule == "auto") return surface.length_scale();
+  if (rule == "auto") return measured;
   if (rule == "article") return 1.0;
-  return *Length_flag{"--length-scale", 1, o.length_scale}.value(surface.sampling_step());
+  return *Length_flag{"--length-scale", 1, o.length_scale}.value(h);
 }
 
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,

@@ -107,6 +107,9 @@ std::string length_scale_rule(const Input_options& options);
 /// auto (the default): surface.length_scale() (3V/A, measured); article: 1 (the article's
 /// rules R = k h^(1/3), t = c h^alpha in the input's units); else a length (NUMBER or NUMBERvox).
 double chosen_length_scale(const Input_options& options, const Digital_surface& surface);
+/// chosen_length_scale with the measured 3V/A given (`measured`, at grid step h): for a
+/// surface computed in slabs, whose L is the whole volume's.
+double chosen_length_scale(const Input_options& options, double measured, double h);
 
 /// The loaded input: the voxel set and, when known, the true surface.
 struct Loaded_input {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "processes.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/interrupt.h"
 #include "inputs.h"
@@ -97,11 +98,19 @@ std::string label_text(double v) {
 
 int run_dlap(const std::vector<std::string>& args, bool allow_each_label);
 
+// Prints an error (rank 0 prints for every rank: the others send theirs to it) and returns `code`.
+int failure(int code, const std::string& kind, const std::string& message) {
+  std::cerr << "dlap: " << kind << message << std::endl;
+  dlap::cli::report_failure(code, message);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   dlap::install_interrupt_handlers();  // SIGINT/SIGTERM: remove temporaries, exit 130/143
-  return run_dlap(std::vector<std::string>(argv, argv + argc), true);
+  dlap::cli::start_processes(&argc, &argv);
+  return dlap::cli::finish_processes(run_dlap(std::vector<std::string>(argv, argv + argc), true));
 }
 
 namespace {
@@ -133,6 +142,9 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
   }
   try {
     check_arguments(app);
+    if (dlap::cli::processes().distributed() && !app.got_subcommand("curvature"))
+      throw dlap::Input_error("under mpirun only dlap curvature shares its work (slabs) among the ranks; run dlap " +
+                              app.get_subcommands().front()->get_name() + " as one process");
     if (const dlap::cli::Input_options* each = allow_each_label ? dlap::cli::each_label_request() : nullptr) {
       const std::vector<double> labels = dlap::cli::image_labels(*each);
       for (std::size_t k = 0; k < labels.size(); ++k) {
@@ -155,17 +167,13 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
     }
     return 1;
   } catch (const dlap::Resource_error& e) {
-    std::cerr << "dlap: error: " << e.what() << std::endl;
-    return 3;
+    return failure(3, "error: ", e.what());
   } catch (const dlap::Input_error& e) {
-    std::cerr << "dlap: error: " << e.what() << std::endl;
-    return 2;
+    return failure(2, "error: ", e.what());
   } catch (const std::bad_alloc&) {
-    std::cerr << "dlap: error: out of memory (set DLAP_MEMORY_LIMIT or use a larger h)" << std::endl;
-    return 3;
+    return failure(3, "error: ", "out of memory (set DLAP_MEMORY_LIMIT or use a larger h)");
   } catch (const std::exception& e) {
-    std::cerr << "dlap: internal error: " << e.what() << std::endl;
-    return 1;
+    return failure(1, "internal error: ", e.what());
   }
 }
 

@@ -11,7 +11,11 @@
 namespace dlap::cli {
 
 double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface) {
-  const double L = chosen_length_scale(options, surface);
+  return report_length_scale(summary, options, surface.length_scale(), surface.sampling_step());
+}
+
+double report_length_scale(nlohmann::json& summary, const Input_options& options, double measured, double h) {
+  const double L = chosen_length_scale(options, measured, h);
   summary["length_scale"] = L;
   summary["length_scale_rule"] = length_scale_rule(options);
   return L;
@@ -34,7 +38,8 @@ std::string percent_of(std::size_t count, std::size_t total) {
   return format(100.0 * double(count) / double(std::max<std::size_t>(1, total))) + " %";
 }
 
-// The largest side of the box of the surface's vertices.
+}  // namespace
+
 double largest_extent(const Digital_surface& surface) {
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
@@ -47,7 +52,20 @@ double largest_extent(const Digital_surface& surface) {
   return extent;
 }
 
-}  // namespace
+double largest_extent(const Binary_volume<>& volume) {
+  const std::array<int, 3> dims = volume.dims();
+  std::array<int, 3> lo{dims[0], dims[1], dims[2]}, hi{-1, -1, -1};
+  for (std::size_t i = 0; i < volume.size(); ++i) {
+    if (!volume.at(i)) continue;
+    const std::array<int, 3> z{int(i % std::size_t(dims[0])), int(i / std::size_t(dims[0]) % std::size_t(dims[1])),
+                               int(i / (std::size_t(dims[0]) * std::size_t(dims[1])))};
+    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], z[k]), hi[k] = std::max(hi[k], z[k]);
+  }
+  double extent = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+    if (hi[k] >= lo[k]) extent = std::max(extent, double(hi[k] - lo[k] + 1) * volume.spacing()[k]);
+  return extent;
+}
 
 void print_warnings(const nlohmann::json& summary) {
   if (!summary.contains("warnings")) return;
@@ -61,14 +79,18 @@ void add_warning(nlohmann::json& summary, const std::string& message) {
 
 void report_normals(nlohmann::json& summary, const Digital_surface& surface) {
   const Normals_info& info = surface.normals_info();
-  const std::size_t n = surface.number_of_surfels();
-  summary["normal_fallbacks"] = info.fallbacks;
-  summary["massless_surfels"] = info.massless;
-  if (info.fallbacks > 0)
-    add_warning(summary, std::to_string(info.fallbacks) + " surfels (" + percent_of(info.fallbacks, n) + ") got their trivial normal: the " +
+  report_normal_counts(summary, info, info.fallbacks, info.massless, surface.number_of_surfels());
+}
+
+void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t fallbacks, std::size_t massless,
+                          std::size_t n) {
+  summary["normal_fallbacks"] = fallbacks;
+  summary["massless_surfels"] = massless;
+  if (fallbacks > 0)
+    add_warning(summary, std::to_string(fallbacks) + " surfels (" + percent_of(fallbacks, n) + ") got their trivial normal: the " +
                              info.estimator + " estimate was degenerate there (radius " + format(info.radius) + ")");
-  if (info.massless > 0)
-    add_warning(summary, std::to_string(info.massless) + " surfels (" + percent_of(info.massless, n) +
+  if (massless > 0)
+    add_warning(summary, std::to_string(massless) + " surfels (" + percent_of(massless, n) +
                              ") have μ = 0 (estimated normal orthogonal to the surfel): they carry no area");
 }
 
@@ -98,11 +120,13 @@ void report_heat_kernel(nlohmann::json& summary, const std::string& what, double
 }
 
 void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface) {
-  const double h = surface.sampling_step();
+  report_radius(summary, what, radius, surface.sampling_step(), largest_extent(surface));
+}
+
+void report_radius(nlohmann::json& summary, const std::string& what, double radius, double h, double extent) {
   if (radius < 2.0 * h)
     add_warning(summary, what + " " + format(radius) + " is " + format(radius / h) +
                              " grid steps (below 2): too few surfels to average the staircase");
-  const double extent = largest_extent(surface);
   if (radius > 0.5 * extent)
     add_warning(summary, what + " " + format(radius) + " is more than half the object's largest extent (" +
                              format(extent) + "): the neighbourhood holds the whole object");

@@ -19,6 +19,8 @@ void print_warnings(const nlohmann::json& summary);
 /// The L of --length-scale (chosen_length_scale), recorded as "length_scale" (a length) and
 /// "length_scale_rule" (auto, article or given). Returns L.
 double report_length_scale(nlohmann::json& summary, const Input_options& options, const Digital_surface& surface);
+/// report_length_scale with the measured 3V/A given (at grid step h).
+double report_length_scale(nlohmann::json& summary, const Input_options& options, double measured, double h);
 
 /// "alpha" and "c" of t = c L^(2-alpha) h^alpha (given or default), unless --t was given.
 void report_heat_kernel_rule(nlohmann::json& summary, const Heat_kernel_flags& flags);
@@ -28,6 +30,9 @@ void add_warning(nlohmann::json& summary, const std::string& message);
 
 /// "normal_fallbacks" and "massless_surfels" of the surface's normals, warned when not 0.
 void report_normals(nlohmann::json& summary, const Digital_surface& surface);
+/// report_normals with the counts given (a surface computed in slabs: the owned surfels').
+void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t fallbacks, std::size_t massless,
+                          std::size_t surfels);
 
 /// lh's kernel coherence (the estimator's report in `summary`): warns about the surfels whose
 /// kernel mixes facing sheets, or that the check was skipped (`asked` "auto" above the limit).
@@ -40,6 +45,12 @@ void report_heat_kernel(nlohmann::json& summary, const std::string& what, double
 /// Warns when a neighbourhood radius (a length) is below 2 grid steps, or above half the
 /// object's largest extent (the ball then holds the whole object).
 void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface);
+/// The largest side of the box of the surface's vertices.
+double largest_extent(const Digital_surface& surface);
+/// The largest side of the box of the volume's inside voxels (the box of its surface's vertices).
+double largest_extent(const Binary_volume<>& volume);
+/// report_radius at grid step h for an object of largest extent `extent`.
+void report_radius(nlohmann::json& summary, const std::string& what, double radius, double h, double extent);
 
 }  // namespace dlap::cli
 

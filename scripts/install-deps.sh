@@ -9,6 +9,7 @@ packages=(
   libmuparser-dev libcli11-dev nlohmann-json3-dev
   libspectra-dev
   libnifti2-dev libtiff-dev libhdf5-dev libteem-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-meshio

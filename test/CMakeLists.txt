@@ -75,7 +75,7 @@ if(TARGET test_cli)
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE DLAP_CLI="$<TARGET_FILE:dlap_cli>"
-                                              DLAP_VERSION_STRING="${PROJECT_VERSION}")
+                                              DLAP_VERSION_STRING="${PROJECT_VERSION}" DLAP_MPIEXEC="${DLAP_MPIEXEC}")
   add_dependencies(test_cli dlap_cli)
 endif()
 

@@ -2,6 +2,7 @@
 #ifndef DLAP_TEST_CLI_RUNNER_H
 #define DLAP_TEST_CLI_RUNNER_H
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,6 +63,25 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+/// A command's exit code and peak resident memory.
+struct Measured {
+  int code;
+  double peak_bytes;  // the child's peak resident set (wait4's ru_maxrss)
+};
+
+/// Runs `command` with /bin/sh in a child of its own and measures its peak resident set.
+inline Measured run_measured(const std::string& command) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, double(usage.ru_maxrss) * 1024.0};
 }
 
 }  // namespace dlap_test

@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <unistd.h>
 #include <set>
 #include <map>
 #include <tuple>
@@ -15,6 +19,8 @@
 #include "dlap/support/errors.h"
 #include "dlap/surface/digital_surface.h"
 #include "dlap/volume/bricks.h"
+#include "dlap/io/mesh_output.h"
+#include "dlap/io/slab_ply.h"
 
 namespace {
 
@@ -159,6 +165,104 @@ TEST(Bricks, NormalsMeasuresAndLhCurvatureOnBricksEqualTheWholeVolume) {
   EXPECT_GT(short_normal, 1e-3);
   std::printf("%zu surfels; max |dH| / max |H|: %.3g with the halo, %.3g with R's alone; max |dn| with 2 voxels: %.3g\n",
               reference.size(), d.H / max_H, short_H / max_H, short_normal);
+}
+
+TEST(Slabs, SpanXAndYAndOwnRunsOfFacesCountedByLayer) {
+  const Binary_volume<> whole = gyroid_sheet(40, 20);
+  const Digital_surface surface(whole);
+  const std::vector<std::size_t> layers = surfels_per_layer(whole);
+  ASSERT_EQ(layers.size(), 40u);
+  std::size_t total = 0;
+  for (std::size_t n : layers) total += n;
+  EXPECT_EQ(total, surface.number_of_surfels());  // counted without the surface, by inside voxel
+  const std::vector<Brick> slabs = make_slabs(whole.lower(), whole.dims(), 7, 4);
+  ASSERT_EQ(slabs.size(), 6u);  // ceil(40 / 7)
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < slabs.size(); ++i) {
+    const Brick& b = slabs[i];
+    EXPECT_EQ(b.dims[0], 40);
+    EXPECT_EQ(b.read_dims[1], 40);
+    EXPECT_EQ(b.lower[2], int(7 * i));
+    EXPECT_EQ(b.read_lower[2], std::max(0, int(7 * i) - 4));
+    EXPECT_EQ(b.read_lower[2] + b.read_dims[2], std::min(40, b.lower[2] + b.dims[2] + 4));
+    const Digital_surface part(brick_volume(whole, b));
+    const auto [f0, f1] = slab_owned_faces(part, b);
+    std::size_t expected = 0;
+    for (int z = b.lower[2]; z < b.lower[2] + b.dims[2]; ++z) expected += layers[std::size_t(z)];
+    EXPECT_EQ(f1 - f0, expected) << "slab " << i;
+    // The owned run is the whole surface's next run, surfel for surfel.
+    const auto mine = part.surfel_map();
+    const auto theirs = surface.surfel_map();
+    for (std::size_t f = f0; f < f1; ++f, ++next)
+      ASSERT_TRUE(mine[Face_index(Surface_mesh::size_type(f))] == theirs[Face_index(Surface_mesh::size_type(next))]);
+  }
+  EXPECT_EQ(next, surface.number_of_surfels());
+  EXPECT_THROW(slab_owned_faces(surface, make_bricks(whole.lower(), whole.dims(), 20, {2, 2, 0})[0]), Input_error);
+  EXPECT_THROW(make_slabs(whole.lower(), whole.dims(), 0, 4), Input_error);
+}
+
+// The file of a surface written slab by slab, each slab's mesh carrying `value` (a function of
+// the surfel alone) as a face property.
+std::string file_contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+template <class Value>
+void add_value(Digital_surface& surface, Value value) {
+  auto map = surface.mesh().add_property_map<Face_index, double>("f:value").first;
+  const auto surfels = surface.surfel_map();
+  for (Face_index f : surface.mesh().faces()) map[f] = value(surfels[f]);
+}
+
+TEST(SlabPly, SlabsWriteTheWholeSurfacesFileByte_for_byte) {
+  const Binary_volume<> whole = gyroid_sheet(40, 20);
+  auto value = [](const Surfel& s) { return s.voxel[0] + 100.0 * s.voxel[1] + 1e4 * s.voxel[2] + 0.25 * s.axis * s.sign; };
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dlap_slab_ply_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Digital_surface surface(whole);
+  add_value(surface, value);
+  write_mesh((dir / "whole.ply").string(), surface.mesh(), false, "slab test");
+  const std::string expected = file_contents((dir / "whole.ply").string());
+  auto bricked = [&](int thickness, int halo) {
+    const std::string path = (dir / ("slabs" + std::to_string(thickness) + "_" + std::to_string(halo) + ".ply")).string();
+    Ply_slab_writer writer(path);
+    for (const Brick& b : make_slabs(whole.lower(), whole.dims(), thickness, halo)) {
+      Digital_surface part(brick_volume(whole, b));
+      add_value(part, value);
+      const auto [f0, f1] = slab_owned_faces(part, b);
+      writer.append(Ply_slab_part(part.mesh(), f0, f1, "slab test", path));
+    }
+    EXPECT_FALSE(std::filesystem::exists(path));  // nothing before commit
+    writer.commit();
+    return file_contents(path);
+  };
+  for (int thickness : {1, 6, 17, 40}) EXPECT_TRUE(bricked(thickness, 3) == expected) << thickness << " layers";
+  // The check can fail: without a halo the cuts add faces on the slabs' tops and bottoms.
+  EXPECT_FALSE(bricked(6, 0) == expected);
+  // Only the temporaries' folder holds the outputs: the scratch files are gone.
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 6u);  // whole.ply and the five slab files
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SlabPly, HeaderParsingRefusesWhatItCannotAssemble) {
+  const std::string quads = "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+                            "property double z\nelement face 6\nproperty list uchar int vertex_indices\nproperty double value\nend_header\n";
+  const Ply_slab_layout layout = parse_ply_slab_header(quads);
+  EXPECT_EQ(layout.vertex_record, 24u);
+  EXPECT_EQ(layout.face_record, 1u + 16u + 8u);
+  EXPECT_EQ(layout.slab_vertices, 8u);
+  std::string ascii = quads;
+  ascii.replace(ascii.find("binary_little_endian"), 20, "ascii");
+  EXPECT_THROW(parse_ply_slab_header(ascii), Error);
+  std::string edges = quads;
+  edges.replace(edges.find("end_header"), 10, "element edge 3\nproperty int vertex1\nend_header");
+  EXPECT_THROW(parse_ply_slab_header(edges), Error);
+  Ply_slab_writer empty((std::filesystem::temp_directory_path() / "dlap_never_written.ply").string());
+  EXPECT_THROW(empty.commit(), Error);
 }
 
 }  // namespace

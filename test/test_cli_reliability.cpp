@@ -208,22 +208,8 @@ TEST_F(CliReliability, OutputsAreTheSameBytesOnOneCoreAndOnAll) {
 
 namespace {
 
-struct Measured {
-  int code;
-  double peak_bytes;  // the child's peak resident set (wait4's ru_maxrss)
-};
-
-Measured run_measured(const std::string& command) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  ::wait4(pid, &status, 0, &usage);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, double(usage.ru_maxrss) * 1024.0};
-}
+using dlap_test::Measured;
+using dlap_test::run_measured;
 
 // DLAP_MEMORY_LIMIT bounds a run's peak, not single allocations: each stage is checked with
 // what the process already holds (issue #16 item 5: `laplace --h 0.005` under 200M peaked at

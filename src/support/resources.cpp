@@ -1,3 +1,6 @@
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include "dlap/support/resources.h"
 
 #include <sys/resource.h>
@@ -87,6 +90,12 @@ std::size_t memory_in_use_bytes() {
   std::fclose(f);
   const long page_size = sysconf(_SC_PAGE_SIZE);
   return read && page_size > 0 ? std::size_t(resident) * std::size_t(page_size) : 0;
+}
+
+void release_free_memory() {
+#if defined(__GLIBC__)
+  ::malloc_trim(0);
+#endif
 }
 
 std::string format_bytes(double bytes) {

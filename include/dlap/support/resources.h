@@ -39,6 +39,11 @@ namespace internal {
 constexpr double surface_bytes_per_surfel = 250.0;
 }  // namespace internal
 
+/// Returns the memory the allocator holds free to the system (glibc's malloc_trim), so that
+/// memory_in_use_bytes() after a large computation counts what is still used, not what the
+/// allocator kept: called between the slabs of a run. A no-op elsewhere.
+void release_free_memory();
+
 /// "1.5 GiB" style formatting for messages.
 std::string format_bytes(double bytes);
 

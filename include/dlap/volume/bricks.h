@@ -21,6 +21,7 @@
 #define DLAP_VOLUME_BRICKS_H
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "dlap/surface/digital_surface.h"
@@ -52,6 +53,24 @@ struct Brick {
 /// or a negative halo.
 std::vector<Brick> make_bricks(const Lattice_point& lower, const std::array<int, 3>& dims, int brick,
                                const std::array<int, 3>& halo);
+
+/// Slabs: the bricks of the box [lower, lower + dims) that span its x and y, `thickness` voxel
+/// layers each along z (the last one thinner), read with `halo` more layers below and above.
+/// A slab's owned surfels are a run of the whole surface's faces, in the same order (faces are
+/// numbered by inside voxel, z slowest): slab_owned_faces(). Throws as make_bricks.
+std::vector<Brick> make_slabs(const Lattice_point& lower, const std::array<int, 3>& dims, int thickness, int halo);
+
+/// The faces [first, second) of `surface` (built from brick_volume(volume, slab)) that the slab
+/// owns. Throws Input_error when `slab` does not span its read box's x and y (not a slab).
+std::pair<std::size_t, std::size_t> slab_owned_faces(const Digital_surface& surface, const Brick& slab);
+
+/// The surfels of each layer z of voxels (z = lower[2] + i), counted by their inside voxel
+/// without building the surface: what a slab of those layers will own.
+std::vector<std::size_t> surfels_per_layer(const Binary_volume<>& volume);
+
+/// The inside voxels of each layer z of voxels: a slab's read box cut below layer z adds that
+/// many surfels (the cut's face), beyond those of surfels_per_layer.
+std::vector<std::size_t> voxels_per_layer(const Binary_volume<>& volume);
 
 /// The halo, in voxels per axis, that makes a brick's II normals (radius `ii_radius`), measures
 /// and L_h at time `t` (reach heat_kernel_cutoff(t, epsilon)) those of the whole volume:

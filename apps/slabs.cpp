@@ -1,0 +1,148 @@
+#include "slabs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
+
+namespace dlap::cli {
+namespace {
+
+// The surfels of the largest slab of `thickness` layers read with its halo: its layers' own
+// (prefix[k]: the surfels of the layers before k) and the faces its cuts add (the inside voxels
+// of its first and last layers read, unless at the volume's ends).
+std::size_t largest_read(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels, int thickness,
+                         int halo) {
+  const int layers = int(prefix.size()) - 1;
+  std::size_t largest = 0;
+  for (int first = 0; first < layers; first += thickness) {
+    const int lo = std::max(0, first - halo), hi = std::min(layers, first + thickness + halo);
+    const std::size_t cuts = (lo > 0 ? voxels[std::size_t(lo)] : 0) + (hi < layers ? voxels[std::size_t(hi - 1)] : 0);
+    largest = std::max(largest, prefix[std::size_t(hi)] - prefix[std::size_t(lo)] + cuts);
+  }
+  return largest;
+}
+
+// The surfels all slabs of `thickness` layers read, halos included: the work of the run.
+std::size_t total_read(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels, int thickness, int halo) {
+  const int layers = int(prefix.size()) - 1;
+  std::size_t total = 0;
+  for (int first = 0; first < layers; first += thickness) {
+    const int lo = std::max(0, first - halo), hi = std::min(layers, first + thickness + halo);
+    total += prefix[std::size_t(hi)] - prefix[std::size_t(lo)] + (lo > 0 ? voxels[std::size_t(lo)] : 0) +
+             (hi < layers ? voxels[std::size_t(hi - 1)] : 0);
+  }
+  return total;
+}
+
+}  // namespace
+
+double slab_bytes_per_surfel(const std::string& estimator, const std::string& coherence) {
+  // Peak RSS / surfels of whole `dlap curvature` runs on gyroid sheets of 0.34e6 and 1.3e6
+  // surfels and a torus of 0.23e6 (local kernels): lh 354 / 324 B (coherence off), 532 / 458 B
+  // (on); icnc 361 / 408 B; ii 329 B.
+  if (estimator == "lh") return coherence == "off" ? 380.0 : 560.0;
+  if (estimator == "ii") return 360.0;
+  return 440.0;  // cnc, icnc
+}
+
+void add_brick_option(CLI::App& command, std::string& brick) {
+  command.add_option("--brick", brick,
+                     "compute the surface in slabs of N voxel layers (each read with a halo, results equal to the whole "
+                     "volume's): auto (only when the whole surface would not fit DLAP_MEMORY_LIMIT), off, or N")
+      ->capture_default_str()
+      ->group("Memory");
+}
+
+std::size_t Layer_counts::total_surfels() const { return std::accumulate(surfels.begin(), surfels.end(), std::size_t(0)); }
+std::size_t Layer_counts::total_voxels() const { return std::accumulate(voxels.begin(), voxels.end(), std::size_t(0)); }
+
+Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, const std::string& brick, int halo,
+                     double bytes_per_surfel) {
+  int asked = 0;
+  if (brick != "auto" && brick != "off") {
+    std::size_t used = 0;
+    try {
+      asked = std::stoi(brick, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != brick.size() || asked < 1)
+      throw Input_error("--brick: expected auto, off or a positive number of voxel layers, got '" + brick + "'");
+  }
+  Slab_plan plan;
+  plan.halo = halo;
+  plan.bytes_per_surfel = bytes_per_surfel;
+  const std::array<int, 3> dims = volume.dims();
+  plan.layers = dims[2];
+  // The slab's surfels at the peak, and its voxels (the read box's copy, a byte each).
+  // L_h's group of Y planes takes at least 64 MiB, or a quarter of the limit (heat_laplacian.cpp).
+  const double planes = std::min(64.0 * 1024 * 1024, 0.25 * double(memory_limit_bytes()));
+  auto slab_bytes = [&](std::size_t surfels, int read_layers) {
+    return double(surfels) * bytes_per_surfel + double(dims[0]) * double(dims[1]) * double(read_layers) + planes;
+  };
+  const std::vector<std::size_t>& layers = counts.surfels;
+  const std::vector<std::size_t>& voxels = counts.voxels;
+  std::vector<std::size_t> prefix(layers.size() + 1, 0);
+  std::partial_sum(layers.begin(), layers.end(), prefix.begin() + 1);
+  plan.surfels = prefix.back();
+  plan.voxels = counts.total_voxels();
+  // What is in use, rounded up to 16 MiB: the same plan for the same command, whatever the few
+  // MiB a run's start takes (1 process or an MPI rank).
+  const double quantum = 16.0 * 1024 * 1024;
+  plan.memory_left = double(memory_limit_bytes()) - std::ceil(double(memory_in_use_bytes()) / quantum) * quantum;
+  const double whole = slab_bytes(plan.surfels, 0);
+  if (brick == "off" || (brick == "auto" && whole <= plan.memory_left)) {
+    plan.reason = brick == "off" ? "--brick off" : "the whole surface fits the memory limit";
+    return plan;
+  }
+  int thickness = asked;
+  if (brick == "auto") {
+    // The thickest slabs whose largest read box fits.
+    for (thickness = dims[2]; thickness >= 1; --thickness) {
+      const int read = std::min(dims[2], thickness + 2 * halo);
+      if (slab_bytes(largest_read(prefix, voxels, thickness, halo), read) <= plan.memory_left) break;
+    }
+    if (thickness < 1)
+      throw Resource_error("the surface (" + std::to_string(plan.surfels) + " surfels, about " + format_bytes(whole) +
+                           ") does not fit the memory left (" + format_bytes(plan.memory_left) + " of DLAP_MEMORY_LIMIT " +
+                           format_bytes(double(memory_limit_bytes())) + "), nor does one voxel layer with its halo of " +
+                           std::to_string(halo) + " layers (" +
+                           format_bytes(slab_bytes(largest_read(prefix, voxels, 1, halo), std::min(dims[2], 1 + 2 * halo))) +
+                           "): a larger memory limit, a coarser step or smaller radii and t");
+    plan.reason = "the whole surface (" + std::to_string(plan.surfels) + " surfels, about " + format_bytes(whole) +
+                  ") does not fit the memory left (" + format_bytes(plan.memory_left) + ")";
+    // Slabs whose halos make the work several times the surface's are not chosen silently.
+    const double work = double(total_read(prefix, voxels, thickness, halo)) / double(std::max<std::size_t>(1, plan.surfels));
+    if (work > max_slab_work)
+      throw Resource_error(plan.reason + ", and slabs that fit (" + std::to_string(thickness) + " layers, halo " +
+                           std::to_string(halo) + ") would compute " + number_text(work) +
+                           " times the surface (above " + number_text(max_slab_work) +
+                           "): a larger memory limit, smaller radii and t, or --brick N to compute them anyway");
+  } else {
+    plan.reason = "--brick " + brick;
+  }
+  plan.thickness = thickness;
+  plan.largest_read = largest_read(prefix, voxels, thickness, halo);
+  const double largest = slab_bytes(plan.largest_read, std::min(dims[2], thickness + 2 * halo));
+  if (largest > plan.memory_left)
+    throw Resource_error("--brick " + brick + ": the largest slab with its halo of " + std::to_string(halo) + " layers holds " +
+                         std::to_string(plan.largest_read) + " surfels (about " + format_bytes(largest) +
+                         "), above the memory left (" + format_bytes(plan.memory_left) + "): fewer layers per slab");
+  plan.slabs = make_slabs(volume.lower(), dims, thickness, halo);
+  return plan;
+}
+
+void report_slab_plan(nlohmann::json& summary, const Slab_plan& plan) {
+  summary["slabs"] = plan.slabs.size();
+  summary["slab_reason"] = plan.reason;
+  if (plan.layers > 0) summary["volume_layers"] = plan.layers;
+  if (plan.slabs.empty()) return;
+  summary["slab_layers"] = plan.thickness;
+  summary["slab_halo_layers"] = plan.halo;
+  summary["largest_slab_surfels"] = plan.largest_read;
+}
+
+}  // namespace dlap::cli

@@ -1,0 +1,70 @@
+// Surfaces computed in slabs (dlap/volume/bricks.h, dlap/io/slab_ply.h): the --brick flag and
+// the plan of slabs, chosen from the memory limit when the whole surface would not fit.
+#ifndef DLAP_APPS_SLABS_H
+#define DLAP_APPS_SLABS_H
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "dlap/volume/binary_volume.h"
+#include "dlap/volume/bricks.h"
+
+namespace dlap::cli {
+
+/// Peak bytes a surfel of a slab takes while `estimator` computes its curvature (the surface,
+/// normals, μ, the estimator's own arrays, the output's records), with --kernel-coherence
+/// `coherence` for lh (auto: as on, since the first slab may choose it). Measured as peak RSS
+/// over surfels of whole runs (doc/benchmarks.md, "Slabs"), rounded up.
+double slab_bytes_per_surfel(const std::string& estimator, const std::string& coherence);
+
+/// --brick auto refuses slabs whose halos would make the work (the surfels of every slab with
+/// its halo) more than this many times the surface's.
+constexpr double max_slab_work = 4.0;
+
+/// The slabs a command computes, or none (the whole volume at once).
+struct Slab_plan {
+  std::vector<Brick> slabs;          ///< in order of z; empty: the whole volume at once
+  int layers = 0;                    ///< voxel layers of the volume (z)
+  int thickness = 0;                 ///< voxel layers a slab owns
+  int halo = 0;                      ///< voxel layers read below and above
+  std::size_t surfels = 0;           ///< surfels of the whole surface
+  std::size_t voxels = 0;            ///< inside voxels of the whole volume
+  std::size_t largest_read = 0;      ///< surfels of the largest slab with its halo
+  double memory_left = 0;            ///< bytes the limit left when planned
+  double bytes_per_surfel = 0;       ///< the peak model
+  std::string reason;                ///< why slabs (or why not)
+};
+
+/// The surfels and inside voxels of each voxel layer z (surfels_per_layer, voxels_per_layer).
+struct Layer_counts {
+  std::vector<std::size_t> surfels, voxels;
+  explicit Layer_counts(const Binary_volume<>& volume)
+      : surfels(surfels_per_layer(volume)), voxels(voxels_per_layer(volume)) {}
+  /// Surfels of the whole surface.
+  std::size_t total_surfels() const;
+  /// Inside voxels of the whole volume.
+  std::size_t total_voxels() const;
+};
+
+/// Adds --brick (group "Memory") to `command`.
+void add_brick_option(CLI::App& command, std::string& brick);
+
+/// The plan for `brick` ("auto": slabs only when the whole surface would not fit the memory
+/// left; "off": never; N: slabs of N voxel layers) with a halo of `halo` layers, a surfel
+/// taking `bytes_per_surfel` at the peak. Throws Input_error for another value, Resource_error
+/// when even one layer with its halo does not fit, or (auto) when the slabs that fit would
+/// compute more than max_slab_work times the surface.
+Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, const std::string& brick, int halo,
+                     double bytes_per_surfel);
+
+/// Records the plan in a summary: "slabs" (count), "volume_layers", "slab_layers", "slab_halo_layers",
+/// "largest_slab_surfels" and "slab_reason".
+void report_slab_plan(nlohmann::json& summary, const Slab_plan& plan);
+
+}  // namespace dlap::cli
+
+#endif

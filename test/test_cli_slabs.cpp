@@ -1,0 +1,254 @@
+// dlap curvature in slabs (--brick, issue #20): the file of a bricked run is the whole volume's,
+// face by face, and a run whose surface does not fit DLAP_MEMORY_LIMIT is computed in slabs
+// with its measured peak below the limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+#include <string>
+#include <unistd.h>
+#include <cstdlib>
+#include <iterator>
+
+#include "cli_runner.h"
+
+namespace {
+
+using dlap_test::json;
+using dlap_test::run;
+using dlap_test::run_measured;
+// A binary PLY of vertices (x, y, z and scalar properties) and faces (an index list and scalar
+// properties), read here on its own: the properties by name, as doubles.
+struct Ply {
+  std::size_t vertices = 0, faces = 0;
+  std::map<std::string, std::vector<double>> vertex, face;  // property name -> values
+  std::vector<std::vector<std::int32_t>> polygons;
+};
+
+Ply read_ply(const std::string& path) {
+  Ply ply;
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line, element;
+  std::vector<std::pair<std::string, std::string>> vertex_types, face_types;  // (type, name)
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string word, type, name;
+    words >> word;
+    if (word == "element") words >> element >> (element == "vertex" ? ply.vertices : ply.faces);
+    if (word == "property") {
+      words >> type;
+      if (type == "list") words >> type >> type;  // uchar int: the list, read below
+      words >> name;
+      (element == "vertex" ? vertex_types : face_types).push_back({type, name});
+    }
+  }
+  auto scalar = [&](const std::string& type) {
+    if (type == "double") { double v; in.read(reinterpret_cast<char*>(&v), 8); return v; }
+    if (type == "float") { float v; in.read(reinterpret_cast<char*>(&v), 4); return double(v); }
+    if (type == "int") { std::int32_t v; in.read(reinterpret_cast<char*>(&v), 4); return double(v); }
+    ADD_FAILURE() << "type " << type;
+    return 0.0;
+  };
+  for (std::size_t i = 0; i < ply.vertices && in; ++i)
+    for (const auto& [type, name] : vertex_types) ply.vertex[name].push_back(scalar(type));
+  for (std::size_t i = 0; i < ply.faces && in; ++i)
+    for (const auto& [type, name] : face_types) {
+      if (name != "vertex_indices") {
+        ply.face[name].push_back(scalar(type));
+        continue;
+      }
+      unsigned char count = 0;
+      in.read(reinterpret_cast<char*>(&count), 1);
+      std::vector<std::int32_t> polygon(count);
+      in.read(reinterpret_cast<char*>(polygon.data()), 4 * std::streamsize(count));
+      ply.polygons.push_back(polygon);
+    }
+  EXPECT_TRUE(in.good() && in.peek() == EOF) << path << ": not the size its header says";
+  return ply;
+}
+
+// The largest difference of face property `name` between two files of the same faces, and the
+// largest magnitude in `a` (a test failure when a file lacks it).
+std::pair<double, double> face_difference(const Ply& a, const Ply& b, const std::string& name) {
+  const bool found = a.face.count(name) && b.face.count(name);
+  EXPECT_TRUE(found) << name;
+  if (!found) return {0, 0};
+  double difference = 0, largest = 0;
+  for (std::size_t f = 0; f < a.faces; ++f)
+    difference = std::max(difference, std::abs(a.face.at(name)[f] - b.face.at(name)[f])), largest = std::max(largest, std::abs(a.face.at(name)[f]));
+  return {difference, largest};
+}
+
+// The same vertices (positions, in order), faces (vertex numbers, in order) and properties.
+void expect_same_mesh(const Ply& a, const Ply& b, const std::string& what) {
+  EXPECT_GT(a.faces, 1000u) << what;
+  EXPECT_EQ(a.vertices, b.vertices) << what;
+  EXPECT_EQ(a.faces, b.faces) << what;
+  EXPECT_TRUE(a.vertex == b.vertex) << what;
+  EXPECT_TRUE(a.polygons == b.polygons) << what;
+  std::vector<std::string> names_a, names_b;
+  for (const auto& [name, values] : a.face) names_a.push_back(name);
+  for (const auto& [name, values] : b.face) names_b.push_back(name);
+  EXPECT_EQ(names_a, names_b) << what;
+}
+
+class CliSlabs : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = dlap_test::temp_dir("slabs"); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
+
+// The aluminium foam of data/ (thin struts and pores; t = 2 voxel², reach 17 voxels) and a torus
+// with its true curvature (the default t): slabs of 5 and 9 layers cut through struts and tube.
+const std::string foam = "--input " + std::string(DLAP_DATA_DIR) + "/Al.100.vol --t 2vox2";
+const std::string torus = "--shape torus --h 0.04";
+// A long ellipsoid along z with its truth, large enough for a memory limit to force slabs.
+const std::string ellipsoid = "--shape ellipsoid --semi-axes 0.2,0.2,3 --h 0.005 --t 2vox2 --radius-k 0.5";
+
+TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
+  for (const std::string& input : {foam, torus})
+    for (const std::string estimator : {"lh", "icnc"}) {
+      if (input == foam && estimator == "icnc") continue;  // the torus has it
+      const std::string base = "curvature " + input + " --estimator " + estimator + " -q ";
+      const nlohmann::json whole = json(base + "--brick off -o " + path("whole.ply"));
+      const Ply reference = read_ply(path("whole.ply"));
+      EXPECT_EQ(whole["slabs"], 0);
+      for (int layers : {5, 9}) {
+        const std::string what = input + " " + estimator + " --brick " + std::to_string(layers);
+        const nlohmann::json bricked = json(base + "--brick " + std::to_string(layers) + " -o " + path("slabs.ply"));
+        EXPECT_EQ(bricked["slabs"].get<int>(), (bricked["volume_layers"].get<int>() + layers - 1) / layers) << what;
+        EXPECT_EQ(bricked["surfels"], whole["surfels"]) << what;
+        EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << what;  // the whole volume's L, not a slab's
+        const Ply slabs = read_ply(path("slabs.ply"));
+        expect_same_mesh(reference, slabs, what);
+        // Ĥ to rounding (L_h's sums run over another lattice), the truth and its II part exactly.
+        const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
+        EXPECT_GT(maxH, 0.1) << what;
+        EXPECT_LE(dH, 1e-12 * maxH) << what;
+        EXPECT_EQ(face_difference(reference, slabs, "ii_mean_curvature").first, 0.0) << what;
+        if (input == torus) {
+          EXPECT_EQ(face_difference(reference, slabs, "truth").first, 0.0) << what;
+          EXPECT_NEAR(bricked["mean_error"].get<double>(), whole["mean_error"].get<double>(), 1e-12) << what;
+          EXPECT_EQ(bricked["linf"], whole["linf"]) << what;
+        }
+      }
+    }
+}
+
+TEST_F(CliSlabs, ARunThatDoesNotFitTheLimitIsComputedInSlabsBelowIt) {
+  const double MiB = 1024.0 * 1024.0;
+  const std::string base = std::string(DLAP_CLI) + " curvature " + ellipsoid + " --json -o ";
+  const dlap_test::Measured start = run_measured(std::string(DLAP_CLI) + " surface --shape sphere --h 0.5 -q > /dev/null 2>&1");
+  if (start.peak_bytes > 40 * MiB) GTEST_SKIP() << "the tool starts at " << start.peak_bytes / MiB << " MiB";
+  const dlap_test::Measured whole = run_measured(base + path("whole.ply") + " --brick off > " + path("whole.json"));
+  ASSERT_EQ(whole.code, 0);
+  // Under a limit of 55 % of the whole run's peak, the same command computes slabs.
+  const double limit = std::floor(0.55 * whole.peak_bytes / MiB);
+  const dlap_test::Measured bricked = run_measured("DLAP_MEMORY_LIMIT=" + std::to_string(int(limit)) + "M " + base +
+                                                   path("slabs.ply") + " > " + path("slabs.json") + " 2> " + path("err"));
+  std::ifstream whole_json(path("whole.json")), slabs_json(path("slabs.json")), err(path("err"));
+  const std::string message((std::istreambuf_iterator<char>(err)), {});
+  ASSERT_EQ(bricked.code, 0) << message;
+  const nlohmann::json w = nlohmann::json::parse(whole_json), s = nlohmann::json::parse(slabs_json);
+  EXPECT_GT(s["slabs"].get<int>(), 1);
+  EXPECT_EQ(s["surfels"], w["surfels"]);
+  EXPECT_LE(bricked.peak_bytes, limit * MiB) << "whole run " << whole.peak_bytes / MiB << " MiB";
+  const Ply a = read_ply(path("whole.ply")), b = read_ply(path("slabs.ply"));
+  expect_same_mesh(a, b, "under the limit");
+  const auto [dH, maxH] = face_difference(a, b, "mean_curvature");
+  EXPECT_LE(dH, 1e-12 * maxH);
+  EXPECT_NEAR(s["mean_error"].get<double>(), w["mean_error"].get<double>(), 1e-12 * w["mean_error"].get<double>());
+  std::printf("whole %.0f MiB, slabs (%d) %.0f MiB under %.0f MiB\n", whole.peak_bytes / MiB, s["slabs"].get<int>(),
+              bricked.peak_bytes / MiB, limit);
+}
+
+TEST_F(CliSlabs, WhatSlabsCannotDoIsRefusedWithAReason) {
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"--brick 0", "--brick: expected auto, off or a positive number of voxel layers, got '0'"},
+      {"--brick many", "--brick: expected auto, off or a positive number of voxel layers, got 'many'"},
+      {"--brick 4 --estimator jet", "--brick 4: --estimator jet cannot be computed in slabs"},
+      {"--brick 4 --estimator rloc", "--brick 4: --estimator rloc cannot be computed in slabs"},
+      {"--brick 4 --ascii", "--ascii: slabs (--brick) write binary PLY only"},
+  };
+  for (const auto& c : cases) {
+    std::string err;
+    const auto r = run("curvature " + torus + " -q -o " + path("x.ply") + " " + c.args, &err);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << err;
+    EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
+    EXPECT_FALSE(std::filesystem::exists(path("x.ply"))) << c.args;
+  }
+}
+
+// mpirun as this user: OpenMPI refuses root unless told (CI runs as root).
+std::string mpirun(int ranks) {
+  return std::string(DLAP_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np " +
+         std::to_string(ranks) + " " + DLAP_CLI;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {
+  if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const std::string args = " curvature " + foam + " --brick 9 -q --json -o ";
+  ASSERT_EQ(std::system((std::string(DLAP_CLI) + args + path("one.ply") + " > " + path("one.json")).c_str()), 0);
+  const std::string expected = file_bytes(path("one.ply"));
+  ASSERT_GT(expected.size(), 100000u);
+  std::ifstream one_json(path("one.json"));
+  const nlohmann::json one = nlohmann::json::parse(one_json);
+  for (int ranks : {1, 2, 4}) {
+    const std::string out = path("ranks" + std::to_string(ranks) + ".ply");
+    const int code = std::system((mpirun(ranks) + args + out + " > " + path("ranks.json") + " 2> " + path("err")).c_str());
+    ASSERT_EQ(code, 0) << ranks << " ranks: " << file_bytes(path("err"));
+    EXPECT_TRUE(file_bytes(out) == expected) << ranks << " ranks";
+    std::ifstream ranks_json(path("ranks.json"));
+    const nlohmann::json r = nlohmann::json::parse(ranks_json);  // one summary: rank 0's
+    EXPECT_EQ(r["processes"], ranks);
+    EXPECT_EQ(r["surfels"], one["surfels"]);
+    EXPECT_EQ(r["min"], one["min"]);
+    EXPECT_EQ(r["max"], one["max"]);
+    EXPECT_EQ(r["kernel_coherence_checked"], one["kernel_coherence_checked"]);
+    EXPECT_EQ(r["incoherent_kernel_surfels"], one["incoherent_kernel_surfels"]);
+  }
+  // Progress once: rank 0's lines, each slab once.
+  ASSERT_EQ(std::system((mpirun(2) + " curvature " + foam + " --brick 9 -o " + path("p.ply") + " > /dev/null 2> " + path("err")).c_str()), 0);
+  const std::string progress = file_bytes(path("err"));
+  std::size_t slab_lines = 0;
+  for (std::size_t at = 0; (at = progress.find("] slab ", at)) != std::string::npos; ++at) ++slab_lines;
+  EXPECT_EQ(slab_lines, std::size_t((100 + 8) / 9)) << progress;
+}
+
+TEST_F(CliSlabs, ARankThatFailsEndsTheJobWithItsErrorAndNoOutput) {
+  if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  // Rank 1 alone runs under a memory limit its slabs cannot fit.
+  const std::string rank1_limited = "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then export DLAP_MEMORY_LIMIT=40M; fi; exec " +
+                                    std::string(DLAP_CLI) + " curvature " + foam + " --brick 9 -q -o " + path("x.ply") + "'";
+  std::string command = mpirun(2);
+  command = command.substr(0, command.size() - std::string(DLAP_CLI).size()) + rank1_limited;
+  const int status = std::system((command + " > /dev/null 2> " + path("err")).c_str());
+  const std::string err = file_bytes(path("err"));
+  EXPECT_NE(status, 0);
+  EXPECT_NE(err.find("dlap: error: rank 1: "), std::string::npos) << err;
+  EXPECT_NE(err.find("above the memory left"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(path("x.ply")));
+  std::size_t left = 0;  // no scratch or temporary file of the run
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) left += entry.path().filename() != "err";
+  EXPECT_EQ(left, 0u);
+  // Other commands are not shared among ranks: refused, not run twice.
+  const int surface = std::system((mpirun(2) + " surface " + torus + " -q -o " + path("s.ply") + " 2> " + path("err")).c_str());
+  EXPECT_NE(surface, 0);
+  EXPECT_NE(file_bytes(path("err")).find("under mpirun only dlap curvature"), std::string::npos) << file_bytes(path("err"));
+}
+
+}  // namespace
