@@ -58,7 +58,11 @@ struct Curvature_command {
     plan.reason = "--brick off";
     const std::string refusal = slab_refusal(in.volume);
     if (brick != "auto" && brick != "off" && !refusal.empty()) throw Input_error("--brick " + brick + ": " + refusal);
-    if (brick != "off" && refusal.empty()) {
+    // Rank 0's answer on every rank: the ranks must take the same path (a broadcast follows).
+    const bool fits = broadcast_from_rank_0(brick == "auto" && refusal.empty() &&
+                                            whole_surface_surely_fits(in.volume, slab_bytes_per_surfel(estimator, kernel_coherence)));
+    if (fits) plan.reason = "the whole surface fits the memory limit";
+    if (brick != "off" && refusal.empty() && !fits) {
       const double h = in.volume.h();
       const Layer_counts counts(in.volume);
       const double L = chosen_length_scale(input, volume_to_area_length(counts.total_voxels(), counts.total_surfels(), h), h);
@@ -76,6 +80,7 @@ struct Curvature_command {
         plan.thickness = thickness;
         plan.slabs = thickness > 0 ? make_slabs(in.volume.lower(), in.volume.dims(), thickness, plan.halo) : std::vector<Brick>{};
       }
+      coherence_off = broadcast_from_rank_0(coherence_off) != 0;
       if (!plan.slabs.empty()) return run_in_slabs(in, plan, coherence_off, progress);
     } else if (!refusal.empty()) {
       plan.reason = "no slabs: " + refusal;

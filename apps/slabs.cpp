@@ -135,6 +135,12 @@ Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, 
   return plan;
 }
 
+bool whole_surface_surely_fits(const Binary_volume<>& volume, double bytes_per_surfel) {
+  const double left = double(memory_limit_bytes()) - double(memory_in_use_bytes());
+  const double planes = std::min(64.0 * 1024 * 1024, 0.25 * double(memory_limit_bytes()));
+  return 6.0 * double(volume.count()) * bytes_per_surfel + planes <= left;
+}
+
 void report_slab_plan(nlohmann::json& summary, const Slab_plan& plan) {
   summary["slabs"] = plan.slabs.size();
   summary["slab_reason"] = plan.reason;

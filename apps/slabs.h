@@ -61,6 +61,10 @@ void add_brick_option(CLI::App& command, std::string& brick);
 Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, const std::string& brick, int halo,
                      double bytes_per_surfel);
 
+/// True when the whole surface fits the memory left even at its largest possible size (6 surfels
+/// an inside voxel): --brick auto then needs no count of the layers.
+bool whole_surface_surely_fits(const Binary_volume<>& volume, double bytes_per_surfel);
+
 /// Records the plan in a summary: "slabs" (count), "volume_layers", "slab_layers", "slab_halo_layers",
 /// "largest_slab_surfels" and "slab_reason".
 void report_slab_plan(nlohmann::json& summary, const Slab_plan& plan);

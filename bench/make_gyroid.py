@@ -9,7 +9,8 @@ the number of surfels grows as N^3 / PERIOD (2.49e6 at N = 256, 19.4e6 at N = 51
 defaults) and its pores are PERIOD / 2 voxels wide.
 
 usage: bench/make_gyroid.py FILE.nhdr [--size 256] [--period 64] [--thickness 0.6]
-then:  dlap curvature --input FILE.nhdr --estimator lh --radius 6vox --t 4vox2 --json
+then:  dlap curvature --input FILE.nhdr --estimator lh --length-scale article --radius-k 6 --t 4vox2 --json
+       (R = 6 voxels, t = 4 voxel²; under DLAP_MEMORY_LIMIT=2G a 512³ volume is computed in slabs)
 """
 import argparse
 import os
