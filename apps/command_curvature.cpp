@@ -127,10 +127,20 @@ struct Curvature_command {
     double linf = 0, error_sum = 0, truth_sum = 0;
     std::size_t faces = 0, massless = 0, incoherent = 0;
     double least_coherence = 1.0;
+    // The estimator's own counts (ii's fallbacks, cnc's degenerate and small balls), over the
+    // slab's read box: a halo surfel is counted by every slab that reads it.
+    std::size_t estimator_fallbacks = 0, degenerate_balls = 0, small_area_balls = 0;
     void add(const Owned_values& o) {
       lo = std::min(lo, o.lo), hi = std::max(hi, o.hi), linf = std::max(linf, o.linf);
       error_sum += o.error_sum, truth_sum += o.truth_sum, faces += o.faces, massless += o.massless;
       incoherent += o.incoherent, least_coherence = std::min(least_coherence, o.least_coherence);
+      estimator_fallbacks += o.estimator_fallbacks, degenerate_balls += o.degenerate_balls;
+      small_area_balls += o.small_area_balls;
+    }
+    void count_report(const nlohmann::json& report) {
+      estimator_fallbacks = report.value("fallbacks", std::size_t(0));
+      degenerate_balls = report.value("degenerate_balls", std::size_t(0));
+      small_area_balls = report.value("small_area_balls", std::size_t(0));
     }
   };
 
@@ -305,7 +315,9 @@ struct Curvature_command {
     const nlohmann::json text = {{"lo", v.lo}, {"hi", v.hi}, {"linf", v.linf}, {"error_sum", v.error_sum},
                                  {"truth_sum", v.truth_sum}, {"faces", v.faces}, {"massless", v.massless},
                                  {"incoherent", v.incoherent}, {"least_coherence", v.least_coherence},
-                                 {"fallbacks", fallbacks}, {"header", layout.header},
+                                 {"fallbacks", fallbacks}, {"estimator_fallbacks", v.estimator_fallbacks},
+                                 {"degenerate_balls", v.degenerate_balls}, {"small_area_balls", v.small_area_balls},
+                                 {"header", layout.header},
                                  {"vertex_record", layout.vertex_record}, {"face_record", layout.face_record},
                                  {"first_vertex", layout.first_vertex}, {"vertices", layout.vertices},
                                  {"first_face", layout.first_face}, {"slab_faces", layout.faces},
@@ -316,6 +328,8 @@ struct Curvature_command {
     Owned_values v;
     v.lo = t["lo"], v.hi = t["hi"], v.linf = t["linf"], v.error_sum = t["error_sum"], v.truth_sum = t["truth_sum"];
     v.faces = t["faces"], v.massless = t["massless"], v.incoherent = t["incoherent"], v.least_coherence = t["least_coherence"];
+    v.estimator_fallbacks = t["estimator_fallbacks"], v.degenerate_balls = t["degenerate_balls"];
+    v.small_area_balls = t["small_area_balls"];
     return v;
   }
   static Ply_slab_layout layout_of(const nlohmann::json& t) {
@@ -378,7 +392,8 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
         summary.update(e.report);
         normals_info = surface.normals_info();
       }
-      const Owned_values mine = owned_values(surface.mesh(), f0, f1);
+      Owned_values mine = owned_values(surface.mesh(), f0, f1);
+      mine.count_report(e.report);
       const std::size_t slab_fallbacks = surface.normals_info().fallbacks;
       std::optional<Ply_slab_part> part;
       if (!output.output.empty()) part.emplace(surface.mesh(), f0, f1, output_comment(in), output.output);
@@ -410,16 +425,18 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
   if (!writes) return 0;
   if (values.faces != plan.surfels)
     throw Error("slabs: " + std::to_string(values.faces) + " surfels computed, the volume has " + std::to_string(plan.surfels));
-  for (const char* key : {"incoherent_kernel_surfels", "min_kernel_coherence", "degenerate_balls", "small_area_balls"})
-    summary.erase(key);
+  for (const char* key : {"incoherent_kernel_surfels", "min_kernel_coherence"}) summary.erase(key);
   if (summary.value("kernel_coherence_checked", false)) {
     summary["incoherent_kernel_surfels"] = values.incoherent;
     summary["min_kernel_coherence"] = values.least_coherence;
   }
-  if (estimator == "cnc" || estimator == "icnc") summary["degenerate_balls"] = 0, summary["small_area_balls"] = 0;
+  if (summary.contains("fallbacks")) summary["fallbacks"] = values.estimator_fallbacks;
+  if (estimator == "cnc" || estimator == "icnc")
+    summary["degenerate_balls"] = values.degenerate_balls, summary["small_area_balls"] = values.small_area_balls;
   if (estimator == "lh") report_kernel_coherence(summary, plan.surfels, coherence_off ? "off" : kernel_coherence);
   report_normal_counts(summary, normals_info, fallbacks, values.massless, plan.surfels);
-  summary["normal_fallbacks_counted_in"] = "the slabs' read boxes (halo surfels counted by each slab reading them)";
+  summary["fallback_counts_counted_in"] =
+      "the slabs' read boxes (normal_fallbacks, fallbacks, degenerate_balls, small_area_balls: a halo surfel is counted by each slab reading it)";
   report_radii(summary, h, largest_extent(in.volume));
   finish_timing(summary, progress, start);
   add_values(summary, values, in.shape != nullptr);
