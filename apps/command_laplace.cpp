@@ -18,6 +18,7 @@
 #include "dlap/surface/surface_functions.h"
 #include "inputs.h"
 #include "reports.h"
+#include "slabs.h"
 
 namespace dlap::cli {
 namespace {
@@ -174,6 +175,7 @@ Command add_laplace_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("laplace", "Apply the heat-kernel Laplace–Beltrami operator L_h to a function on ∂_h M");
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output, "write the surface (.ply: properties f lu [truth error] on the faces, or on the vertices for pointel operators)");
+  add_brick_refusal(*sub, "the operators are applied to the whole surface at once (only dlap curvature computes slabs)");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
   add_heat_kernel_options(*sub, command->kernel, "--c", "", "Operator");
   sub->add_option("--operator", command->operator_name, "the operator:" + registry_help(surface_operator_names(), surface_operator_description))

@@ -10,6 +10,7 @@
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
 #include "reports.h"
+#include "slabs.h"
 
 namespace dlap::cli {
 namespace {
@@ -131,6 +132,7 @@ Command add_normals_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("normals", "Estimate normals, surfel measures μ and the II mean curvature on ∂_h M");
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature angle_error])");
+  add_brick_refusal(*sub, "the normals are computed on the whole surface at once (only dlap curvature computes slabs)");
   sub->add_option("--estimator", command->estimator, "normal estimator")
       ->check(CLI::IsMember({"ii", "trivial", "true", "jet", "vcm"}))->capture_default_str()->group("Estimator");
   auto* k = sub->add_option("--radius-k", command->radius_k, "II / VCM radius R = K L^(2/3) h^(1/3) (default K = 1.5 for II, 2 for VCM)")->group("Estimator");

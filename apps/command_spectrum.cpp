@@ -21,6 +21,7 @@
 #include "dlap/operators/classical_laplacians.h"
 #include "inputs.h"
 #include "reports.h"
+#include "slabs.h"
 
 namespace dlap::cli {
 namespace {
@@ -227,6 +228,7 @@ Command add_spectrum_command(CLI::App& app) {
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output,
                      "write the digital surface (.ply) with the eigenfunctions as face properties phi0, phi1, ... (and mu for lh)");
+  add_brick_refusal(*sub, "eigenpairs, and the heat diffusion and distances computed from them, are global: they need the whole surface at once");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
   sub->add_option("--count", command->count, "number of eigenpairs (smallest |λ| first)")->capture_default_str()->group("Spectrum");
   sub->add_option("--operator", command->operator_name, "lh (L_h, symmetric form), cot (L_COT on Γ) or cot-p (L_COT on Γ^P)")

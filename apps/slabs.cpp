@@ -59,6 +59,14 @@ void add_brick_option(CLI::App& command, std::string& brick) {
 std::size_t Layer_counts::total_surfels() const { return std::accumulate(surfels.begin(), surfels.end(), std::size_t(0)); }
 std::size_t Layer_counts::total_voxels() const { return std::accumulate(voxels.begin(), voxels.end(), std::size_t(0)); }
 
+void add_brick_refusal(CLI::App& command, const std::string& why) {
+  const std::string message = "does not apply to dlap " + command.get_name() + ": " + why;
+  command.add_option("--brick")
+      ->description("not here: " + why)
+      ->check(CLI::Validator([message](std::string&) { return message; }, "", "no slabs"))
+      ->group("Memory");
+}
+
 Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, const std::string& brick, int halo,
                      double bytes_per_surfel) {
   int asked = 0;

@@ -53,6 +53,10 @@ struct Layer_counts {
 /// Adds --brick (group "Memory") to `command`.
 void add_brick_option(CLI::App& command, std::string& brick);
 
+/// Adds a --brick to `command` that is refused whatever its value, with `why` (a command whose
+/// computation needs the whole surface): a clear error rather than an unknown flag.
+void add_brick_refusal(CLI::App& command, const std::string& why);
+
 /// The plan for `brick` ("auto": slabs only when the whole surface would not fit the memory
 /// left; "off": never; N: slabs of N voxel layers) with a halo of `halo` layers, a surfel
 /// taking `bytes_per_surfel` at the peak. Throws Input_error for another value, Resource_error

@@ -186,6 +186,13 @@ TEST_F(CliSlabs, WhatSlabsCannotDoIsRefusedWithAReason) {
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
     EXPECT_FALSE(std::filesystem::exists(path("x.ply"))) << c.args;
   }
+  // Global computations say why they take no slabs.
+  for (const std::string command : {"spectrum", "laplace", "normals"}) {
+    std::string err;
+    const auto r = run(command + " " + torus + " -q --brick 4", &err);
+    EXPECT_EQ(r.code, 2) << command << ": " << err;
+    EXPECT_NE(err.find("--brick: does not apply to dlap " + command + ": "), std::string::npos) << command << ": " << err;
+  }
 }
 
 // mpirun as this user: OpenMPI refuses root unless told (CI runs as root).
