@@ -10,32 +10,30 @@
 namespace dlap::cli {
 namespace {
 
-// The surfels of the largest slab of `thickness` layers read with its halo: its layers' own
-// (prefix[k]: the surfels of the layers before k) and the faces its cuts add (the inside voxels
-// of its first and last layers read, unless at the volume's ends).
-std::size_t largest_read(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels, int thickness,
-                         int halo) {
+// The surfels each slab of `thickness` layers reads with its halo: its layers' own (prefix[k]: the
+// surfels of the layers before k) and the faces its cuts add (the inside voxels of its first and
+// last layers read, unless at the volume's ends).
+std::vector<std::size_t> slab_reads(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels,
+                                    int thickness, int halo) {
   const int layers = int(prefix.size()) - 1;
-  std::size_t largest = 0;
+  std::vector<std::size_t> reads;
   for (int first = 0; first < layers; first += thickness) {
     const int lo = std::max(0, first - halo), hi = std::min(layers, first + thickness + halo);
     const std::size_t cuts = (lo > 0 ? voxels[std::size_t(lo)] : 0) + (hi < layers ? voxels[std::size_t(hi - 1)] : 0);
-    largest = std::max(largest, prefix[std::size_t(hi)] - prefix[std::size_t(lo)] + cuts);
+    reads.push_back(prefix[std::size_t(hi)] - prefix[std::size_t(lo)] + cuts);
   }
-  return largest;
+  return reads;
 }
 
-// The surfels all slabs of `thickness` layers read, halos included: the work of the run.
-std::size_t total_read(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels, int thickness, int halo) {
-  const int layers = int(prefix.size()) - 1;
-  std::size_t total = 0;
-  for (int first = 0; first < layers; first += thickness) {
-    const int lo = std::max(0, first - halo), hi = std::min(layers, first + thickness + halo);
-    total += prefix[std::size_t(hi)] - prefix[std::size_t(lo)] + (lo > 0 ? voxels[std::size_t(lo)] : 0) +
-             (hi < layers ? voxels[std::size_t(hi - 1)] : 0);
-  }
-  return total;
+// The largest of slab_reads: the slab that sets the memory.
+std::size_t largest_read(const std::vector<std::size_t>& prefix, const std::vector<std::size_t>& voxels, int thickness,
+                         int halo) {
+  const std::vector<std::size_t> reads = slab_reads(prefix, voxels, thickness, halo);
+  return *std::max_element(reads.begin(), reads.end());
 }
+
+// L_h's group of Y planes takes at least 64 MiB, or a quarter of the limit (heat_laplacian.cpp).
+double plane_buffer_bytes() { return std::min(64.0 * 1024 * 1024, 0.25 * double(memory_limit_bytes())); }
 
 }  // namespace
 
@@ -86,8 +84,7 @@ Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, 
   const std::array<int, 3> dims = volume.dims();
   plan.layers = dims[2];
   // The slab's surfels at the peak, and its voxels (the read box's copy, a byte each).
-  // L_h's group of Y planes takes at least 64 MiB, or a quarter of the limit (heat_laplacian.cpp).
-  const double planes = std::min(64.0 * 1024 * 1024, 0.25 * double(memory_limit_bytes()));
+  const double planes = plane_buffer_bytes();
   auto slab_bytes = [&](std::size_t surfels, int read_layers) {
     return double(surfels) * bytes_per_surfel + double(dims[0]) * double(dims[1]) * double(read_layers) + planes;
   };
@@ -123,7 +120,9 @@ Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, 
     plan.reason = "the whole surface (" + std::to_string(plan.surfels) + " surfels, about " + format_bytes(whole) +
                   ") does not fit the memory left (" + format_bytes(plan.memory_left) + ")";
     // Slabs whose halos make the work several times the surface's are not chosen silently.
-    const double work = double(total_read(prefix, voxels, thickness, halo)) / double(std::max<std::size_t>(1, plan.surfels));
+    const std::vector<std::size_t> reads = slab_reads(prefix, voxels, thickness, halo);
+    const double work = double(std::accumulate(reads.begin(), reads.end(), std::size_t(0))) /
+                        double(std::max<std::size_t>(1, plan.surfels));
     if (work > max_slab_work)
       throw Resource_error(plan.reason + ", and slabs that fit (" + std::to_string(thickness) + " layers, halo " +
                            std::to_string(halo) + ") would compute " + number_text(work) +
@@ -145,8 +144,7 @@ Slab_plan plan_slabs(const Binary_volume<>& volume, const Layer_counts& counts, 
 
 bool whole_surface_surely_fits(const Binary_volume<>& volume, double bytes_per_surfel) {
   const double left = double(memory_limit_bytes()) - double(memory_in_use_bytes());
-  const double planes = std::min(64.0 * 1024 * 1024, 0.25 * double(memory_limit_bytes()));
-  return 6.0 * double(volume.count()) * bytes_per_surfel + planes <= left;
+  return 6.0 * double(volume.count()) * bytes_per_surfel + plane_buffer_bytes() <= left;
 }
 
 void report_slab_plan(nlohmann::json& summary, const Slab_plan& plan) {

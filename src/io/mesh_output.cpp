@@ -57,13 +57,13 @@ mode_t current_umask() {
 // Created here by mkstemp in the destination's folder: an unpredictable name, opened with
 // O_EXCL, so a file or link planted under any name is never written through; the name keeps
 // at most 200 bytes of the target's, so that it stays within NAME_MAX (255) for any valid name.
-std::string temporary_path_for(const std::string& path) {
+std::string temporary_path_for(const std::string& path, const std::string& suffix) {
   const std::filesystem::path target(path);
   std::string base = target.filename().string();
   if (base.size() > 200) base.resize(200);
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string pattern = (folder / (base + ".tmpXXXXXX")).string();
-  const int fd = ::mkstemp(pattern.data());
+  std::string pattern = (folder / (base + ".tmpXXXXXX" + suffix)).string();
+  const int fd = ::mkstemps(pattern.data(), int(suffix.size()));
   if (fd < 0) throw Input_error(path + ": cannot create the output file (" + std::strerror(errno) + ")");
   ::close(fd);
   return pattern;

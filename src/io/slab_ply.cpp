@@ -1,12 +1,9 @@
 // One PLY file of a digital surface computed slab by slab: see include/dlap/io/slab_ply.h.
 #include "dlap/io/slab_ply.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -71,17 +68,8 @@ std::string header_with_counts(const std::string& pattern, std::uint64_t vertice
 }  // namespace
 
 Scratch_file::Scratch_file(const std::string& near, const std::string& suffix) {
-  // temporary_path_for's name (mkstemp in the output's folder), with the suffix kept at its end.
-  const std::filesystem::path target(near);
-  std::string base = target.filename().string();
-  if (base.size() > 200) base.resize(200);
-  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string pattern = (folder / (base + ".tmpXXXXXX" + suffix)).string();
   const Interruption_deferral deferral;  // no signal between creating and registering
-  const int fd = ::mkstemps(pattern.data(), int(suffix.size()));
-  if (fd < 0) throw Input_error(near + ": cannot create a scratch file next to it (" + std::strerror(errno) + ")");
-  ::close(fd);
-  path_ = pattern;
+  path_ = temporary_path_for(near, suffix);
   guard_ = std::make_unique<Temporary_file_guard>(path_);
 }
 
@@ -177,9 +165,9 @@ std::function<void(char*, std::size_t)> Ply_slab_part::owned_reader() const {
       }
     }
   };
-  std::FILE* f = std::fopen(file_.path().c_str(), "rb");
-  if (!f) throw Input_error(file_.path() + ": cannot open (" + std::strerror(errno) + ")");
-  Reader reader{std::shared_ptr<std::FILE>(f, &std::fclose), file_.path(),
+  std::shared_ptr<std::FILE> in(open_file(file_.path(), "rb").release(), &std::fclose);
+  std::FILE* f = in.get();
+  Reader reader{in, file_.path(),
                 header_bytes_ + layout_.slab_vertices * layout_.vertex_record + layout_.first_face * layout_.face_record,
                 layout_.vertices * layout_.vertex_record};
   if (std::fseek(f, long(header_bytes_ + layout_.first_vertex * layout_.vertex_record), SEEK_SET) != 0)

@@ -69,8 +69,9 @@ class Output_batch {
 };
 
 /// Creates the temporary of write_atomically for `path` (same directory, an unpredictable name
-/// made by mkstemp) and returns its name. Throws Input_error when the folder is not writable.
-std::string temporary_path_for(const std::string& path);
+/// made by mkstemp, ending in `suffix`) and returns its name. Throws Input_error when the folder
+/// is not writable.
+std::string temporary_path_for(const std::string& path, const std::string& suffix = "");
 
 /// Gives `temporary` the mode of the file at `path` (else 0666 minus the umask) and renames it
 /// to `path`; removes it and throws Input_error when the rename fails.
