@@ -22,6 +22,7 @@
 
 #include "dlap/io/volume_io.h"
 #include "dlap/support/errors.h"
+#include "dlap/support/resources.h"
 #include "image_writers.h"
 
 namespace fs = std::filesystem;
@@ -394,19 +395,119 @@ TEST_F(Image_formats, Hdf5DatasetsAndSubBoxes) {
   EXPECT_EQ(info.spacing, (std::array<double, 3>{0.5, 0.25, 2.0}));
   EXPECT_EQ(info.length_unit, "um");
   // A sub-box: exactly the voxels of the box, its origin at the box's first voxel.
+  // A sub-box: exactly the voxels of the box, at the whole dataset's lattice coordinates.
   const Voxel_box box{{8, 6, 4}, {4, 4, 3}};
   const Binary_volume<> sub = read_hdf5_volume(file("scan.h5"), "/scan/labels", {2}, &info, box);
   ASSERT_EQ(sub.dims(), box.dims);
+  EXPECT_EQ(sub.lower(), (Lattice_point{8, 6, 4}));
   std::size_t wrong = 0;
-  for (int z = 0; z < 3; ++z)
-    for (int y = 0; y < 4; ++y)
-      for (int x = 0; x < 4; ++x) wrong += sub.contains({x, y, z}) != (value_at(8 + x, 6 + y, 4 + z) >= 2);
+  for (int z = 4; z < 7; ++z)
+    for (int y = 6; y < 10; ++y)
+      for (int x = 8; x < 12; ++x) wrong += sub.contains({x, y, z}) != (value_at(x, y, z) >= 2);
   EXPECT_EQ(wrong, 0u);
   EXPECT_EQ(info.selected_voxels, 8u);
-  EXPECT_DOUBLE_EQ(info.origin[0], 8 * 0.5);
-  EXPECT_DOUBLE_EQ(info.origin[2], 4 * 2.0);
+  EXPECT_EQ(info.box_reading, "by hyperslab");
+  EXPECT_EQ(info.image_dims, (std::array<int, 3>{X, Y, Z}));
   EXPECT_THROW(read_hdf5_volume(file("scan.h5"), "/scan/labels", {}, nullptr, Voxel_box{{10, 0, 0}, {4, 1, 1}}),
                Input_error);
+}
+
+// ------------------------------------------------------------------ boxes
+void expect_input_error(const std::function<void()>& f, const std::string& fragment);
+
+/// `box` read from `path` must hold the voxels of the whole read in the box, at the same lattice
+/// coordinates, and nothing else.
+void expect_box_of_whole(const std::string& path, const Binary_volume<>& whole, const Voxel_box& box,
+                         const std::string& how) {
+  SCOPED_TRACE(path + " box at " + std::to_string(box.lower[0]) + "," + std::to_string(box.lower[1]) + "," +
+               std::to_string(box.lower[2]));
+  Image_info info;
+  const Binary_volume<> part = read_voxel_image(path, {}, &info, box);
+  ASSERT_EQ(part.dims(), box.dims);
+  EXPECT_EQ(part.lower(), (Lattice_point{int(box.lower[0]), int(box.lower[1]), int(box.lower[2])}));
+  EXPECT_EQ(info.image_dims, whole.dims());
+  EXPECT_EQ(info.box_reading, how);
+  std::size_t wrong = 0, inside = 0;
+  for (int z = 0; z < box.dims[2]; ++z)
+    for (int y = 0; y < box.dims[1]; ++y)
+      for (int x = 0; x < box.dims[0]; ++x) {
+        const Lattice_point p{int(box.lower[0]) + x, int(box.lower[1]) + y, int(box.lower[2]) + z};
+        wrong += part.contains(p) != whole.contains(p);
+        inside += whole.contains(p);
+      }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(info.selected_voxels, inside);
+  EXPECT_EQ(part.count(), inside);
+}
+
+TEST_F(Image_formats, EveryFormatReadsAnyBoxOfItsVoxels) {
+  write_file(file("ball.nii"), nifti1_bytes({1, 1, 1}));
+  write_file(file("ball.nii.gz"), gzip(nifti1_bytes({1, 1, 1})));
+  write_file(file("ball.nrrd"), nrrd_bytes("raw", ""));
+  write_file(file("ball_gzip.nrrd"), nrrd_bytes("gzip", ""));
+  std::string ascii;
+  for (std::uint8_t v : image_bytes()) ascii += std::to_string(int(v)) + "\n";
+  write_file(file("ascii.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: " + std::to_string(X) + " " +
+                                     std::to_string(Y) + " " + std::to_string(Z) + "\nencoding: ascii\n\n" + ascii);
+  write_file(file("ball.mhd"), metaimage_header("", "ball.data"));
+  write_file(file("ball.data"), payload());
+  write_file(file("ball_zlib.mha"), metaimage_header("CompressedData = True\n", "LOCAL") + gzip(payload()));
+  write_file(file("ball.tif"), multipage_tiff_bytes());
+  // File axis i along -x, j along +z, k along -y: boxes are in the volume's (world) axes.
+  const Sform sform{{{-0.5f, 0, 0, 40}, {0, 0, -2.0f, 7}, {0, 0.25f, 0, -3}}};
+  write_file(file("permuted.nii"), nifti1_bytes({0.5f, 0.25f, 2.0f}, &sform));
+  write_file(file("permuted.nii.gz"), gzip(nifti1_bytes({0.5f, 0.25f, 2.0f}, &sform)));
+  const std::string offset = "by offset (only the box's rows)", stream = "streamed from the start, the box kept";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"ball.nii", offset},        {"ball.nii.gz", stream},     {"ball.nrrd", offset},
+      {"ball_gzip.nrrd", stream},  {"ascii.nrrd", "the whole image decoded, the box kept"},
+      {"ball.mhd", offset},        {"ball_zlib.mha", stream},   {"ball.tif", "by page (only the box's pages)"},
+      {"permuted.nii", offset},    {"permuted.nii.gz", stream}};
+  for (const auto& [name, how] : files) {
+    const Binary_volume<> whole = read_voxel_image(file(name));
+    const std::array<int, 3> d = whole.dims();
+    ASSERT_GT(whole.count(), 0u);
+    // A first layer, a slab, an inner box cut on every axis, the last layer, the last voxel, all.
+    for (const Voxel_box& box : {Voxel_box{{0, 0, 0}, {d[0], d[1], 1}}, Voxel_box{{0, 0, 2}, {d[0], d[1], 3}},
+                                 Voxel_box{{3, 2, 1}, {d[0] - 5, d[1] - 4, d[2] - 2}},
+                                 Voxel_box{{0, 0, d[2] - 1}, {d[0], d[1], 1}},
+                                 Voxel_box{{d[0] - 1, d[1] - 1, d[2] - 1}, {1, 1, 1}}, Voxel_box{{0, 0, 0}, d}})
+      expect_box_of_whole(file(name), whole, box, how);
+    expect_input_error([&] { read_voxel_image(file(name), {}, nullptr, Voxel_box{{1, 0, 0}, d}); },
+                       "is not inside the image's [0, " + std::to_string(d[0]) + ")");
+  }
+  const Binary_volume<> whole = read_raw_volume(file("ball.data"), dims, Raw_type::uint8, false);
+  Image_info info;
+  const Voxel_box box{{2, 3, 4}, {7, 5, 3}};
+  const Binary_volume<> part = read_raw_volume(file("ball.data"), dims, Raw_type::uint8, false, {}, &info, box);
+  EXPECT_EQ(info.box_reading, offset);
+  std::size_t wrong = 0;
+  for (int z = 4; z < 7; ++z)
+    for (int y = 3; y < 8; ++y)
+      for (int x = 2; x < 9; ++x) wrong += part.contains({x, y, z}) != whole.contains({x, y, z});
+  EXPECT_EQ(wrong, 0u);
+}
+
+TEST_F(Image_formats, ABoxOfAnImageTooLargeForTheMemoryLimitIsRead) {
+  // 256^3 bytes (16 MiB) under a limit that leaves 8 MiB free: the whole image is refused
+  // before anything large is allocated, a slab of 8 layers (512 KiB) is read.
+  const int n = 256;
+  std::size_t expected = 0;
+  {
+    std::string bytes(std::size_t(n) * n * n, char(0));
+    for (std::size_t i = 0; i < bytes.size(); i += 7) bytes[i] = char(1);
+    write_file(file("big.raw"), bytes);
+    for (std::size_t i = std::size_t(60) * n * n; i < std::size_t(68) * n * n; ++i) expected += bytes[i] == 1;
+  }
+  release_free_memory();
+  const std::size_t previous = memory_limit_bytes();
+  set_memory_limit_bytes(memory_in_use_bytes() + (std::size_t(8) << 20));
+  EXPECT_THROW(read_raw_volume(file("big.raw"), {n, n, n}, Raw_type::uint8, false), Resource_error);
+  Binary_volume<> slab;
+  EXPECT_NO_THROW(slab = read_raw_volume(file("big.raw"), {n, n, n}, Raw_type::uint8, false, {}, nullptr,
+                                         Voxel_box{{0, 0, 60}, {n, n, 8}}));
+  set_memory_limit_bytes(previous);
+  EXPECT_EQ(slab.count(), expected);
 }
 
 // ------------------------------------------------------------------ bad files

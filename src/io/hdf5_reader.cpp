@@ -115,16 +115,9 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
   H5Sget_simple_extent_dims(space.get(), extent + (3 - rank), nullptr);
   // C order: the last dimension is x.
   const std::array<long long, 3> full{(long long)extent[2], (long long)extent[1], (long long)extent[0]};
-  Voxel_box b{{0, 0, 0}, {0, 0, 0}};
-  for (int a = 0; a < 3; ++a) b.dims[a] = checked_dimension(where, "dataset dimension " + std::to_string(a), full[a]);
-  if (box) {
-    for (int a = 0; a < 3; ++a)
-      if (box->lower[a] < 0 || box->dims[a] <= 0 || box->lower[a] + box->dims[a] > full[a])
-        fail(where, "the box [" + std::to_string(box->lower[a]) + ", " + std::to_string(box->lower[a] + box->dims[a]) +
-                        ") along axis " + std::to_string(a) + " is not inside the dataset's [0, " +
-                        std::to_string(full[a]) + ")");
-    b = *box;
-  }
+  std::array<int, 3> dims{};
+  for (int a = 0; a < 3; ++a) dims[a] = checked_dimension(where, "dataset dimension " + std::to_string(a), full[a]);
+  const Voxel_box b = box ? checked_box(where, dims, *box) : Voxel_box{{0, 0, 0}, dims};
   // A slab is a chunk's thickness along z when the dataset is chunked (each chunk is then
   // decompressed once), else about 16 MiB of doubles.
   const std::size_t slice = std::size_t(b.dims[0]) * std::size_t(b.dims[1]);
@@ -136,6 +129,8 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
   }
   slab = std::min<hsize_t>(slab, hsize_t(b.dims[2]));
   check_volume_memory(where, b.dims, 8.0 * double(slab) / double(b.dims[2]));
+  Volume_builder builder(where, dims, sel, {}, box);
+  builder.set_box_reading("by hyperslab");
 
   Image_info local;
   Image_info& out = info ? *info : local;
@@ -148,9 +143,6 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
     out.geometry_source = "spacing";
   }
   if (!size.empty()) out.spacing = {size[2], size[1], size[0]};
-  for (int a = 0; a < 3; ++a) out.origin[a] = out.spacing[a] * double(b.lower[a]);
-
-  Volume_builder builder(where, b.dims, sel);
   std::vector<double> buffer(std::size_t(slab) * slice);
   for (hsize_t z = 0; z < hsize_t(b.dims[2]); z += slab) {
     const hsize_t n = std::min<hsize_t>(slab, hsize_t(b.dims[2]) - z);
@@ -163,8 +155,13 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
     if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, buffer.data()) < 0)
       fail(where, "cannot read the voxels of slices " + std::to_string(start[0]) + " to " +
                       std::to_string(start[0] + n - 1) + " (truncated or corrupt file?)");
-    const std::size_t values = std::size_t(n) * slice;
-    for (std::size_t i = 0; i < values; ++i) builder.push(buffer[i]);
+    // Row by row into the builder, at the rows' places in the dataset.
+    const double* value = buffer.data();
+    for (hsize_t k = 0; k < n; ++k)
+      for (int y = 0; y < b.dims[1]; ++y) {
+        builder.skip_to({b.lower[0], b.lower[1] + y, (long long)(start[0] + k)});
+        for (int x = 0; x < b.dims[0]; ++x) builder.push(*value++);
+      }
   }
   return builder.finish("HDF5 " + type_name(type.get()), &out);
 }

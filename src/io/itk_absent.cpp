@@ -6,7 +6,7 @@ namespace dlap::volume_detail {
 
 bool itk_backend_available() { return false; }
 
-Binary_volume<> read_itk(const std::string& path, const Voxel_selection&, Image_info*) {
+Binary_volume<> read_itk(const std::string& path, const Voxel_selection&, Image_info*, const std::optional<Voxel_box>&) {
   fail(path, std::string(is_dicom(path) ? "DICOM" : "this format") +
                  " is read through ITK, and this dlap was built without it: install libinsighttoolkit5-dev and "
                  "rebuild (CMake option DLAP_WITH_ITK, on when ITK is found), or convert the image to NIfTI or NRRD "

@@ -66,7 +66,8 @@ std::vector<std::string> series_files(const std::string& folder) {
 
 bool itk_backend_available() { return true; }
 
-Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box) {
   check_selection(path, sel);
   std::lock_guard<std::mutex> lock(itk_mutex());
   set_up_itk();
@@ -89,7 +90,7 @@ Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Im
       if (dims[2] != 1) fail(path, "the series' files are volumes, not slices");
       dims[2] = checked_dimension(path, "number of slices", (long long)files.size());
     }
-    check_volume_memory(path, dims, sizeof(double));  // ITK's buffer of doubles beside the volume
+    check_volume_memory(path, dims, sizeof(double), box);  // ITK's buffer of doubles beside the volume
 
     Image::Pointer image;
     if (folder) {
@@ -124,7 +125,7 @@ Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Im
     out.geometry_source = dicom ? "DICOM (ITK)" : std::string(io->GetNameOfClass()) + " (ITK)";
     out.length_unit = dicom ? "mm" : "";
 
-    Volume_builder builder(path, dims, sel, map);
+    Volume_builder builder(path, dims, sel, map, box);
     const double* data = image->GetBufferPointer();
     const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
     for (std::size_t i = 0; i < count; ++i) builder.push(data[i]);

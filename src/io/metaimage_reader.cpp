@@ -102,7 +102,8 @@ constexpr Element_type element_types[] = {
 
 }  // namespace
 
-Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box) {
   regular_file_size(path);
   std::ifstream in;
   open_input(path, in);
@@ -186,13 +187,13 @@ Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& s
       }
     }
   }
-  check_volume_memory(path, dims);
+  check_volume_memory(path, dims, 0, box);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const std::streamoff at = data->tellg();
   const std::uintmax_t available = at >= 0 && std::uintmax_t(at) <= data_size ? data_size - std::uintmax_t(at) : 0;
   check_payload_fits(data_path, available, double(count) * double(type->bytes), compressed,
                      dims_text(dims) + " " + type_name + " voxels", std::uintmax_t(std::max<std::streamoff>(at, 0)));
-  Volume_builder builder(data_path, dims, sel, map);
+  Volume_builder builder(data_path, dims, sel, map, box);
   const Word_decoder decode = pick_word_decoder(type->kind, type->bytes, big_endian);
   if (compressed) {
     Zlib_source src(*data, data_path);

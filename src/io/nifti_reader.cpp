@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <fstream>
 #include <mutex>
 
 #include "volume_io_internal.h"
@@ -14,7 +15,8 @@
 namespace dlap::volume_detail {
 namespace {
 
-std::mutex nifti_mutex;  // nifti2_io keeps its options (the debug level) in globals
+std::mutex nifti_mutex;
+constexpr int msb_first = 2;  // nifti_image::byteorder of big-endian files (nifti2_io's MSB_FIRST, private to it)  // nifti2_io keeps its options (the debug level) in globals
 
 Value_kind nifti_kind_of(int datatype, std::size_t& bytes) {
   switch (datatype) {
@@ -57,7 +59,8 @@ double as_written(double stored) {
 
 }  // namespace
 
-Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                           const std::optional<Voxel_box>& box) {
   const std::uintmax_t file_size = regular_file_size(path);
   std::lock_guard<std::mutex> lock(nifti_mutex);
   nifti_set_debug_level(0);  // its messages would go to stderr; the Input_error says it instead
@@ -75,9 +78,10 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
   if (bytes == 0 || std::size_t(nim->nbyper) != bytes)
     fail(path, std::string("unsupported datatype ") + nifti_datatype_string(nim->datatype) +
                    " (scalar integers and floats are read; RGB and complex are not)");
-  check_volume_memory(path, dims, double(bytes));  // nifti2_io reads the data into its own buffer
   const double needed = double(nim->nvox) * double(bytes);
   const bool single_file = nim->fname && nim->iname && std::string(nim->fname) == nim->iname;
+  // nifti2_io reads the data of a header and image pair into a buffer of its own.
+  check_volume_memory(path, dims, single_file && nim->iname_offset >= 0 ? 0.0 : double(bytes), box);
   if (single_file && nim->iname_offset >= 0) {
     const bool gz = has_suffix_nocase(path, ".gz");  // the offset is then in the inflated stream
     const std::uintmax_t offset = gz ? 0 : std::uintmax_t(nim->iname_offset);
@@ -98,19 +102,34 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
   out.geometry_source = nim->sform_code > 0 ? "sform" : nim->qform_code > 0 ? "qform" : "pixdim";
   out.length_unit = unit_of(nim->xyz_units);
 
-  if (nifti_image_load(nim.get()) < 0 || !nim->data) fail(path, "truncated or unreadable voxel data");
   // Values are the stored ones scaled by scl_slope, scl_inter when the slope is set (NIfTI §scl).
   const bool scaled = nim->scl_slope != 0 && std::isfinite(nim->scl_slope) && std::isfinite(nim->scl_inter) &&
                       !(nim->scl_slope == 1 && nim->scl_inter == 0);
-  const double slope = nim->scl_slope, inter = nim->scl_inter;
-  // nifti_image_load swaps the data to the host's byte order.
-  const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());
-  Volume_builder builder(path, dims, sel, map);
-  const unsigned char* data = static_cast<const unsigned char*>(nim->data);
+  Volume_builder builder(path, dims, sel, map, box);
+  if (scaled) builder.set_linear_scaling(nim->scl_slope, nim->scl_inter);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
-  for (std::size_t i = 0; i < count; ++i) {
-    const double v = decode(data + i * bytes);
-    builder.push(scaled ? slope * v + inter : v);
+  if (single_file && nim->iname_offset >= 0) {
+    // One file: its payload is decoded here, in the file's byte order (a box by offset, or
+    // streamed through zlib), with no buffer of the whole image.
+    std::ifstream in;
+    open_input(path, in);
+    const Word_decoder decode = pick_word_decoder(kind, bytes, nim->byteorder == msb_first);
+    if (has_suffix_nocase(path, ".gz")) {
+      Zlib_source src(in, path);
+      if (src.skip(std::size_t(nim->iname_offset)) < std::size_t(nim->iname_offset))
+        fail(path, "truncated file: the stream ends before the voxel data");
+      decode_payload(path, src, count, bytes, decode, builder, false);
+    } else {
+      in.seekg(std::streamoff(nim->iname_offset));
+      File_source src(in, path);
+      decode_payload(path, src, count, bytes, decode, builder, false);
+    }
+  } else {
+    if (nifti_image_load(nim.get()) < 0 || !nim->data) fail(path, "truncated or unreadable voxel data");
+    // nifti_image_load swaps the data to the host's byte order.
+    const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());
+    const unsigned char* data = static_cast<const unsigned char*>(nim->data);
+    for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * bytes));
   }
   return builder.finish(nim->nifti_type == NIFTI_FTYPE_NIFTI2_1 || nim->nifti_type == NIFTI_FTYPE_NIFTI2_2 ? "NIfTI-2"
                                                                                                            : "NIfTI-1",

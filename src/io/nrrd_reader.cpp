@@ -111,7 +111,8 @@ using Io_ptr = std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)>;
 
 }  // namespace
 
-Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box) {
   regular_file_size(path);
   {
     // teem would also take plain text, PNM and VTK files for a NRRD (and leaks on some of
@@ -152,7 +153,6 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   std::size_t bytes = 0;
   const Value_kind kind = nrrd_kind_of(h.type, bytes);
   if (bytes == 0) fail(path, "unsupported NRRD type (block): scalar integers and floats are read");
-  check_volume_memory(path, dims, double(bytes));  // teem may read the data into its own buffer
 
   Image_info local;
   Image_info& out = info ? *info : local;
@@ -182,6 +182,8 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const Data_location where = data_location(path, encoding);
   if (where.kind == Data_location::refused) fail(path, where.reason);
+  // teem reads the data into a buffer of its own, except the raw and gzip payloads read here.
+  check_volume_memory(path, dims, where.kind == Data_location::own ? 0.0 : double(bytes), box);
   if (where.kind == Data_location::own) {
     const bool big_endian = bytes > 1 && io->endian == airEndianBig;
     const std::uintmax_t size = regular_file_size(where.file);
@@ -191,7 +193,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     check_payload_fits(where.file, size > std::uintmax_t(where.offset) ? size - std::uintmax_t(where.offset) : 0,
                        double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels",
                        std::uintmax_t(where.offset));
-    Volume_builder builder(path, dims, sel, map);  // the volume, once the payload can fill it
+    Volume_builder builder(path, dims, sel, map, box);  // the volume, once the payload can fill it
     const Word_decoder decode = pick_word_decoder(kind, bytes, big_endian);
     if (encoding == "gzip") {
       Zlib_source src(in, where.file);
@@ -205,7 +207,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   Nrrd_ptr image(nrrdNew(), nrrdNuke);
   if (nrrdLoad(image.get(), path.c_str(), nullptr) || !image->data)
     fail(path, "cannot read the voxel data: " + teem_error());
-  Volume_builder builder(path, dims, sel, map);
+  Volume_builder builder(path, dims, sel, map, box);
   const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());  // teem swaps to the host's order
   const unsigned char* data = static_cast<const unsigned char*>(image->data);
   for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * bytes));

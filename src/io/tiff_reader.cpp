@@ -179,7 +179,16 @@ std::vector<std::string> tiff_slices(const std::string& folder_or_pattern) {
   return files;
 }
 
-Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+// True (and the page passed over) when the builder's box leaves out the whole next page.
+static bool skip_page(Volume_builder& builder, const Page_format& f) {
+  const std::size_t page = std::size_t(f.width) * f.height;
+  if (builder.values_to_skip() < page) return false;
+  builder.skip(page);
+  return true;
+}
+
+Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box) {
   Quiet_tiff quiet;
   Tiff_ptr tif = open_tiff(path);
   const Page_format f = page_format(tif.get(), path + " page 0");
@@ -187,14 +196,16 @@ Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, I
   const std::array<int, 3> dims{checked_dimension(path, "image width", f.width),
                                 checked_dimension(path, "image length", f.height),
                                 checked_dimension(path, "number of pages", (long long)pages)};
-  check_volume_memory(path, dims);
-  Volume_builder builder(path, dims, sel);
+  check_volume_memory(path, dims, 0, box);
+  Volume_builder builder(path, dims, sel, {}, box);
+  builder.set_box_reading("by page (only the box's pages)");
   std::vector<unsigned char> page;
-  for (std::size_t k = 0; k < pages; ++k) {
+  for (std::size_t k = 0; k < pages && !builder.box_complete(); ++k) {
     const std::string where = path + " page " + std::to_string(k);
     if (!TIFFSetDirectory(tif.get(), tdir_t(k))) fail(where, "cannot be read" + because());
     const Page_format fk = page_format(tif.get(), where);
     if (!(fk == f)) fail(where, "is " + fk.describe() + ", page 0 is " + f.describe() + ": every page must match");
+    if (skip_page(builder, f)) continue;
     read_page(tif.get(), f, where, page);
     push_page(page, f, builder);
   }
@@ -207,7 +218,8 @@ namespace dlap {
 
 using namespace volume_detail;
 
-Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Voxel_selection& sel, Image_info* info,
+                                const std::optional<Voxel_box>& box) {
   if (slices.empty()) throw Input_error("read_tiff_stack: no slice given");
   const std::string& first = slices.front();
   check_selection(first, sel);
@@ -225,12 +237,15 @@ Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Vo
       const std::array<int, 3> dims{checked_dimension(first, "image width", f.width),
                                     checked_dimension(first, "image length", f.height),
                                     checked_dimension(first, "number of slices", (long long)slices.size())};
-      check_volume_memory(first, dims);
-      builder = std::make_unique<Volume_builder>(first, dims, sel);
+      check_volume_memory(first, dims, 0, box);
+      builder = std::make_unique<Volume_builder>(first, dims, sel, Axis_map{}, box);
+      builder->set_box_reading("by slice (only the box's slices)");
     } else if (!(fk == f)) {
       fail(slices[k], "is " + fk.describe() + ", the first slice " + first + " is " + f.describe() +
                           ": every slice must match");
     }
+    if (builder->box_complete()) break;
+    if (skip_page(*builder, f)) continue;
     read_page(tif.get(), f, slices[k], page);
     push_page(page, f, *builder);
   }

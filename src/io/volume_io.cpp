@@ -114,7 +114,8 @@ int parse_dimension(const std::string& path, const Vol_header& header, const std
   return int(v);
 }
 
-Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const Voxel_selection& sel, Image_info* info,
+                                  const std::optional<Voxel_box>& box) {
   const std::string kind = longvol ? "longvol" : "vol";
   const std::uintmax_t file_size = regular_file_size(path);
   std::ifstream in;
@@ -139,7 +140,7 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     }
   }
 
-  check_volume_memory(path, dims);
+  check_volume_memory(path, dims, 0, box);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const std::size_t word = longvol ? 8 : 1;
 
@@ -167,7 +168,7 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     const double needed = double(count) * double(word);
     check_payload_fits(path, std::uintmax_t(available), needed, true, dims_text(dims) + " voxels", offset);
   }
-  Volume_builder builder(path, dims, sel);
+  Volume_builder builder(path, dims, sel, {}, box);
   const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;
   if (version == 3) {
     Zlib_source src(in, path);
@@ -237,7 +238,8 @@ void check_imageio_magic(const std::string& path) {
     fail(path, status != Z_OK ? "unreadable or corrupt gzip data (" + reason + ")" : "too short to be an image");
 }
 
-Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                                  const std::optional<Voxel_box>& box) {
   regular_file_size(path);
   check_imageio_magic(path);
   std::lock_guard<std::mutex> lock(imageio_mutex);
@@ -280,7 +282,7 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
   }
   if (!decode) fail(path, "unsupported voxel type (" + std::to_string(8 * w) + "-bit words of unknown kind)");
   // ImageIO reads the payload into a buffer of its own: count it with the volume.
-  check_volume_memory(path, dims, double(w));
+  check_volume_memory(path, dims, double(w), box);
 
   if (im->openMode != OM_CLOSE) {
     int read = 0;
@@ -296,7 +298,7 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
   for (double s : spacing)
     if (!(s > 0) || !std::isfinite(s)) fail(path, "invalid voxel size " + std::to_string(s));
 
-  Volume_builder builder(path, dims, sel);
+  Volume_builder builder(path, dims, sel, {}, box);
   const unsigned char* data = static_cast<const unsigned char*>(im->data);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   for (std::size_t i = 0; i < count; ++i) builder.push(decode(data + i * w));
@@ -340,30 +342,31 @@ Word_decoder pick_decoder(bool big_endian) {
 
 bool reads_dicom() { return itk_backend_available(); }
 
-Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info) {
+Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                                 const std::optional<Voxel_box>& box) {
   check_selection(path, sel);
   Image_info scratch;
   if (!info) info = &scratch;
   *info = Image_info{};
   const std::size_t h5 = hdf5_separator(path);
-  if (h5 != std::string::npos) return read_hdf5_volume(path.substr(0, h5), path.substr(h5 + 1), sel, info);
-  if (path.find('*') != std::string::npos) return read_tiff_stack(tiff_slices(path), sel, info);
-  if (has_suffix_nocase(path, ".longvol")) return read_dgtal_volume(path, true, sel, info);
-  if (has_suffix_nocase(path, ".vol")) return read_dgtal_volume(path, false, sel, info);
-  if (has_suffix_nocase(path, ".nii") || has_suffix_nocase(path, ".nii.gz")) return read_nifti(path, sel, info);
-  if (has_suffix_nocase(path, ".nrrd") || has_suffix_nocase(path, ".nhdr")) return read_nrrd(path, sel, info);
-  if (has_suffix_nocase(path, ".mha") || has_suffix_nocase(path, ".mhd")) return read_metaimage(path, sel, info);
-  if (has_suffix_nocase(path, ".tif") || has_suffix_nocase(path, ".tiff")) return read_tiff(path, sel, info);
+  if (h5 != std::string::npos) return read_hdf5_volume(path.substr(0, h5), path.substr(h5 + 1), sel, info, box);
+  if (path.find('*') != std::string::npos) return read_tiff_stack(tiff_slices(path), sel, info, box);
+  if (has_suffix_nocase(path, ".longvol")) return read_dgtal_volume(path, true, sel, info, box);
+  if (has_suffix_nocase(path, ".vol")) return read_dgtal_volume(path, false, sel, info, box);
+  if (has_suffix_nocase(path, ".nii") || has_suffix_nocase(path, ".nii.gz")) return read_nifti(path, sel, info, box);
+  if (has_suffix_nocase(path, ".nrrd") || has_suffix_nocase(path, ".nhdr")) return read_nrrd(path, sel, info, box);
+  if (has_suffix_nocase(path, ".mha") || has_suffix_nocase(path, ".mhd")) return read_metaimage(path, sel, info, box);
+  if (has_suffix_nocase(path, ".tif") || has_suffix_nocase(path, ".tiff")) return read_tiff(path, sel, info, box);
   if (has_suffix_nocase(path, ".h5") || has_suffix_nocase(path, ".hdf5") || has_suffix_nocase(path, ".he5"))
     fail(path, "an HDF5 file holds many datasets: name one as FILE:/DATASET (e.g. " + path + ":/volume)");
   if (has_suffix_nocase(path, ".raw"))
     fail(path, "a raw file has no header: give its dimensions and value type (--raw-dims X,Y,Z --raw-type T with "
                "the dlap tool, read_raw_volume() in C++)");
-  if (is_dicom(path)) return read_itk(path, sel, info);
-  if (std::filesystem::is_directory(path)) return read_tiff_stack(tiff_slices(path), sel, info);
+  if (is_dicom(path)) return read_itk(path, sel, info, box);
+  if (std::filesystem::is_directory(path)) return read_tiff_stack(tiff_slices(path), sel, info, box);
   for (const char* suffix : {".vtk", ".gipl", ".gipl.gz", ".mrc"})
-    if (has_suffix_nocase(path, suffix)) return read_itk(path, sel, info);
-  return read_with_imageio(path, sel, info);
+    if (has_suffix_nocase(path, suffix)) return read_itk(path, sel, info, box);
+  return read_with_imageio(path, sel, info, box);
 }
 
 namespace volume_detail {
@@ -389,7 +392,7 @@ bool is_dicom(const std::string& path) {
 }  // namespace volume_detail
 
 Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims, Raw_type type, bool big_endian,
-                                const Voxel_selection& sel, Image_info* info) {
+                                const Voxel_selection& sel, Image_info* info, const std::optional<Voxel_box>& box) {
   check_selection(path, sel);
   for (int a = 0; a < 3; ++a)
     if (dims[a] <= 0) fail(path, "raw volume dimensions must be positive (got " + dims_text(dims) + ")");
@@ -406,7 +409,7 @@ Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims
   }
   if (!decode) fail(path, "unknown raw value type");
   const std::uintmax_t file_size = regular_file_size(path);
-  check_volume_memory(path, dims);
+  check_volume_memory(path, dims, 0, box);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const std::uintmax_t needed = std::uintmax_t(count) * word;
   const std::string what = dims_text(dims) + " " + raw_type_name(type) + " values (" + std::to_string(needed) + " bytes)";
@@ -417,7 +420,7 @@ Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims
                    " (wrong dimensions or type?)");
   std::ifstream in;
   open_input(path, in);
-  Volume_builder builder(path, dims, sel);
+  Volume_builder builder(path, dims, sel, {}, box);
   File_source src(in, path);
   decode_payload(path, src, count, word, decode, builder);
   if (info) *info = Image_info{};

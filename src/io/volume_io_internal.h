@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -31,7 +32,10 @@ std::uintmax_t regular_file_size(const std::string& path);
 void open_input(const std::string& path, std::ifstream& in);
 /// Checks the memory of the volume (plus `extra_bytes_per_voxel` of reader buffers) before
 /// anything large exists. Also guards the products below: after this, X * Y * Z * 8 fits.
-void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0);
+/// With a box, the volume is the box: its voxels are counted, and the reader buffers are still
+/// per voxel of the image.
+void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel = 0,
+                         const std::optional<Voxel_box>& box = std::nullopt);
 /// Refuses, before the volume is allocated, a payload that cannot hold `needed` bytes:
 /// `available` bytes of file, raw or (when `compressed`) deflated, which expands at most 1032
 /// times. A compressed payload declaring more than 64 times its size (and over 64 MiB) is
@@ -65,23 +69,53 @@ struct File_geometry {
 Axis_map resolve_geometry(const std::string& path, const File_geometry& g, const std::array<int, 3>& file_dims,
                           Image_info& info);
 
-/// The volume being filled, one value at a time in the file's order (x fastest).
+/// `box`, when it lies inside an image of `dims` voxels (volume axes); Input_error otherwise.
+Voxel_box checked_box(const std::string& path, const std::array<int, 3>& dims, const Voxel_box& box);
+
+/// The volume being filled, one value at a time in the file's order (x fastest). With a box (in
+/// the volume's axes, after the Axis_map), only the box's voxels are kept: the volume is the box,
+/// at the whole image's lattice coordinates, and the values outside it are skipped (whole rows
+/// and planes by values_to_skip(), which a reader passes over without decoding them).
 class Volume_builder {
  public:
   Volume_builder(const std::string& path, const std::array<int, 3>& file_dims, const Voxel_selection& sel,
-                 const Axis_map& map = {});
+                 const Axis_map& map = {}, const std::optional<Voxel_box>& box = std::nullopt);
   void push(double value);
   std::size_t pushed() const { return next_; }
+  /// The values from the next one on that lie outside the box: the rest of the current file
+  /// row and the rows after it, or of the plane and the planes after it, when they are outside.
+  /// 0 without a box, or when the next value's row is in the box.
+  std::size_t values_to_skip() const;
+  /// Passes over n values without reading them (those of the box among them stay outside).
+  void skip(std::size_t n);
+  /// Passes over the values before file voxel `at` (x, y, z of the file; not before the next).
+  void skip_to(const std::array<long long, 3>& at) {
+    skip(std::size_t(at[0]) + std::size_t(file_dims_[0]) * (std::size_t(at[1]) + std::size_t(file_dims_[1]) * std::size_t(at[2])) -
+         next_);
+  }
+  /// True when the box's last value (in file order) was pushed: the rest of the file is not needed.
+  bool box_complete() const { return box_ && next_ > last_in_box_; }
+  /// Whether a box is read.
+  bool reads_box() const { return bool(box_); }
+  /// How the box was read, for Image_info::box_reading (e.g. "by offset").
+  void set_box_reading(const std::string& how) { box_reading_ = how; }
+  /// Values pushed from now on are slope * v + inter (NIfTI's scl_slope, scl_inter).
+  void set_linear_scaling(double slope, double inter) { slope_ = slope, inter_ = inter, scaled_ = true; }
   /// The volume in voxel units; fills info (format, dims, value range, selected count) without
   /// touching its geometry fields.
   Binary_volume<> finish(const std::string& format, Image_info* info);
 
  private:
   std::size_t target_index() const;
+  bool in_box(int file_axis, int file_coordinate) const;
+  void advance();
   std::string path_;
   Voxel_selection sel_;
   Axis_map map_;
   std::array<int, 3> file_dims_;
+  std::optional<Voxel_box> box_;
+  std::size_t last_in_box_ = 0;  // file index of the box's last voxel
+  std::string box_reading_ = "the whole image decoded, the box kept";
   std::array<std::size_t, 3> stride_{};  // volume index step per file axis
   Binary_volume<> volume_;
   std::array<int, 3> at_{0, 0, 0};  // file index of the next value
@@ -90,6 +124,8 @@ class Volume_builder {
   bool listing_values_ = true;
   double last_value_ = std::numeric_limits<double>::quiet_NaN();
   std::size_t next_ = 0, selected_ = 0;
+  double slope_ = 1, inter_ = 0;
+  bool scaled_ = false;
   double min_ = std::numeric_limits<double>::infinity();
   double max_ = -std::numeric_limits<double>::infinity();
 };
@@ -102,6 +138,11 @@ class Byte_source {
   virtual std::size_t read(unsigned char* out, std::size_t n) = 0;
   /// Called after the declared payload was read: Input_error if more data follows.
   virtual void expect_end() = 0;
+  /// Passes over n bytes; returns fewer only when the data ends. Reads and drops them unless
+  /// the source can seek.
+  virtual std::size_t skip(std::size_t n);
+  /// How a box is read from this source (Image_info::box_reading).
+  virtual const char* box_reading() const { return "streamed from the start, the box kept"; }
 };
 
 class File_source final : public Byte_source {
@@ -109,6 +150,9 @@ class File_source final : public Byte_source {
   File_source(std::istream& in, const std::string& path) : in_(in), path_(path) {}
   std::size_t read(unsigned char* out, std::size_t n) override;
   void expect_end() override;
+  /// Seeks: only the box's rows are read from the file.
+  std::size_t skip(std::size_t n) override;
+  const char* box_reading() const override { return "by offset (only the box's rows)"; }
 
  private:
   std::istream& in_;
@@ -165,9 +209,10 @@ enum class Value_kind { unsigned_int, signed_int, floating };
 Word_decoder pick_word_decoder(Value_kind kind, std::size_t bytes, bool big_endian);
 
 /// Decodes `count` words of `word_size` bytes from `src` into `builder`; Input_error when the
-/// data ends early or continues past the declared words.
+/// data ends early or (`check_end`) continues past the declared words. Passes over the rows and
+/// planes outside the builder's box, and stops after its last voxel.
 void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
-                    Word_decoder decode, Volume_builder& builder);
+                    Word_decoder decode, Volume_builder& builder, bool check_end = true);
 
 /// Whether this machine stores words most significant byte first (the libraries that convert
 /// to the host's order then need the host's decoder).
@@ -177,10 +222,14 @@ bool host_big_endian();
 bool has_suffix_nocase(const std::string& s, const std::string& suffix);
 
 // The readers of the other files of src/io, chosen by read_voxel_image.
-Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info);
-Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& sel, Image_info* info);
-Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info);
-Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info);
+Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box);
+Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box);
+Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box);
+Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box);
 /// The slices of a TIFF stack given as a folder (its .tif/.tiff files) or a pattern with '*'
 /// (the files it matches), in natural name order (slice2 before slice10).
 std::vector<std::string> tiff_slices(const std::string& folder_or_pattern);
@@ -189,7 +238,8 @@ std::vector<std::string> tiff_slices(const std::string& folder_or_pattern);
 bool itk_backend_available();
 /// Through ITK: a folder of one DICOM series, a DICOM file, .vtk, .gipl, .mrc. Built
 /// without ITK, an Input_error that says how to get it.
-Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Image_info* info);
+Binary_volume<> read_itk(const std::string& path, const Voxel_selection& sel, Image_info* info,
+                          const std::optional<Voxel_box>& box);
 /// A DICOM file (.dcm or "DICM" at byte 128), or a folder holding one.
 bool is_dicom(const std::string& path);
 

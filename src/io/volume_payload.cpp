@@ -59,10 +59,13 @@ void open_input(const std::string& path, std::ifstream& in) {
   if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
 }
 
-void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel) {
+void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel,
+                         const std::optional<Voxel_box>& box) {
   const double voxels = double(dims[0]) * double(dims[1]) * double(dims[2]);
-  check_memory(voxels * (Binary_volume<>::memory_bytes({1, 1, 1}) + extra_bytes_per_voxel),
-               path + ": a voxel image of " + dims_text(dims) + " voxels");
+  const double kept = box ? double(box->dims[0]) * double(box->dims[1]) * double(box->dims[2]) : voxels;
+  check_memory(kept * Binary_volume<>::memory_bytes({1, 1, 1}) + voxels * extra_bytes_per_voxel,
+               path + ": a voxel image of " + dims_text(dims) + " voxels" +
+                   (box ? " (a box of " + dims_text(box->dims) + " of it)" : std::string()));
 }
 
 namespace {
@@ -176,21 +179,85 @@ std::array<int, 3> mapped_dims(const std::array<int, 3>& file_dims, const Axis_m
 }
 }  // namespace
 
+Voxel_box checked_box(const std::string& path, const std::array<int, 3>& dims, const Voxel_box& box) {
+  for (int a = 0; a < 3; ++a)
+    if (box.lower[a] < 0 || box.dims[a] <= 0 || box.lower[a] + box.dims[a] > dims[a])
+      fail(path, "the box [" + std::to_string(box.lower[a]) + ", " + std::to_string(box.lower[a] + box.dims[a]) +
+                     ") along axis " + "xyz"[a] + " is not inside the image's [0, " + std::to_string(dims[a]) + ")");
+  return box;
+}
+
 Volume_builder::Volume_builder(const std::string& path, const std::array<int, 3>& file_dims,
-                               const Voxel_selection& sel, const Axis_map& map)
-    : path_(path), sel_(sel), map_(map), file_dims_(file_dims), volume_({0, 0, 0}, mapped_dims(file_dims, map), 1.0) {
+                               const Voxel_selection& sel, const Axis_map& map, const std::optional<Voxel_box>& box)
+    : path_(path), sel_(sel), map_(map), file_dims_(file_dims),
+      box_(box ? std::optional<Voxel_box>(checked_box(path, mapped_dims(file_dims, map), *box)) : std::nullopt),
+      volume_(box_ ? Lattice_point{int(box_->lower[0]), int(box_->lower[1]), int(box_->lower[2])} : Lattice_point{0, 0, 0},
+              box_ ? box_->dims : mapped_dims(file_dims, map), 1.0) {
   const std::array<int, 3>& d = volume_.dims();
   const std::array<std::size_t, 3> volume_stride{1, std::size_t(d[0]), std::size_t(d[0]) * std::size_t(d[1])};
   for (int a = 0; a < 3; ++a) stride_[a] = volume_stride[map_.to[a]];
+  if (box_) {
+    // The box's last voxel in file order: its largest file coordinate along every axis.
+    std::array<std::size_t, 3> last{};
+    for (int a = 0; a < 3; ++a) {
+      const int v = map_.to[a];
+      last[a] = std::size_t(map_.flip[a] ? file_dims_[a] - 1 - box_->lower[v] : box_->lower[v] + box_->dims[v] - 1);
+    }
+    last_in_box_ = last[0] + std::size_t(file_dims_[0]) * (last[1] + std::size_t(file_dims_[1]) * last[2]);
+  }
+}
+
+bool Volume_builder::in_box(int a, int i) const {
+  const int v = map_.to[a];
+  const long long c = map_.flip[a] ? file_dims_[a] - 1 - i : i;
+  return c >= box_->lower[v] && c < box_->lower[v] + box_->dims[v];
 }
 
 std::size_t Volume_builder::target_index() const {
   std::size_t index = 0;
   for (int a = 0; a < 3; ++a) {
-    const std::size_t i = std::size_t(map_.flip[a] ? file_dims_[a] - 1 - at_[a] : at_[a]);
-    index += i * stride_[a];
+    long long i = map_.flip[a] ? file_dims_[a] - 1 - at_[a] : at_[a];
+    if (box_) i -= box_->lower[map_.to[a]];
+    index += std::size_t(i) * stride_[a];
   }
   return index;
+}
+
+std::size_t Volume_builder::values_to_skip() const {
+  if (!box_ || at_[2] >= file_dims_[2]) return 0;
+  const std::size_t row = std::size_t(file_dims_[0]), plane = row * std::size_t(file_dims_[1]);
+  if (!in_box(2, at_[2])) {
+    int z = at_[2] + 1;
+    while (z < file_dims_[2] && !in_box(2, z)) ++z;
+    return plane * std::size_t(z - at_[2]) - (std::size_t(at_[1]) * row + std::size_t(at_[0]));
+  }
+  if (!in_box(1, at_[1])) {
+    int y = at_[1] + 1;
+    while (y < file_dims_[1] && !in_box(1, y)) ++y;
+    return row * std::size_t(y - at_[1]) - std::size_t(at_[0]);
+  }
+  return 0;
+}
+
+void Volume_builder::skip(std::size_t n) {
+  next_ += n;
+  const std::size_t row = std::size_t(file_dims_[0]), plane = row * std::size_t(file_dims_[1]);
+  std::size_t index = std::size_t(at_[0]) + row * std::size_t(at_[1]) + plane * std::size_t(at_[2]) + n;
+  at_[2] = int(index / plane);
+  index %= plane;
+  at_[1] = int(index / row);
+  at_[0] = int(index % row);
+}
+
+void Volume_builder::advance() {
+  ++next_;
+  if (++at_[0] == file_dims_[0]) {
+    at_[0] = 0;
+    if (++at_[1] == file_dims_[1]) {
+      at_[1] = 0;
+      ++at_[2];
+    }
+  }
 }
 
 void Volume_builder::note_value(double value) {
@@ -212,7 +279,9 @@ void Volume_builder::note_value(double value) {
   values_.insert(at, value);
 }
 
-void Volume_builder::push(double value) {
+void Volume_builder::push(double stored) {
+  if (box_ && !(in_box(0, at_[0]) && in_box(1, at_[1]) && in_box(2, at_[2]))) return advance();
+  const double value = scaled_ ? slope_ * stored + inter_ : stored;
   if (!std::isfinite(value))
     fail(path_, "voxel (" + std::to_string(at_[0]) + ", " + std::to_string(at_[1]) + ", " + std::to_string(at_[2]) +
                     ") has the non-finite value " + std::to_string(value));
@@ -220,23 +289,18 @@ void Volume_builder::push(double value) {
   max_ = std::max(max_, value);
   note_value(value);
   if (sel_.selects(value)) {
-    volume_.set_at(map_.identity() ? next_ : target_index(), true);
+    volume_.set_at(map_.identity() && !box_ ? next_ : target_index(), true);
     ++selected_;
   }
-  ++next_;
-  if (++at_[0] == file_dims_[0]) {
-    at_[0] = 0;
-    if (++at_[1] == file_dims_[1]) {
-      at_[1] = 0;
-      ++at_[2];
-    }
-  }
+  advance();
 }
 
 Binary_volume<> Volume_builder::finish(const std::string& format, Image_info* info) {
   if (info) {
     info->format = format;
     info->dims = volume_.dims();
+    info->image_dims = mapped_dims(file_dims_, map_);
+    info->box_reading = box_ ? box_reading_ : std::string();
     info->min_value = min_;
     info->max_value = max_;
     info->selected_voxels = selected_;
@@ -249,6 +313,25 @@ Binary_volume<> Volume_builder::finish(const std::string& format, Image_info* in
 std::size_t File_source::read(unsigned char* out, std::size_t n) {
   in_.read(reinterpret_cast<char*>(out), std::streamsize(n));
   return std::size_t(in_.gcount());
+}
+
+std::size_t Byte_source::skip(std::size_t n) {
+  std::vector<unsigned char> dropped(std::min(n, chunk_bytes));
+  std::size_t done = 0;
+  while (done < n) {
+    const std::size_t got = read(dropped.data(), std::min(dropped.size(), n - done));
+    done += got;
+    if (got == 0) break;
+  }
+  return done;
+}
+
+std::size_t File_source::skip(std::size_t n) {
+  // Readers check the payload's size before reading, so the seek stays inside the file.
+  const std::streampos here = in_.tellg();
+  in_.seekg(std::streamoff(n), std::ios::cur);
+  if (!in_ || here == std::streampos(-1)) fail(path_, "cannot seek in the payload");
+  return n;
 }
 
 void File_source::expect_end() {
@@ -336,22 +419,34 @@ Word_decoder pick_word_decoder(Value_kind kind, std::size_t bytes, bool big_endi
 }
 
 void decode_payload(const std::string& path, Byte_source& src, std::size_t count, std::size_t word_size,
-                    Word_decoder decode, Volume_builder& builder) {
+                    Word_decoder decode, Volume_builder& builder, bool check_end) {
   std::vector<unsigned char> buffer(chunk_bytes);
   const std::size_t total = count * word_size;  // fits: check_volume_memory was called
+  if (builder.reads_box()) builder.set_box_reading(src.box_reading());
   std::size_t done = 0;
+  auto truncated = [&] {
+    fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
+                   std::to_string(total) + " declared (" + std::to_string(count) + " voxels of " +
+                   std::to_string(word_size) + " byte" + (word_size > 1 ? "s" : "") + ")");
+  };
   while (done < total) {
+    // A box read stops after the box's last voxel: the rest of the file is not read.
+    if (builder.box_complete()) return;
+    if (const std::size_t skipped = builder.values_to_skip(); skipped > 0) {
+      const std::size_t got = src.skip(skipped * word_size);
+      done += got;
+      if (got < skipped * word_size) truncated();
+      builder.skip(skipped);
+      continue;
+    }
     const std::size_t want = std::min(chunk_bytes, total - done);
     const std::size_t got = src.read(buffer.data(), want);
     const std::size_t words = got / word_size;
     for (std::size_t w = 0; w < words; ++w) builder.push(decode(buffer.data() + w * word_size));
     done += got;
-    if (got < want)
-      fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
-                     std::to_string(total) + " declared (" + std::to_string(count) + " voxels of " +
-                     std::to_string(word_size) + " byte" + (word_size > 1 ? "s" : "") + ")");
+    if (got < want) truncated();
   }
-  src.expect_end();
+  if (check_end && !builder.box_complete()) src.expect_end();
 }
 
 }  // namespace volume_detail

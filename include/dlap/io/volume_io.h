@@ -66,13 +66,26 @@ struct Voxel_selection {
   std::string describe() const;
 };
 
+/// A box of voxels of an image, in the axes of the volume a reader returns (the world's x, y, z
+/// after the file's axis permutations and flips): `lower` (first voxel) and `dims`.
+struct Voxel_box {
+  std::array<long long, 3> lower{0, 0, 0};  ///< first voxel of the box (x, y, z)
+  std::array<int, 3> dims{0, 0, 0};         ///< voxels of the box along x, y, z
+};
+
 /// What was found in the file (filled when a pointer is passed to a reader).
 struct Image_info {
   /// "vol v3", "vol v2", "vol v1" (version-less), "longvol v2", "longvol v3",
   /// "raw <type> <endianness>", "NIfTI-1", "NIfTI-2", "NRRD <encoding>", "MetaImage",
   /// "TIFF", "TIFF stack", "HDF5 <type>" or "ImageIO <format name>" (e.g. "ImageIO Inrimage").
   std::string format;
-  std::array<int, 3> dims{0, 0, 0};  ///< X, Y, Z of the returned volume
+  std::array<int, 3> dims{0, 0, 0};  ///< X, Y, Z of the returned volume (the box's, for a box read)
+  std::array<int, 3> image_dims{0, 0, 0};  ///< X, Y, Z of the whole image (in the volume's axes)
+  /// For a box read, how the box was read: "by offset (only the box's rows)", "by page (only
+  /// the box's pages)", "by hyperslab", "streamed from the start, the box kept" (compressed
+  /// payloads), or "the whole image decoded, the box kept" (formats read by a library that
+  /// loads the whole image: ImageIO, ITK, NIfTI pairs, NRRD's other encodings). Empty otherwise.
+  std::string box_reading;
   /// Voxel size along the volume's x, y, z, in `length_unit`; (1, 1, 1) when the file
   /// stores none (`geometry_source` is then empty).
   std::array<double, 3> spacing{1.0, 1.0, 1.0};
@@ -92,7 +105,8 @@ struct Image_info {
   /// Largest angle (degrees) between a voxel axis of the file and the world axis it was mapped to.
   double largest_axis_angle = 0;
   /// @{
-  /// Smallest and largest voxel value of the whole image.
+  /// Smallest and largest voxel value of the whole image (of the box, for a box read; so are
+  /// selected_voxels and values).
   double min_value = 0, max_value = 0;
   /// @}
   /// Number of voxels selected into the object.
@@ -104,23 +118,23 @@ struct Image_info {
   static constexpr std::size_t max_listed_values = 4096;
 };
 
-/// Reads a voxel image, choosing the format by the file name (see the top of this file).
-/// Throws Input_error (bad file, bad selection) or Resource_error (too large for memory).
+/// Reads a voxel image, choosing the format by the file name (see the top of this file), or only
+/// the box `box` of it: the volume is then the box, with the whole image's lattice coordinates
+/// (its lower corner is box.lower: voxel z of the box read is voxel z of the whole read), and
+/// only the box's voxels are stored. Where the format allows, only the box's part of the file is
+/// read (Image_info::box_reading says how); a box read checks the file up to the box's last voxel.
+/// Throws Input_error (bad file, bad selection, a box not inside the image) or Resource_error
+/// (too large for memory).
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel = {},
-                                 Image_info* info = nullptr);
+                                 Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
 
 /// True when dlap was built with its optional ITK backend (CMake DLAP_WITH_ITK, on when ITK
 /// is found): DICOM series and files, .vtk, .gipl and .mrc.
 bool reads_dicom();
 
-/// A box of voxels of an image: `lower` (first voxel) and `dims` along x, y, z of the file.
-struct Voxel_box {
-  std::array<long long, 3> lower{0, 0, 0};  ///< first voxel of the box (x, y, z)
-  std::array<int, 3> dims{0, 0, 0};         ///< voxels of the box along x, y, z
-};
-
 /// Reads the 3-D dataset `dataset` (e.g. "/volume/data") of the HDF5 file `path`, or only the
-/// sub-box `box` of it: only that box is read from the file (by hyperslab, z slab by z slab).
+/// sub-box `box` of it (as read_voxel_image): only that box is read from the file (by
+/// hyperslab, z slab by z slab).
 /// The dataset's last dimension is x (C order, as h5py and numpy write them). The voxel size
 /// comes from a 3-value attribute `element_size_um` (z, y, x; micrometres) or `spacing`
 /// (z, y, x; no unit) of the dataset, when present. Throws as read_voxel_image.
@@ -128,18 +142,19 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
                                  Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
 
 /// Reads 2-D TIFF slices (one page each, the same size and type), slice k at z = k.
+/// With a box, only the slices in it are read.
 Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Voxel_selection& sel = {},
-                                Image_info* info = nullptr);
+                                Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
 
 /// Value type of a headerless raw volume.
 enum class Raw_type { uint8, uint16, int16, uint32, int32, float32, float64 };
 
 /// Reads a headerless raw volume of dims[0] x dims[1] x dims[2] values of `type`, x fastest.
 /// The file size must be exactly the product times the value size. Non-finite float values
-/// are rejected (Input_error).
+/// are rejected (Input_error). With a box, only its rows are read (as read_voxel_image).
 Binary_volume<> read_raw_volume(const std::string& path, std::array<int, 3> dims, Raw_type type,
                                 bool big_endian, const Voxel_selection& sel = {},
-                                Image_info* info = nullptr);
+                                Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
 
 /// Writes `v` as a DGtal .vol file, inside voxels as 255 and outside as 0; version 2 stores
 /// the payload raw, version 3 zlib-compressed. The header's Center-X/Y/Z follow DGtal's
