@@ -6,6 +6,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -51,37 +52,24 @@ struct Curvature_command {
     if (estimator != "ii" && normals != "ii")
       reject_flags(input, {"--radius-k"}, "the II radius of --estimator ii and --normals ii");
     const Progress progress(output.quiet);
+    Slab_plan plan;
+    plan.reason = "--brick off";
+    // An image file is read slab by slab, each slab its own box of the file, when the whole
+    // volume and its surface would not fit (or --brick N asks for slabs).
+    bool planned = false;
+    if (brick != "off" && normals != "true") {
+      if (const std::optional<Image_boxes> image = open_image_boxes(input); image && slab_refusal(image->first.volume).empty()) {
+        if (const std::optional<int> done = run_if_slabs(image->first, Slab_source(*image), progress, plan)) return *done;
+        planned = true;
+      }
+    }
     Loaded_input in = load_input(input, progress);
     if (normals == "true" && !in.shape && !in.mesh)
       throw Input_error("--normals true needs a known surface (implicit shape, formula or mesh input)");
-    Slab_plan plan;
-    plan.reason = "--brick off";
     const std::string refusal = slab_refusal(in.volume);
     if (brick != "auto" && brick != "off" && !refusal.empty()) throw Input_error("--brick " + brick + ": " + refusal);
-    // Rank 0's answer on every rank: the ranks must take the same path (a broadcast follows).
-    const bool fits = broadcast_from_rank_0(brick == "auto" && refusal.empty() &&
-                                            whole_surface_surely_fits(in.volume, slab_bytes_per_surfel(estimator, kernel_coherence)));
-    if (fits) plan.reason = "the whole surface fits the memory limit";
-    if (brick != "off" && refusal.empty() && !fits) {
-      const double h = in.volume.h();
-      const Layer_counts counts(in.volume);
-      const double L = chosen_length_scale(input, volume_to_area_length(counts.total_voxels(), counts.total_surfels(), h), h);
-      const int halo = slab_halo(flags.resolve(h, L), h);
-      bool coherence_off = false;  // auto: checked only when slabs with room for the check are fine
-      try {
-        plan = plan_slabs(in.volume, counts, brick, halo, slab_bytes_per_surfel(estimator, kernel_coherence));
-      } catch (const Resource_error& refused) {
-        if (estimator != "lh" || kernel_coherence != "auto") throw;
-        plan = plan_slabs(in.volume, counts, brick, halo, slab_bytes_per_surfel(estimator, "off"));
-        coherence_off = true;
-      }
-      // Every rank computes the slabs rank 0 planned.
-      if (const int thickness = broadcast_from_rank_0(plan.thickness); thickness != plan.thickness) {
-        plan.thickness = thickness;
-        plan.slabs = thickness > 0 ? make_slabs(in.volume.lower(), in.volume.dims(), thickness, plan.halo) : std::vector<Brick>{};
-      }
-      coherence_off = broadcast_from_rank_0(coherence_off) != 0;
-      if (!plan.slabs.empty()) return run_in_slabs(in, plan, coherence_off, progress);
+    if (!planned && brick != "off" && refusal.empty()) {
+      if (const std::optional<int> done = run_if_slabs(in, Slab_source(in.volume), progress, plan)) return *done;
     } else if (!refusal.empty()) {
       plan.reason = "no slabs: " + refusal;
     }
@@ -299,8 +287,69 @@ struct Curvature_command {
     return std::max(3, brick_halo_voxels(reach, t, {h, h, h})[2]);
   }
 
+  // Computes the surface in slabs of `source` when the plan asks for them (returns the exit
+  // code); otherwise fills `plan` with why not and returns nothing (the whole surface at once).
+  std::optional<int> run_if_slabs(const Loaded_input& in, const Slab_source& source, const Progress& progress,
+                                  Slab_plan& plan) const {
+    // Rank 0's answer on every rank: the ranks must take the same path (a broadcast follows).
+    const bool fits = broadcast_from_rank_0(brick == "auto" &&
+                                            whole_surface_surely_fits(source, slab_bytes_per_surfel(estimator, kernel_coherence)));
+    if (fits) {
+      plan.reason = "the whole surface fits the memory limit";
+      return std::nullopt;
+    }
+    Layer_counts counts;
+    if (processes().rank == 0) counts = count_layers(source, progress);
+    if (processes().distributed()) counts = Layer_counts::from_text(broadcast_from_rank_0(counts.text()));
+    if (counts.total_voxels() == 0) return std::nullopt;  // the whole input's reading says why
+    const double h = source.geometry().h();
+    const double L = chosen_length_scale(input, volume_to_area_length(counts.total_voxels(), counts.total_surfels(), h), h);
+    const int halo = slab_halo(flags.resolve(h, L), h);
+    bool coherence_off = false;  // auto: checked only when slabs with room for the check are fine
+    try {
+      plan = plan_slabs(source, counts, brick, halo, slab_bytes_per_surfel(estimator, kernel_coherence));
+    } catch (const Resource_error& refused) {
+      if (estimator != "lh" || kernel_coherence != "auto") throw;
+      plan = plan_slabs(source, counts, brick, halo, slab_bytes_per_surfel(estimator, "off"));
+      coherence_off = true;
+    }
+    // The check's memory costs thickness, and at the sizes that need slabs the cost model leaves
+    // it off: auto computes thicker slabs without room for it, unless the first slab's estimate
+    // for the whole surface turns it on (then the slabs with room for it are computed instead).
+    Slab_plan with_room;
+    bool tentative = false;
+    if (estimator == "lh" && kernel_coherence == "auto" && !coherence_off && !plan.slabs.empty()) {
+      Slab_plan thicker = plan_slabs(source, counts, brick, halo, slab_bytes_per_surfel(estimator, "off"));
+      if (thicker.thickness > plan.thickness) with_room = std::exchange(plan, std::move(thicker)), tentative = true;
+    }
+    // Every rank computes the slabs rank 0 planned.
+    auto agree = [&](Slab_plan& p) {
+      if (const int thickness = broadcast_from_rank_0(p.thickness); thickness != p.thickness) {
+        p.thickness = thickness;
+        p.slabs = thickness > 0 ? make_slabs(source.lower(), source.dims(), thickness, p.halo) : std::vector<Brick>{};
+      }
+    };
+    agree(plan);
+    coherence_off = broadcast_from_rank_0(coherence_off) != 0;
+    tentative = broadcast_from_rank_0(tentative) != 0;
+    if (tentative) agree(with_room);
+    if (plan.slabs.empty()) return std::nullopt;
+    const int code = run_in_slabs(in, source, plan, coherence_off, tentative, progress);
+    if (code != check_needs_room) return code;
+    progress.step("the cost model checks the kernel's coherence for the whole surface: the slabs again, " +
+                  std::to_string(with_room.thickness) + " voxel layers each, with room for the check");
+    return run_in_slabs(in, source, with_room, false, false, progress);
+  }
+
+  // What run_in_slabs returns when its first slab, computed without the kernel-coherence check
+  // (`tentative`), finds that the whole surface's cost model would check it.
+  static constexpr int check_needs_room = -1;
+
   // `coherence_off`: --kernel-coherence auto, and slabs with room for the check were refused.
-  int run_in_slabs(Loaded_input& in, const Slab_plan& plan, bool coherence_off, const Progress& progress) const;
+  // `tentative`: auto, slabs without room for the check (check_needs_room when it is wanted).
+  int run_in_slabs(const Loaded_input& in, const Slab_source& source, const Slab_plan& plan, bool coherence_off,
+                   bool tentative, const Progress& progress) const;
+
 
   // Why this run cannot be computed in slabs (empty: it can).
   std::string slab_refusal(const Binary_volume<>& volume) const {
@@ -341,12 +390,12 @@ struct Curvature_command {
   }
 };
 
-int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, bool coherence_off,
-                                    const Progress& progress) const {
+int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& source, const Slab_plan& plan,
+                                    bool coherence_off, bool tentative, const Progress& progress) const {
   if (ascii) throw Input_error("--ascii: slabs (--brick) write binary PLY only");
   const Processes& ranks = processes();
   const bool writes = ranks.rank == 0;  // rank 0 gathers, writes and reports
-  const double h = in.volume.h();
+  const double h = source.geometry().h();
   nlohmann::json summary = start_summary(in, h, plan.surfels);
   const double L = report_length_scale(summary, input, volume_to_area_length(plan.voxels, plan.surfels, h), h);
   const Mean_curvature_parameters parameters = flags.resolve(h, L);
@@ -359,7 +408,8 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
   const Progress quiet(true);
   std::optional<Ply_slab_writer> writer;
   if (writes && !output.output.empty()) writer.emplace(output.output);
-  std::optional<bool> coherence = coherence_off ? std::optional<bool>(false) : kernel_coherence_choice();
+  std::optional<bool> coherence = coherence_off || tentative ? std::optional<bool>(false) : kernel_coherence_choice();
+  bool wants_check = false;  // tentative: the first slab's estimate for the whole asks for the check
   if (coherence_off)
     add_warning(summary, "lh: the kernel's coherence was not checked: the thinner slabs that leave memory for it would "
                          "compute more than " + number_text(max_slab_work) + " times the surface; --kernel-coherence on "
@@ -372,17 +422,18 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
     const int owner = int(i % std::size_t(ranks.size));  // static, round robin
     if (owner == ranks.rank) {
       const Brick& slab = plan.slabs[i];
-      Digital_surface surface(brick_volume(in.volume, slab), surface_options(input));
+      Digital_surface surface(source.read(slab), surface_options(input));
       const auto [f0, f1] = slab_owned_faces(surface, slab);
       const std::size_t read = surface.number_of_surfels();
       Estimate e = estimate(surface, in, parameters, coherence, quiet);
-      if (estimator == "lh" && !coherence) {
+      if (estimator == "lh" && (!coherence || (tentative && i == 0))) {
         // auto: the whole surface's choice, from this first slab's estimate scaled to the whole.
         const double whole = e.report["kernel_coherence_estimated_seconds"].get<double>() * double(plan.surfels) /
                              double(std::max<std::size_t>(1, read));
-        coherence = whole <= kernel_coherence_budget_seconds;
+        wants_check = whole <= kernel_coherence_budget_seconds;
+        coherence = wants_check && !tentative;
         if (*coherence != e.report["kernel_coherence_checked"].get<bool>()) {
-          surface = Digital_surface(brick_volume(in.volume, slab), surface_options(input));
+          surface = Digital_surface(source.read(slab), surface_options(input));
           e = estimate(surface, in, parameters, coherence, quiet);
         }
         e.report["kernel_coherence_estimated_seconds"] = whole;
@@ -419,7 +470,8 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
                     std::to_string(owner) + "): " + std::to_string(text["faces"].get<std::size_t>()) + " surfels");
     }
     // The first slab's choice of the kernel-coherence check holds for every slab, on every rank.
-    if (i == 0 && estimator == "lh" && kernel_coherence == "auto" && !coherence_off)
+    if (i == 0 && tentative && broadcast_from_rank_0(wants_check) == 1) return check_needs_room;
+    if (i == 0 && estimator == "lh" && kernel_coherence == "auto" && !coherence_off && !tentative)
       coherence = broadcast_from_rank_0(coherence.value_or(false) ? 1 : 0) == 1;
   }
   if (!writes) return 0;
@@ -437,7 +489,7 @@ int Curvature_command::run_in_slabs(Loaded_input& in, const Slab_plan& plan, boo
   report_normal_counts(summary, normals_info, fallbacks, values.massless, plan.surfels);
   summary["fallback_counts_counted_in"] =
       "the slabs' read boxes (normal_fallbacks, fallbacks, degenerate_balls, small_area_balls: a halo surfel is counted by each slab reading it)";
-  report_radii(summary, h, largest_extent(in.volume));
+  report_radii(summary, h, plan.extent);
   finish_timing(summary, progress, start);
   add_values(summary, values, in.shape != nullptr);
   if (writer) {

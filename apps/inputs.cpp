@@ -259,12 +259,25 @@ void check_input_kind(const Input_options& o) {
   if (o.shape.empty() || o.shape == "goursat") reject_flags(o, {"--center"}, "it is the centre of --shape sphere, ellipsoid or torus");
 }
 
-/// The image of --input: a raw file with --raw-dims, else by its name (read_voxel_image).
-Binary_volume<> read_image(const Input_options& o, const Voxel_selection& selection, Image_info& info) {
+/// The image of --input (or the box `box` of it): a raw file with --raw-dims, else by its name
+/// (read_voxel_image).
+Binary_volume<> read_image(const Input_options& o, const Voxel_selection& selection, Image_info& info,
+                           const std::optional<Voxel_box>& box = std::nullopt) {
   if (!o.raw_dims.empty())
     return read_raw_volume(o.input, {o.raw_dims[0], o.raw_dims[1], o.raw_dims[2]}, raw_type_of(o.raw_type), o.big_endian,
-                           selection, &info);
-  return read_voxel_image(o.input, selection, &info);
+                           selection, &info, box);
+  return read_voxel_image(o.input, selection, &info, box);
+}
+
+Voxel_selection selection_of(const Input_options& o) { return Voxel_selection{o.lower, o.upper, o.labels}; }
+
+[[noreturn]] void throw_nothing_selected(const Input_options& o, const Image_info& info) {
+  throw Input_error(o.input + ": no voxel has a value in " + selection_of(o).describe() + " (the image's values range over [" +
+                    shorten(info.min_value) + ", " + shorten(info.max_value) + "]; choose --lower/--upper or --label)");
+}
+
+std::string image_description(const Input_options& o, const Image_info& info) {
+  return "image " + o.input + " (" + info.format + ")" + (o.labels.empty() ? "" : ", " + selection_of(o).describe());
 }
 
 std::string size_text(const std::array<double, 3>& s) {
@@ -319,6 +332,29 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
 }
 
 }  // namespace
+
+
+std::optional<Image_boxes> open_image_boxes(const Input_options& o) {
+  check_input_kind(o);
+  if (o.input.empty() || is_mesh_file(o.input) || o.resample) return std::nullopt;
+  Image_boxes boxes;
+  boxes.options = &o;
+  Image_info info;
+  boxes.first.volume = read_image(o, selection_of(o), info, Voxel_box{{0, 0, 0}, {1, 1, 1}});
+  if (info.box_reading.rfind("the whole image", 0) == 0) return std::nullopt;
+  boxes.dims = info.image_dims;
+  boxes.reading = info.box_reading;
+  place_image(boxes.first, o, info, Progress(true));
+  boxes.first.description = image_description(o, info);
+  return boxes;
+}
+
+Binary_volume<> Image_boxes::read(const Voxel_box& box) const {
+  Image_info info;
+  Binary_volume<> v = read_image(*options, selection_of(*options), info, box);
+  v.set_geometry(first.volume.spacing(), first.volume.origin());
+  return v;
+}
 
 std::vector<double> image_labels(const Input_options& o) {
   check_input_kind(o);
@@ -378,17 +414,14 @@ Loaded_input load_input(const Input_options& o, const Progress& progress) {
       in.volume = gauss_digitize(*in.mesh, digitization_spacing(o, h));
       in.description = "mesh " + o.input;
     } else {
-      Voxel_selection selection{o.lower, o.upper, o.labels};
       Image_info info;
-      in.volume = read_image(o, selection, info);
+      in.volume = read_image(o, selection_of(o), info);
       progress.step("read " + o.input + ": " + std::to_string(info.dims[0]) + " x " + std::to_string(info.dims[1]) +
                     " x " + std::to_string(info.dims[2]) + ", " + std::to_string(info.selected_voxels) +
                     " voxels selected");
-      if (info.selected_voxels == 0)
-        throw Input_error(o.input + ": no voxel has a value in " + selection.describe() + " (the image's values range over [" +
-                          shorten(info.min_value) + ", " + shorten(info.max_value) + "]; choose --lower/--upper or --label)");
+      if (info.selected_voxels == 0) throw_nothing_selected(o, info);
       place_image(in, o, info, progress);
-      in.description = "image " + o.input + " (" + info.format + ")" + (o.labels.empty() ? "" : ", " + selection.describe());
+      in.description = image_description(o, info);
     }
     return in;
   }

@@ -18,6 +18,7 @@
 #include "dlap/shapes/implicit_shapes.h"
 #include "dlap/support/named_parameters.h"
 #include "dlap/io/mesh_input.h"
+#include "dlap/io/volume_io.h"
 #include "dlap/support/progress.h"
 
 namespace dlap::cli {
@@ -137,6 +138,23 @@ void require_ply_output(const std::string& output, const std::string& what);
 /// command's help when no input is given (no --input, --shape or --formula), or when a flag of
 /// another kind of input is given (e.g. --sphere-radius with --shape torus, --lower with a mesh).
 Loaded_input load_input(const Input_options& options, const Progress& progress);
+
+/// A voxel image read box by box (dlap curvature in slabs, issue #20), never held whole: its
+/// first voxel, placed at the image's geometry, stands for the input (description, unit, voxel
+/// size), and any box of it is read from the file at that geometry.
+struct Image_boxes {
+  Loaded_input first;           ///< the image's first voxel, at the image's geometry
+  std::array<int, 3> dims{};    ///< voxels of the whole image
+  std::string reading;          ///< how a box is read (Image_info::box_reading)
+  const Input_options* options = nullptr;
+  /// The voxels of `box` (lattice coordinates of the whole image), at the image's geometry.
+  Binary_volume<> read(const Voxel_box& box) const;
+};
+
+/// The image of `options` opened for box reads: nullopt when the input is not a voxel image file,
+/// when --resample asks for the whole image, or when its format is read by a library that decodes
+/// the whole image for any box (then the whole image is read once instead). Throws as load_input.
+std::optional<Image_boxes> open_image_boxes(const Input_options& options);
 
 Digital_surface_options surface_options(const Input_options& options);
 

@@ -93,6 +93,22 @@ int broadcast_from_rank_0(int value) {
   return value;
 }
 
+std::string broadcast_from_rank_0(const std::string& text) {
+  std::string value = text;
+#if defined(DLAP_WITH_MPI)
+  if (joined && this_run.distributed()) {
+    unsigned long long size = value.size();
+    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    value.resize(std::size_t(size));
+    for (std::size_t at = 0; at < value.size(); at += piece_bytes) {
+      const int n = int(std::min<std::size_t>(piece_bytes, value.size() - at));
+      MPI_Bcast(value.data() + at, n, MPI_CHAR, 0, MPI_COMM_WORLD);
+    }
+  }
+#endif
+  return value;
+}
+
 void send_slab(const std::string& text, std::uint64_t bytes, const std::function<void(char*, std::size_t)>& read) {
 #if defined(DLAP_WITH_MPI)
   send_bytes(text.data(), text.size(), text_tag);

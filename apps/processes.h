@@ -34,6 +34,8 @@ void report_failure(int code, const std::string& message);
 
 /// `value` of rank 0, on every rank (every rank calls it at the same point).
 int broadcast_from_rank_0(int value);
+/// `text` of rank 0, on every rank (as the int one).
+std::string broadcast_from_rank_0(const std::string& text);
 
 /// Sends rank 0 a slab: a text (what rank 0 needs beside the records), then `bytes` of records
 /// read by `read(buffer, bytes)` in pieces.

@@ -15,6 +15,7 @@
 #include <iterator>
 
 #include "cli_runner.h"
+#include "image_writers.h"
 
 namespace {
 
@@ -112,6 +113,23 @@ const std::string torus = "--shape torus --h 0.04";
 // A long ellipsoid along z with its truth, large enough for a memory limit to force slabs.
 const std::string ellipsoid = "--shape ellipsoid --semi-axes 0.2,0.2,3 --h 0.005 --t 2vox2 --radius-k 0.5";
 
+// A gyroid sheet |sin x cos y + sin y cos z + sin z cos x| <= 0.6 of n^3 voxels, period 32
+// voxels (bench/make_gyroid.py's), as bytes (x fastest): 1 in the sheet, 0 elsewhere.
+std::string gyroid_bytes(int n) {
+  const double w = 2 * 3.14159265358979323846 / 32;
+  std::string bytes(std::size_t(n) * n * n, char(0));
+  std::size_t i = 0;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x, ++i) {
+        const double a = w * (x + 0.5), b = w * (y + 0.5), c = w * (z + 0.5);
+        bytes[i] = std::abs(std::sin(a) * std::cos(b) + std::sin(b) * std::cos(c) + std::sin(c) * std::cos(a)) <= 0.6;
+      }
+  return bytes;
+}
+// The gyroid's reaches: II radius 3 voxels, t = 0.5 voxel² (a halo of 14 layers).
+const std::string gyroid_parameters = " --estimator lh --length-scale article --radius-k 3 --t 0.5vox2";
+
 TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
   for (const std::string& input : {foam, torus})
     for (const std::string estimator : {"lh", "icnc"}) {
@@ -123,6 +141,9 @@ TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
       for (int layers : {5, 9}) {
         const std::string what = input + " " + estimator + " --brick " + std::to_string(layers);
         const nlohmann::json bricked = json(base + "--brick " + std::to_string(layers) + " -o " + path("slabs.ply"));
+        // The image's slabs are read from its file, the shape's cut from its digitization.
+        EXPECT_EQ(bricked["slab_voxels"], input == foam ? "read from the file, box by box: streamed from the start, the box kept"
+                                                        : "cut from the volume in memory") << what;
         EXPECT_EQ(bricked["slabs"].get<int>(), (bricked["volume_layers"].get<int>() + layers - 1) / layers) << what;
         EXPECT_EQ(bricked["surfels"], whole["surfels"]) << what;
         EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << what;  // the whole volume's L, not a slab's
@@ -144,13 +165,20 @@ TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
 
 TEST_F(CliSlabs, ARunThatDoesNotFitTheLimitIsComputedInSlabsBelowIt) {
   const double MiB = 1024.0 * 1024.0;
-  const std::string base = std::string(DLAP_CLI) + " curvature " + ellipsoid + " --json -o ";
   const dlap_test::Measured start = run_measured(std::string(DLAP_CLI) + " surface --shape sphere --h 0.5 -q > /dev/null 2>&1");
   if (start.peak_bytes > 40 * MiB) GTEST_SKIP() << "the tool starts at " << start.peak_bytes / MiB << " MiB";
+  // A shape digitized in memory, and an image of 128^3 voxels whose slabs are read from its file.
+  const int n = 128;
+  dlap::test::write_file(path("gyroid.nrrd"), dlap::test::nrrd_bytes({n, n, n}, gyroid_bytes(n), "raw", ""));
+  // (The gyroid's slabs under the limit leave no room for the kernel-coherence check: off in both.)
+  for (const std::string& input : {ellipsoid, "--input " + path("gyroid.nrrd") + gyroid_parameters + " --kernel-coherence off"}) {
+  SCOPED_TRACE(input);
+  const std::string base = std::string(DLAP_CLI) + " curvature " + input + " --json -o ";
   const dlap_test::Measured whole = run_measured(base + path("whole.ply") + " --brick off > " + path("whole.json"));
   ASSERT_EQ(whole.code, 0);
-  // Under a limit of 55 % of the whole run's peak, the same command computes slabs.
-  const double limit = std::floor(0.55 * whole.peak_bytes / MiB);
+  // Under a limit of 55 % of the whole run's peak (80 % for the gyroid, a space-filling sheet
+  // whose slab of one layer reads 29 of its 128 layers), the same command computes slabs.
+  const double limit = std::floor((input == ellipsoid ? 0.55 : 0.8) * whole.peak_bytes / MiB);
   const dlap_test::Measured bricked = run_measured("DLAP_MEMORY_LIMIT=" + std::to_string(int(limit)) + "M " + base +
                                                    path("slabs.ply") + " > " + path("slabs.json") + " 2> " + path("err"));
   std::ifstream whole_json(path("whole.json")), slabs_json(path("slabs.json")), err(path("err"));
@@ -164,9 +192,44 @@ TEST_F(CliSlabs, ARunThatDoesNotFitTheLimitIsComputedInSlabsBelowIt) {
   expect_same_mesh(a, b, "under the limit");
   const auto [dH, maxH] = face_difference(a, b, "mean_curvature");
   EXPECT_LE(dH, 1e-12 * maxH);
-  EXPECT_NEAR(s["mean_error"].get<double>(), w["mean_error"].get<double>(), 1e-12 * w["mean_error"].get<double>());
-  std::printf("whole %.0f MiB, slabs (%d) %.0f MiB under %.0f MiB\n", whole.peak_bytes / MiB, s["slabs"].get<int>(),
-              bricked.peak_bytes / MiB, limit);
+  if (input == ellipsoid)
+    EXPECT_NEAR(s["mean_error"].get<double>(), w["mean_error"].get<double>(), 1e-12 * w["mean_error"].get<double>());
+  else
+    EXPECT_EQ(s["slab_voxels"], "read from the file, box by box: by offset (only the box's rows)");
+  std::printf("%s: whole %.0f MiB, slabs (%d) %.0f MiB under %.0f MiB\n", input.c_str(), whole.peak_bytes / MiB,
+              s["slabs"].get<int>(), bricked.peak_bytes / MiB, limit);
+  }
+}
+
+TEST_F(CliSlabs, AnImagesSlabsAreReadFromItsFileInEveryFormat) {
+  // One gyroid sheet written as raw NRRD (boxes by offset), gzip NIfTI (streamed) and multi-page
+  // TIFF (by page): slabs of 16 layers from each give the whole volume's surface and values.
+  const int n = 96;
+  const std::string voxels = gyroid_bytes(n);
+  const dlap::test::Dims dims{n, n, n};
+  dlap::test::write_file(path("g.nrrd"), dlap::test::nrrd_bytes(dims, voxels, "raw", ""));
+  dlap::test::write_file(path("g.nii.gz"), dlap::test::gzip(dlap::test::nifti1_bytes(dims, voxels, {1, 1, 1})));
+  dlap::test::write_file(path("g.tif"), dlap::test::multipage_tiff_bytes(dims, voxels));
+  const std::string args = gyroid_parameters + " -q --json";
+  const nlohmann::json whole = json("curvature --input " + path("g.nrrd") + args + " --brick off -o " + path("whole.ply"));
+  const Ply reference = read_ply(path("whole.ply"));
+  const std::pair<std::string, std::string> files[] = {{"g.nrrd", "by offset (only the box's rows)"},
+                                                       {"g.nii.gz", "streamed from the start, the box kept"},
+                                                       {"g.tif", "by page (only the box's pages)"}};
+  for (const auto& [name, reading] : files) {
+    const nlohmann::json bricked = json("curvature --input " + path(name) + args + " --brick 16 -o " + path("slabs.ply"));
+    EXPECT_EQ(bricked["slabs"], 6) << name;
+    EXPECT_EQ(bricked["slab_voxels"], "read from the file, box by box: " + reading) << name;
+    EXPECT_EQ(bricked["surfels"], whole["surfels"]) << name;
+    EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << name;
+    const Ply slabs = read_ply(path("slabs.ply"));
+    expect_same_mesh(reference, slabs, name);
+    const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
+    EXPECT_GT(maxH, 0.05) << name;
+    EXPECT_LE(dH, 1e-12 * maxH) << name;
+    EXPECT_EQ(face_difference(reference, slabs, "ii_mean_curvature").first, 0.0) << name;
+    EXPECT_EQ(face_difference(reference, slabs, "mu").first, 0.0) << name;
+  }
 }
 
 TEST_F(CliSlabs, WhatSlabsCannotDoIsRefusedWithAReason) {
