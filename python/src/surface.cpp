@@ -188,14 +188,31 @@ Surface_ptr from_closed_mesh(Surface_mesh closed, const py::object& h, const py:
   return surface;
 }
 
+// box=((x, y, z), (nx, ny, nz)): the first voxel and the voxel counts of a box of the image.
+std::optional<Voxel_box> box_of(const py::object& box) {
+  if (box.is_none()) return std::nullopt;
+  const auto parts = py::cast<std::vector<std::vector<long long>>>(box);
+  if (parts.size() != 2 || parts[0].size() != 3 || parts[1].size() != 3)
+    throw Input_error("box: expected ((x, y, z), (nx, ny, nz)), the first voxel and the voxel counts");
+  Voxel_box b;
+  for (int a = 0; a < 3; ++a) {
+    if (parts[1][a] <= 0 || parts[1][a] > std::numeric_limits<int>::max())
+      throw Input_error("box: the voxel counts must be positive");
+    b.lower[a] = parts[0][a];
+    b.dims[a] = int(parts[1][a]);
+  }
+  return b;
+}
+
 Surface_ptr from_image_file(const std::string& path, const py::object& h, const py::object& spacing,
                             const py::object& origin, const Voxel_selection& selection, int adjacency,
-                            const py::object& length_scale) {
+                            const py::object& length_scale, const py::object& box) {
   Image_info info;
   Binary_volume<> volume;
+  const std::optional<Voxel_box> part = box_of(box);
   {
     py::gil_scoped_release release;
-    volume = read_voxel_image(path, selection, &info);
+    volume = read_voxel_image(path, selection, &info, part);
   }
   if (info.selected_voxels == 0)
     throw Input_error(path + ": no voxel has a value in " + selection.describe() + " (the image's values range over [" +
@@ -356,10 +373,10 @@ found by sampling when absent.
   c.def_static("from_file",
                [](const std::string& path, const py::object& h, const py::object& spacing, const py::object& origin,
                   double lower, double upper, std::optional<std::vector<double>> labels, int adjacency,
-                  const py::object& length_scale) {
+                  const py::object& length_scale, const py::object& box) {
                  if (is_mesh_file(path)) {
-                   if (!origin.is_none() || lower != 1.0 || upper != infinity || labels)
-                     throw Input_error("origin, lower, upper and labels apply to voxel images, not to the mesh " + path);
+                   if (!origin.is_none() || lower != 1.0 || upper != infinity || labels || !box.is_none())
+                     throw Input_error("origin, lower, upper, labels and box apply to voxel images, not to the mesh " + path);
                    Surface_mesh closed;
                    {
                      py::gil_scoped_release release;
@@ -367,15 +384,19 @@ found by sampling when absent.
                    }
                    return from_closed_mesh(std::move(closed), h, spacing, adjacency, length_scale, "mesh " + path);
                  }
-                 return from_image_file(path, h, spacing, origin, selection_of(lower, upper, labels), adjacency, length_scale);
+                 return from_image_file(path, h, spacing, origin, selection_of(lower, upper, labels), adjacency, length_scale,
+                                        box);
                },
                py::arg("path"), py::arg("h") = py::none(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
                py::arg("lower") = 1.0, py::arg("upper") = infinity, py::arg("labels") = py::none(), py::arg("adjacency") = 6,
-               py::arg("length_scale") = "auto", R"doc(
+               py::arg("length_scale") = "auto", py::arg("box") = py::none(), R"doc(
 A voxel image (.vol .pgm3d .nii .nii.gz .nrrd .nhdr .mha .mhd .tif .h5 ...: the formats of
 `dlap --help`) or a closed mesh (.off .ply .obj, digitized at h, default: the longest side of its
 box / 64). Images keep the file's voxel size and origin (its unit: length_unit) unless h or
 spacing is given; voxels are selected as in DigitalSurface(): lower <= v <= upper, or v in labels.
+box=((x, y, z), (nx, ny, nz)) reads only that box of an image (voxel indices along the world's
+x, y, z): the surface of the box's voxels, at their places in the whole image; only the box's part
+of the file is read where the format allows (raw payloads, TIFF pages, HDF5 hyperslabs).
 )doc");
   c.def_static("from_mesh",
                [](const py::array_t<double, py::array::forcecast>& vertices, const py::array_t<std::int64_t, py::array::forcecast>& faces,

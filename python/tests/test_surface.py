@@ -181,3 +181,27 @@ def test_to_meshio_keeps_the_quads_and_values():
     assert isinstance(mesh, meshio.Mesh)
     assert mesh.cells[0].type == "quad" and mesh.cells[0].data.shape == (s.number_of_surfels, 4)
     np.testing.assert_array_equal(mesh.cell_data["H"][0], H)
+
+
+def test_a_box_of_an_image_is_the_surface_of_its_voxels(tmp_path):
+    # A raw NRRD written here; the box's surface is the one of the numpy sub-array, whose
+    # surfels are the faces between a voxel of the box and a voxel outside it (or outside the box).
+    rng = np.random.default_rng(7)
+    nx, ny, nz = 21, 17, 13
+    voxels = (rng.random((nz, ny, nx)) < 0.4).astype(np.uint8)  # C order [z, y, x]: x fastest
+    path = tmp_path / "noise.nrrd"
+    path.write_bytes(f"NRRD0004\ntype: uchar\ndimension: 3\nsizes: {nx} {ny} {nz}\nencoding: raw\n\n".encode() +
+                     voxels.tobytes())
+    lower, dims = (3, 2, 4), (11, 9, 6)
+    part = dlap.DigitalSurface.from_file(str(path), box=(lower, dims))
+    sub = voxels[lower[2]:lower[2] + dims[2], lower[1]:lower[1] + dims[1], lower[0]:lower[0] + dims[0]]
+    padded = np.pad(sub, 1).astype(np.int8)
+    faces = sum(int(np.abs(np.diff(padded, axis=a)).sum()) for a in range(3))
+    assert part.number_of_surfels == faces
+    # At the box's place in the image: the centroids of the array's surface moved by lower.
+    same = dlap.DigitalSurface(sub.transpose(2, 1, 0).astype(bool), spacing=1.0, origin=lower)
+    np.testing.assert_allclose(np.sort(part.centroids(), axis=0), np.sort(same.centroids(), axis=0), atol=1e-12)
+    with pytest.raises(dlap.InputError, match="is not inside the image"):
+        dlap.DigitalSurface.from_file(str(path), box=((0, 0, 10), dims))
+    with pytest.raises(dlap.InputError, match="box: expected"):
+        dlap.DigitalSurface.from_file(str(path), box=(lower,))
