@@ -56,6 +56,12 @@ inline nlohmann::json json(const std::string& args) {
   return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
 }
 
+/// The bytes of a file (empty when it cannot be read).
+inline std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 /// An empty folder of its own for a test: dlap_<name>_<pid> in the temporary directory.
 inline std::filesystem::path temp_dir(const std::string& name) {
   namespace fs = std::filesystem;

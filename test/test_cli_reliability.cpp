@@ -36,10 +36,7 @@ class CliReliability : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  static std::string contents(const std::string& file) {
-    std::ifstream in(file, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
+  static std::string contents(const std::string& file) { return dlap_test::file_bytes(file); }
   fs::path dir_;
 };
 

@@ -22,6 +22,7 @@ namespace {
 using dlap_test::json;
 using dlap_test::run;
 using dlap_test::run_measured;
+using dlap_test::file_bytes;
 // A binary PLY of vertices (x, y, z and scalar properties) and faces (an index list and scalar
 // properties), read here on its own: the properties by name, as doubles.
 struct Ply {
@@ -98,6 +99,22 @@ void expect_same_mesh(const Ply& a, const Ply& b, const std::string& what) {
   EXPECT_EQ(names_a, names_b) << what;
 }
 
+// A run in slabs (summary `bricked`, file `slabs_file`) against the whole volume's (`whole`,
+// `reference`): the same surfels and length scale, the same mesh, Ĥ to rounding (L_h's sums run
+// over another lattice; its largest value above `least_max_H`), the II values exactly.
+void expect_the_whole_run(const nlohmann::json& whole, const Ply& reference, const nlohmann::json& bricked,
+                          const std::string& slabs_file, double least_max_H, const std::string& what) {
+  EXPECT_EQ(bricked["surfels"], whole["surfels"]) << what;
+  EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << what;  // the whole volume's L, not a slab's
+  const Ply slabs = read_ply(slabs_file);
+  expect_same_mesh(reference, slabs, what);
+  const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
+  EXPECT_GT(maxH, least_max_H) << what;
+  EXPECT_LE(dH, 1e-12 * maxH) << what;
+  EXPECT_EQ(face_difference(reference, slabs, "ii_mean_curvature").first, 0.0) << what;
+  EXPECT_EQ(face_difference(reference, slabs, "mu").first, 0.0) << what;
+}
+
 class CliSlabs : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = dlap_test::temp_dir("slabs"); }
@@ -145,17 +162,9 @@ TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
         EXPECT_EQ(bricked["slab_voxels"], input == foam ? "read from the file, box by box: streamed from the start, the box kept"
                                                         : "cut from the volume in memory") << what;
         EXPECT_EQ(bricked["slabs"].get<int>(), (bricked["volume_layers"].get<int>() + layers - 1) / layers) << what;
-        EXPECT_EQ(bricked["surfels"], whole["surfels"]) << what;
-        EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << what;  // the whole volume's L, not a slab's
-        const Ply slabs = read_ply(path("slabs.ply"));
-        expect_same_mesh(reference, slabs, what);
-        // Ĥ to rounding (L_h's sums run over another lattice), the truth and its II part exactly.
-        const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
-        EXPECT_GT(maxH, 0.1) << what;
-        EXPECT_LE(dH, 1e-12 * maxH) << what;
-        EXPECT_EQ(face_difference(reference, slabs, "ii_mean_curvature").first, 0.0) << what;
-        if (input == torus) {
-          EXPECT_EQ(face_difference(reference, slabs, "truth").first, 0.0) << what;
+        expect_the_whole_run(whole, reference, bricked, path("slabs.ply"), 0.1, what);
+        if (input == torus) {  // the truth exactly
+          EXPECT_EQ(face_difference(reference, read_ply(path("slabs.ply")), "truth").first, 0.0) << what;
           EXPECT_NEAR(bricked["mean_error"].get<double>(), whole["mean_error"].get<double>(), 1e-12) << what;
           EXPECT_EQ(bricked["linf"], whole["linf"]) << what;
         }
@@ -220,15 +229,7 @@ TEST_F(CliSlabs, AnImagesSlabsAreReadFromItsFileInEveryFormat) {
     const nlohmann::json bricked = json("curvature --input " + path(name) + args + " --brick 16 -o " + path("slabs.ply"));
     EXPECT_EQ(bricked["slabs"], 6) << name;
     EXPECT_EQ(bricked["slab_voxels"], "read from the file, box by box: " + reading) << name;
-    EXPECT_EQ(bricked["surfels"], whole["surfels"]) << name;
-    EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << name;
-    const Ply slabs = read_ply(path("slabs.ply"));
-    expect_same_mesh(reference, slabs, name);
-    const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
-    EXPECT_GT(maxH, 0.05) << name;
-    EXPECT_LE(dH, 1e-12 * maxH) << name;
-    EXPECT_EQ(face_difference(reference, slabs, "ii_mean_curvature").first, 0.0) << name;
-    EXPECT_EQ(face_difference(reference, slabs, "mu").first, 0.0) << name;
+    expect_the_whole_run(whole, reference, bricked, path("slabs.ply"), 0.05, name);
   }
 }
 
@@ -262,11 +263,6 @@ TEST_F(CliSlabs, WhatSlabsCannotDoIsRefusedWithAReason) {
 std::string mpirun(int ranks) {
   return std::string(DLAP_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np " +
          std::to_string(ranks) + " " + DLAP_CLI;
-}
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {
