@@ -488,6 +488,29 @@ TEST_F(Image_formats, EveryFormatReadsAnyBoxOfItsVoxels) {
   EXPECT_EQ(wrong, 0u);
 }
 
+TEST_F(Image_formats, BoxesOfACompressedFileStartAtItsIndexedPlaces) {
+  // 4 MiB of random labels (deflate cannot shrink them much: many blocks) as .nii.gz and .vol v3.
+  const Dims big{128, 128, 256};
+  std::string voxels(std::size_t(big[0]) * big[1] * big[2], char(0));
+  std::uint64_t state = 12345;
+  for (char& v : voxels) v = char(((state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 61) & 3);
+  write_file(file("noise.nii.gz"), gzip(test::nifti1_bytes(big, voxels, {1, 1, 1})));
+  const Binary_volume<> noise = read_voxel_image(file("noise.nii.gz"));  // the first reading indexes it
+  write_vol(file("noise.vol"), noise, 3);
+  for (const std::string name : {"noise.nii.gz", "noise.vol"}) {
+    const Binary_volume<> whole = read_voxel_image(file(name));
+    ASSERT_GT(whole.count(), voxels.size() / 2) << name;
+    // Slabs from the top down (the index only helps forward of its places), and one inner box.
+    for (int z0 : {224, 160, 96, 70})
+      expect_box_of_whole(file(name), whole, Voxel_box{{0, 0, z0}, {big[0], big[1], 16}},
+                          "inflated from the file's last indexed place before the box, the box kept");
+    expect_box_of_whole(file(name), whole, Voxel_box{{5, 7, 130}, {50, 60, 70}},
+                        "inflated from the file's last indexed place before the box, the box kept");
+    // Before the first place (1 MiB of output): from the start.
+    expect_box_of_whole(file(name), whole, Voxel_box{{0, 0, 0}, {big[0], big[1], 4}}, "streamed from the start, the box kept");
+  }
+}
+
 TEST_F(Image_formats, ABoxOfAnImageTooLargeForTheMemoryLimitIsRead) {
   // 256^3 bytes (16 MiB) under a limit that leaves 8 MiB free: the whole image is refused
   // before anything large is allocated, a slab of 8 layers (512 KiB) is read.

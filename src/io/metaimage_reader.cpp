@@ -192,7 +192,7 @@ Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& s
   const std::streamoff at = data->tellg();
   const std::uintmax_t available = at >= 0 && std::uintmax_t(at) <= data_size ? data_size - std::uintmax_t(at) : 0;
   check_payload_fits(data_path, available, double(count) * double(type->bytes), compressed,
-                     dims_text(dims) + " " + type_name + " voxels", std::uintmax_t(std::max<std::streamoff>(at, 0)));
+                     dims_text(dims) + " " + type_name + " voxels", std::uintmax_t(std::max<std::streamoff>(at, 0)), box);
   Volume_builder builder(data_path, dims, sel, map, box);
   const Word_decoder decode = pick_word_decoder(type->kind, type->bytes, big_endian);
   if (compressed) {

@@ -85,7 +85,7 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
   if (single_file && nim->iname_offset >= 0) {
     const bool gz = has_suffix_nocase(path, ".gz");  // the offset is then in the inflated stream
     const std::uintmax_t offset = gz ? 0 : std::uintmax_t(nim->iname_offset);
-    check_payload_fits(path, file_size > offset ? file_size - offset : 0, needed, gz, dims_text(dims) + " voxels");
+    check_payload_fits(path, file_size > offset ? file_size - offset : 0, needed, gz, dims_text(dims) + " voxels", 0, box);
   }
 
   File_geometry g;

@@ -192,7 +192,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     in.seekg(std::streamoff(where.offset));
     check_payload_fits(where.file, size > std::uintmax_t(where.offset) ? size - std::uintmax_t(where.offset) : 0,
                        double(count) * double(bytes), encoding == "gzip", dims_text(dims) + " voxels",
-                       std::uintmax_t(where.offset));
+                       std::uintmax_t(where.offset), box);
     Volume_builder builder(path, dims, sel, map, box);  // the volume, once the payload can fill it
     const Word_decoder decode = pick_word_decoder(kind, bytes, big_endian);
     if (encoding == "gzip") {

@@ -166,7 +166,7 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
     const double available = file_size >= offset ? double(file_size - offset) : 0.0;
     const double needed = double(count) * double(word);
-    check_payload_fits(path, std::uintmax_t(available), needed, true, dims_text(dims) + " voxels", offset);
+    check_payload_fits(path, std::uintmax_t(available), needed, true, dims_text(dims) + " voxels", offset, box);
   }
   Volume_builder builder(path, dims, sel, {}, box);
   const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;

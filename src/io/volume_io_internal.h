@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -42,8 +43,11 @@ void check_volume_memory(const std::string& path, const std::array<int, 3>& dims
 /// inflated once first, counting, from byte `offset` of the file: so the memory for the volume
 /// is taken only for data the file really holds (a 17 MB zlib bomb does not cost 17 GiB before
 /// it is found truncated), whatever the memory limit.
+/// For a box read (`box`), only a box larger than 64 Mi voxels is inflated first: the memory
+/// taken before the data is found is the box's.
 void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
-                        const std::string& what, std::uintmax_t offset = 0);
+                        const std::string& what, std::uintmax_t offset = 0,
+                        const std::optional<Voxel_box>& box = std::nullopt);
 /// Throws Input_error for an invalid selection (lower > upper, NaN, NaN label).
 void check_selection(const std::string& path, const Voxel_selection& sel);
 /// A dimension read from a header: positive and at most INT_MAX, else Input_error naming `field`.
@@ -159,7 +163,16 @@ class File_source final : public Byte_source {
   std::string path_;
 };
 
-/// Inflates a zlib (or gzip) stream read from `in`.
+/// Places in a deflate stream where inflating can start again: after a deflate block, with the
+/// 32 KiB of output before it (the technique of zlib's examples/zran.c). Built while a stream
+/// is inflated in order and kept for the process, one index per file and stream, so that a
+/// later box read of the same file starts at the last place before its box rather than at the
+/// stream's start: the slabs of a .nii.gz read one after the other inflate the file about once.
+struct Inflate_index;
+/// Drops every index (bench/bench_box_reads.cpp: box reads as without them).
+void forget_inflate_indexes();
+
+/// Inflates a zlib (or gzip) stream read from `in` (positioned at the stream's start).
 class Zlib_source final : public Byte_source {
  public:
   Zlib_source(std::istream& in, const std::string& path);
@@ -168,13 +181,22 @@ class Zlib_source final : public Byte_source {
   Zlib_source& operator=(const Zlib_source&) = delete;
   std::size_t read(unsigned char* out, std::size_t n) override;
   void expect_end() override;
+  /// Starts at the file's last indexed place before the skipped bytes' end, when there is one.
+  std::size_t skip(std::size_t n) override;
+  const char* box_reading() const override;
 
  private:
+  void note_place();
+  void jump_to(std::size_t point);
   std::istream& in_;
   std::string path_;
   std::vector<unsigned char> input_;
   z_stream zs_;
-  bool stream_end_ = false, input_eof_ = false;
+  bool stream_end_ = false, input_eof_ = false, jumped_ = false;
+  std::uint64_t stream_start_ = 0;  // byte of the file where the stream starts
+  std::uint64_t input_start_ = 0;   // byte of the stream where input_ starts
+  std::uint64_t out_ = 0;           // bytes of output so far
+  std::shared_ptr<Inflate_index> index_;
 };
 
 /// Decodes one word of T stored little- or big-endian into a double.

@@ -91,14 +91,15 @@ void inflate_counting(const std::string& path, std::uintmax_t offset, double nee
 }  // namespace
 
 void check_payload_fits(const std::string& path, std::uintmax_t available, double needed, bool compressed,
-                        const std::string& what, std::uintmax_t offset) {
+                        const std::string& what, std::uintmax_t offset, const std::optional<Voxel_box>& box) {
   if (!compressed && double(available) < needed)
     fail(path, "truncated payload: " + std::to_string(available) + " bytes of voxel data instead of the " +
                    std::to_string(std::uintmax_t(needed)) + " of " + what);
   if (compressed && double(available) * 1032.0 + 64.0 < needed)
     fail(path, "truncated compressed payload: " + std::to_string(available) + " bytes of compressed data cannot hold the " +
                    std::to_string(std::uintmax_t(needed)) + " bytes of " + what + " (deflate expands at most 1032 times)");
-  if (compressed && needed > 64.0 * double(available) && needed > 64.0 * 1024 * 1024) inflate_counting(path, offset, needed);
+  const double kept = box ? double(box->dims[0]) * double(box->dims[1]) * double(box->dims[2]) : needed;
+  if (compressed && needed > 64.0 * double(available) && kept > 64.0 * 1024 * 1024) inflate_counting(path, offset, needed);
 }
 
 int checked_dimension(const std::string& path, const std::string& field, long long value) {
@@ -343,51 +344,6 @@ void File_source::expect_end() {
                     " bytes follow the declared voxels (wrong dimensions?)");
 }
 
-Zlib_source::Zlib_source(std::istream& in, const std::string& path) : in_(in), path_(path), input_(chunk_bytes) {
-  std::memset(&zs_, 0, sizeof zs_);
-  if (inflateInit2(&zs_, 15 + 32) != Z_OK) fail(path_, "cannot initialise zlib");
-}
-
-Zlib_source::~Zlib_source() { inflateEnd(&zs_); }
-
-std::size_t Zlib_source::read(unsigned char* out, std::size_t n) {
-  zs_.next_out = out;
-  zs_.avail_out = static_cast<uInt>(n);
-  while (zs_.avail_out > 0 && !stream_end_) {
-    if (zs_.avail_in == 0 && !input_eof_) {
-      in_.read(reinterpret_cast<char*>(input_.data()), std::streamsize(input_.size()));
-      zs_.next_in = input_.data();
-      zs_.avail_in = static_cast<uInt>(in_.gcount());
-      if (zs_.avail_in == 0) input_eof_ = true;
-    }
-    const uInt in_before = zs_.avail_in, out_before = zs_.avail_out;
-    const int r = inflate(&zs_, Z_NO_FLUSH);
-    if (r == Z_STREAM_END) {
-      stream_end_ = true;
-    } else if (r == Z_NEED_DICT || r == Z_DATA_ERROR || r == Z_STREAM_ERROR) {
-      fail(path_, std::string("corrupt zlib stream in the payload (") + (zs_.msg ? zs_.msg : "bad data") + ")");
-    } else if (r == Z_MEM_ERROR) {
-      throw Resource_error(path_ + ": zlib ran out of memory");
-    } else if (zs_.avail_in == in_before && zs_.avail_out == out_before && input_eof_) {
-      // Z_BUF_ERROR (or no progress) with the input exhausted: the stream was cut.
-      fail(path_, "truncated compressed payload: the zlib stream ends before its end marker after " +
-                      std::to_string(zs_.total_out) + " decompressed bytes");
-    }
-  }
-  return n - zs_.avail_out;
-}
-
-void Zlib_source::expect_end() {
-  unsigned char probe;
-  if (!stream_end_ && read(&probe, 1) == 1)
-    fail(path_, "payload longer than declared: the zlib stream holds more bytes than the declared voxels "
-                "(wrong dimensions?)");
-  std::size_t trailing = zs_.avail_in;
-  char buffer[4096];
-  while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) trailing += std::size_t(in_.gcount());
-  if (trailing > 0) fail(path_, std::to_string(trailing) + " bytes of unexpected data follow the zlib stream");
-}
-
 // ------------------------------------------------------------------ words
 namespace {
 template <class T>
@@ -422,7 +378,6 @@ void decode_payload(const std::string& path, Byte_source& src, std::size_t count
                     Word_decoder decode, Volume_builder& builder, bool check_end) {
   std::vector<unsigned char> buffer(chunk_bytes);
   const std::size_t total = count * word_size;  // fits: check_volume_memory was called
-  if (builder.reads_box()) builder.set_box_reading(src.box_reading());
   std::size_t done = 0;
   auto truncated = [&] {
     fail(path, "truncated payload: " + std::to_string(done) + " bytes of voxel data instead of the " +
@@ -431,7 +386,7 @@ void decode_payload(const std::string& path, Byte_source& src, std::size_t count
   };
   while (done < total) {
     // A box read stops after the box's last voxel: the rest of the file is not read.
-    if (builder.box_complete()) return;
+    if (builder.box_complete()) break;
     if (const std::size_t skipped = builder.values_to_skip(); skipped > 0) {
       const std::size_t got = src.skip(skipped * word_size);
       done += got;
@@ -446,6 +401,7 @@ void decode_payload(const std::string& path, Byte_source& src, std::size_t count
     done += got;
     if (got < want) truncated();
   }
+  if (builder.reads_box()) builder.set_box_reading(src.box_reading());
   if (check_end && !builder.box_complete()) src.expect_end();
 }
 
