@@ -350,7 +350,6 @@ struct Curvature_command {
   int run_in_slabs(const Loaded_input& in, const Slab_source& source, const Slab_plan& plan, bool coherence_off,
                    bool tentative, const Progress& progress) const;
 
-
   // Why this run cannot be computed in slabs (empty: it can).
   std::string slab_refusal(const Binary_volume<>& volume) const {
     if (estimator == "jet") return "--estimator jet cannot be computed in slabs (its fit widens to the nearest centroids, beyond any halo)";
