@@ -352,6 +352,7 @@ std::optional<Image_boxes> open_image_boxes(const Input_options& o) {
 Binary_volume<> Image_boxes::read(const Voxel_box& box) const {
   Image_info info;
   Binary_volume<> v = read_image(*options, selection_of(*options), info, box);
+  reading = info.box_reading;
   v.set_geometry(first.volume.spacing(), first.volume.origin());
   return v;
 }

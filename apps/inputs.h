@@ -145,7 +145,8 @@ Loaded_input load_input(const Input_options& options, const Progress& progress);
 struct Image_boxes {
   Loaded_input first;           ///< the image's first voxel, at the image's geometry
   std::array<int, 3> dims{};    ///< voxels of the whole image
-  std::string reading;          ///< how a box is read (Image_info::box_reading)
+  /// How a box is read (Image_info::box_reading): as the last read() did.
+  mutable std::string reading;
   const Input_options* options = nullptr;
   /// The voxels of `box` (lattice coordinates of the whole image), at the image's geometry.
   Binary_volume<> read(const Voxel_box& box) const;
