@@ -489,7 +489,7 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
   summary["fallback_counts_counted_in"] =
       "the slabs' read boxes (normal_fallbacks, fallbacks, degenerate_balls, small_area_balls: a halo surfel is counted by each slab reading it)";
   report_radii(summary, h, plan.extent);
-  if (source.from_file()) summary["slab_voxels"] = "read from the file, box by box: " + source.image()->reading;
+  summary["slab_voxels"] = source.reading();
   finish_timing(summary, progress, start);
   add_values(summary, values, in.shape != nullptr);
   if (writer) {

@@ -333,7 +333,6 @@ void place_image(Loaded_input& in, const Input_options& o, const Image_info& inf
 
 }  // namespace
 
-
 std::optional<Image_boxes> open_image_boxes(const Input_options& o) {
   check_input_kind(o);
   if (o.input.empty() || is_mesh_file(o.input) || o.resample) return std::nullopt;

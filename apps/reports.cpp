@@ -52,21 +52,6 @@ double largest_extent(const Digital_surface& surface) {
   return extent;
 }
 
-double largest_extent(const Binary_volume<>& volume) {
-  const std::array<int, 3> dims = volume.dims();
-  std::array<int, 3> lo{dims[0], dims[1], dims[2]}, hi{-1, -1, -1};
-  for (std::size_t i = 0; i < volume.size(); ++i) {
-    if (!volume.at(i)) continue;
-    const std::array<int, 3> z{int(i % std::size_t(dims[0])), int(i / std::size_t(dims[0]) % std::size_t(dims[1])),
-                               int(i / (std::size_t(dims[0]) * std::size_t(dims[1])))};
-    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], z[k]), hi[k] = std::max(hi[k], z[k]);
-  }
-  double extent = 0;
-  for (std::size_t k = 0; k < 3; ++k)
-    if (hi[k] >= lo[k]) extent = std::max(extent, double(hi[k] - lo[k] + 1) * volume.spacing()[k]);
-  return extent;
-}
-
 void print_warnings(const nlohmann::json& summary) {
   if (!summary.contains("warnings")) return;
   for (const auto& warning : summary["warnings"]) std::cerr << "dlap: warning: " << warning.get<std::string>() << std::endl;

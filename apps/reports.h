@@ -47,8 +47,6 @@ void report_heat_kernel(nlohmann::json& summary, const std::string& what, double
 void report_radius(nlohmann::json& summary, const std::string& what, double radius, const Digital_surface& surface);
 /// The largest side of the box of the surface's vertices.
 double largest_extent(const Digital_surface& surface);
-/// The largest side of the box of the volume's inside voxels (the box of its surface's vertices).
-double largest_extent(const Binary_volume<>& volume);
 /// report_radius at grid step h for an object of largest extent `extent`.
 void report_radius(nlohmann::json& summary, const std::string& what, double radius, double h, double extent);
 

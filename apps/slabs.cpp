@@ -60,6 +60,10 @@ Lattice_point Slab_source::lower() const {
   return {0, 0, 0};
 }
 
+std::string Slab_source::reading() const {
+  return image_ ? "read from the file, box by box: " + image_->reading : "cut from the volume in memory";
+}
+
 std::array<int, 3> Slab_source::dims() const { return whole_ ? whole_->dims() : image_->dims; }
 
 Binary_volume<> Slab_source::read(const Brick& slab) const {
@@ -177,8 +181,7 @@ Slab_plan plan_slabs(const Slab_source& source, const Layer_counts& counts, cons
   std::partial_sum(layers.begin(), layers.end(), prefix.begin() + 1);
   plan.surfels = prefix.back();
   plan.extent = counts.extent;
-  plan.reading = source.from_file() ? "read from the file, box by box: " + source.image()->reading
-                                    : "cut from the volume in memory";
+  plan.reading = source.reading();
   plan.voxels = counts.total_voxels();
   // What is in use, rounded up to 16 MiB: the same plan for the same command, whatever the few
   // MiB a run's start takes (1 process or an MPI rank).

@@ -57,6 +57,8 @@ class Slab_source {
   Binary_volume<> read(const Brick& slab) const;
   /// The voxels are read from the file, box by box.
   bool from_file() const { return image_ != nullptr; }
+  /// Where the slabs' voxels come from (for the file: how the last box was read).
+  std::string reading() const;
   /// The image read box by box (nullptr: the volume in memory).
   const Image_boxes* image() const { return image_; }
   /// The whole volume in memory (nullptr: read from the file).

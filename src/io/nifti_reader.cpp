@@ -15,8 +15,8 @@
 namespace dlap::volume_detail {
 namespace {
 
-std::mutex nifti_mutex;
-constexpr int msb_first = 2;  // nifti_image::byteorder of big-endian files (nifti2_io's MSB_FIRST, private to it)  // nifti2_io keeps its options (the debug level) in globals
+std::mutex nifti_mutex;  // nifti2_io keeps its options (the debug level) in globals
+constexpr int msb_first = 2;  // nifti_image::byteorder of big-endian files (nifti2_io's MSB_FIRST, private to it)
 
 Value_kind nifti_kind_of(int datatype, std::size_t& bytes) {
   switch (datatype) {
@@ -79,11 +79,12 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
     fail(path, std::string("unsupported datatype ") + nifti_datatype_string(nim->datatype) +
                    " (scalar integers and floats are read; RGB and complex are not)");
   const double needed = double(nim->nvox) * double(bytes);
-  const bool single_file = nim->fname && nim->iname && std::string(nim->fname) == nim->iname;
-  // nifti2_io reads the data of a header and image pair into a buffer of its own.
-  check_volume_memory(path, dims, single_file && nim->iname_offset >= 0 ? 0.0 : double(bytes), box);
-  if (single_file && nim->iname_offset >= 0) {
-    const bool gz = has_suffix_nocase(path, ".gz");  // the offset is then in the inflated stream
+  // One file: its payload is decoded here; nifti2_io reads a header and image pair into a
+  // buffer of its own.
+  const bool single_file = nim->fname && nim->iname && std::string(nim->fname) == nim->iname && nim->iname_offset >= 0;
+  const bool gz = has_suffix_nocase(path, ".gz");  // the offset is then in the inflated stream
+  check_volume_memory(path, dims, single_file ? 0.0 : double(bytes), box);
+  if (single_file) {
     const std::uintmax_t offset = gz ? 0 : std::uintmax_t(nim->iname_offset);
     check_payload_fits(path, file_size > offset ? file_size - offset : 0, needed, gz, dims_text(dims) + " voxels", 0, box);
   }
@@ -108,13 +109,13 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
   Volume_builder builder(path, dims, sel, map, box);
   if (scaled) builder.set_linear_scaling(nim->scl_slope, nim->scl_inter);
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
-  if (single_file && nim->iname_offset >= 0) {
-    // One file: its payload is decoded here, in the file's byte order (a box by offset, or
-    // streamed through zlib), with no buffer of the whole image.
+  if (single_file) {
+    // In the file's byte order (a box by offset, or streamed through zlib), with no buffer of
+    // the whole image.
     std::ifstream in;
     open_input(path, in);
     const Word_decoder decode = pick_word_decoder(kind, bytes, nim->byteorder == msb_first);
-    if (has_suffix_nocase(path, ".gz")) {
+    if (gz) {
       Zlib_source src(in, path);
       if (src.skip(std::size_t(nim->iname_offset)) < std::size_t(nim->iname_offset))
         fail(path, "truncated file: the stream ends before the voxel data");

@@ -94,8 +94,7 @@ class Volume_builder {
   void skip(std::size_t n);
   /// Passes over the values before file voxel `at` (x, y, z of the file; not before the next).
   void skip_to(const std::array<long long, 3>& at) {
-    skip(std::size_t(at[0]) + std::size_t(file_dims_[0]) * (std::size_t(at[1]) + std::size_t(file_dims_[1]) * std::size_t(at[2])) -
-         next_);
+    skip(file_index(std::size_t(at[0]), std::size_t(at[1]), std::size_t(at[2])) - next_);
   }
   /// True when the box's last value (in file order) was pushed: the rest of the file is not needed.
   bool box_complete() const { return box_ && next_ > last_in_box_; }
@@ -111,6 +110,10 @@ class Volume_builder {
 
  private:
   std::size_t target_index() const;
+  /// The position in the file's order (x fastest) of file voxel (x, y, z).
+  std::size_t file_index(std::size_t x, std::size_t y, std::size_t z) const {
+    return x + std::size_t(file_dims_[0]) * (y + std::size_t(file_dims_[1]) * z);
+  }
   bool in_box(int file_axis, int file_coordinate) const;
   void advance();
   std::string path_;

@@ -59,10 +59,14 @@ void open_input(const std::string& path, std::ifstream& in) {
   if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
 }
 
+namespace {
+double voxel_count(const std::array<int, 3>& dims) { return double(dims[0]) * double(dims[1]) * double(dims[2]); }
+}  // namespace
+
 void check_volume_memory(const std::string& path, const std::array<int, 3>& dims, double extra_bytes_per_voxel,
                          const std::optional<Voxel_box>& box) {
-  const double voxels = double(dims[0]) * double(dims[1]) * double(dims[2]);
-  const double kept = box ? double(box->dims[0]) * double(box->dims[1]) * double(box->dims[2]) : voxels;
+  const double voxels = voxel_count(dims);
+  const double kept = box ? voxel_count(box->dims) : voxels;
   check_memory(kept * Binary_volume<>::memory_bytes({1, 1, 1}) + voxels * extra_bytes_per_voxel,
                path + ": a voxel image of " + dims_text(dims) + " voxels" +
                    (box ? " (a box of " + dims_text(box->dims) + " of it)" : std::string()));
@@ -98,7 +102,7 @@ void check_payload_fits(const std::string& path, std::uintmax_t available, doubl
   if (compressed && double(available) * 1032.0 + 64.0 < needed)
     fail(path, "truncated compressed payload: " + std::to_string(available) + " bytes of compressed data cannot hold the " +
                    std::to_string(std::uintmax_t(needed)) + " bytes of " + what + " (deflate expands at most 1032 times)");
-  const double kept = box ? double(box->dims[0]) * double(box->dims[1]) * double(box->dims[2]) : needed;
+  const double kept = box ? voxel_count(box->dims) : needed;
   if (compressed && needed > 64.0 * double(available) && kept > 64.0 * 1024 * 1024) inflate_counting(path, offset, needed);
 }
 
@@ -204,7 +208,7 @@ Volume_builder::Volume_builder(const std::string& path, const std::array<int, 3>
       const int v = map_.to[a];
       last[a] = std::size_t(map_.flip[a] ? file_dims_[a] - 1 - box_->lower[v] : box_->lower[v] + box_->dims[v] - 1);
     }
-    last_in_box_ = last[0] + std::size_t(file_dims_[0]) * (last[1] + std::size_t(file_dims_[1]) * last[2]);
+    last_in_box_ = file_index(last[0], last[1], last[2]);
   }
 }
 
@@ -243,7 +247,7 @@ std::size_t Volume_builder::values_to_skip() const {
 void Volume_builder::skip(std::size_t n) {
   next_ += n;
   const std::size_t row = std::size_t(file_dims_[0]), plane = row * std::size_t(file_dims_[1]);
-  std::size_t index = std::size_t(at_[0]) + row * std::size_t(at_[1]) + plane * std::size_t(at_[2]) + n;
+  std::size_t index = file_index(std::size_t(at_[0]), std::size_t(at_[1]), std::size_t(at_[2])) + n;
   at_[2] = int(index / plane);
   index %= plane;
   at_[1] = int(index / row);
