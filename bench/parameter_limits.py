@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """How far parameter choices alone can take #14's accuracy and agreement targets.
 
-Three measurements, results in doc/benchmarks.md ("What no parameter choice reaches"):
+Four measurements, results in doc/benchmarks.md ("What no parameter choice reaches"):
 
   grid    per-surfel Pearson correlation of Ĥ_{L_h} (t = f t0) with Ĥ_ICNC (radius g R0) on
           inputs without a truth, t0 and R0 the defaults: is lh/icnc >= 0.8 a matter of scales?
@@ -28,11 +28,6 @@ import numpy as np
 STEP = {"sphere": lambda rho: 1 / rho, "torus": lambda rho: 0.4 / rho, "goursat": lambda rho: 2.5 / rho}
 
 
-def torus_mean_curvature(p, R=1.0, r=0.4):
-    cos_angle = (np.hypot(p[:, 0], p[:, 1]) - R) / np.hypot(np.hypot(p[:, 0], p[:, 1]) - R, p[:, 2])
-    return (R + 2 * r * cos_angle) / (2 * r * (R + r * cos_angle))
-
-
 def goursat_mean_curvature(p, a=0.03, b=-2.0, c=-8.0):
     """H of F = a Σx⁴ + b Σx² + c at the point of F = 0 reached by Newton steps along ∇F."""
     x = p.copy()
@@ -46,6 +41,7 @@ def goursat_mean_curvature(p, a=0.03, b=-2.0, c=-8.0):
 
 def surface(name):
     import dlap
+    from lh_time_scales import true_mean_curvature as torus_mean_curvature  # R = 1, r = 0.4
     if ":" not in name:
         return dlap.DigitalSurface.from_file(name), None
     shape, rho = name.split(":")
@@ -79,7 +75,7 @@ def lh_variants(names):
         s, truth = surface(name)
         n, x = s.normals("ii"), s.centroids()
         H_icnc = s.mean_curvature("icnc")
-        _, report = s.mean_curvature("lh", return_report=True)
+        plain, report = s.mean_curvature("lh", return_report=True)
         t0 = report["t"]
 
         def score(H):
@@ -98,7 +94,6 @@ def lh_variants(names):
             G = np.einsum("sj,sjk->sk", n, L[:, 6:].reshape(-1, 3, 3)) - x * np.sum(n * L[:, 3:6], 1)[:, None]
             return -0.25 * np.sum(n * (L[:, :3] + G), 1)
 
-        plain = -0.5 * np.sum(n * s.heat_laplacian(t=t0).apply(x), axis=1)
         cells = [plain, extrapolated((0.125, 0.25)), extrapolated((0.125, 0.25, 0.5)), gated(t0), gated(2 * t0)]
         print(f"| {name.split('/')[-1]} | {len(x)} | " + " | ".join(score(H) for H in cells) + " |")
         sys.stdout.flush()
