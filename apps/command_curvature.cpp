@@ -38,7 +38,9 @@ struct Curvature_command {
   Curvature_flags flags;
   std::string estimator = "lh";
   std::string normals = "ii";
+  std::string normal_repair = "on";       // --normal-repair: the II normals' repair of thin parts
   std::string kernel_coherence = "auto";  // lh: auto (within kernel_coherence_budget_seconds), on, off
+  std::string sheet_kernel = "off";       // lh: on sums the kernel over each surfel's own sheet where it is incoherent
   std::string brick = "auto";             // --brick: auto, off or voxel layers per slab
   bool ascii = false;
 
@@ -46,11 +48,16 @@ struct Curvature_command {
     flags.check(estimator);
     require_ply_output(output.output, "the mean curvatures");
     if (estimator != "lh")
-      reject_flags(input, {"--t", "--c", "--alpha", "--convolution", "--kernel-coherence"}, "they set L_h of --estimator lh");
+      reject_flags(input, {"--t", "--c", "--alpha", "--convolution", "--kernel-coherence", "--sheet-kernel"},
+                   "they set L_h of --estimator lh");
+    if (sheet_kernel == "on" && kernel_coherence == "off")
+      throw Input_error("--sheet-kernel on sums the kernel over the sheet where its coherence is low: it needs "
+                        "--kernel-coherence auto or on");
     if (estimator == "lh" || estimator == "ii")
       reject_flags(input, {"--radius"}, "the neighbourhood radius of jet, cnc, icnc and rloc");
     if (estimator != "ii" && normals != "ii")
       reject_flags(input, {"--radius-k"}, "the II radius of --estimator ii and --normals ii");
+    if (normals != "ii") reject_flags(input, {"--normal-repair"}, "the repair of --normals ii");
     const Progress progress(output.quiet);
     Slab_plan plan;
     plan.reason = "--brick off";
@@ -133,6 +140,7 @@ struct Curvature_command {
   };
 
   std::optional<bool> kernel_coherence_choice() const {
+    if (estimator == "lh" && sheet_kernel == "on") return true;
     if (estimator != "lh" || kernel_coherence == "auto") return std::nullopt;
     return kernel_coherence == "on";
   }
@@ -159,14 +167,16 @@ struct Curvature_command {
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II at
     // their radius (K = 1.5 by default; the ii estimator's own default is K = 2).
     if (normals == "ii") {
-      Named_parameters ii = parameters::length_scale(*parameters.length_scale);
+      Named_parameters ii = parameters::length_scale(*parameters.length_scale).normal_repair(normal_repair == "on");
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
       auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
       auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
       const II_summary s = estimate_ii_normals(surface, ii_normals, ii_map, ii.callback(progress.percent("II normals")));
       e.report["ii_radius"] = s.radius;
-      surface.set_normals(ii_normals, {"ii", s.radius, s.fallbacks});
+      surface.set_normals(ii_normals, ii_normals_info(s));
+      record_normal_repairs(surface, s);
       mesh.remove_property_map(ii_normals);
+      add_normal_repair_properties(surface);
     } else {
       estimate_chosen_normals(surface, normals, in, {}, *parameters.length_scale, progress);
     }
@@ -178,7 +188,7 @@ struct Curvature_command {
     Mean_curvature_parameters with_ii = parameters;
     if (auto ii_map = mesh.property_map<Face_index, double>(ii_mean_curvature_property); ii_map.second && parameters.radius_k)
       with_ii.ii_mean_curvature = ii_map.first;
-    if (estimator == "lh") with_ii.kernel_coherence = coherence;
+    if (estimator == "lh") with_ii.kernel_coherence = coherence, with_ii.sheet_kernel = sheet_kernel == "on";
     if (estimator == "lh" && coherence != false)
       with_ii.kernel_coherence_map = mesh.add_property_map<Face_index, double>("f:kernel_coherence").first;
     add_report(e.report, estimate_mean_curvature(estimator, surface, with_ii, H));
@@ -359,11 +369,13 @@ struct Curvature_command {
   }
 
   // What a rank sends rank 0 with a slab's records: its sums and the layout of its records.
-  static std::string slab_text(const Owned_values& v, std::size_t fallbacks, const Ply_slab_layout& layout) {
+  static std::string slab_text(const Owned_values& v, const Normals_info& normals, const Ply_slab_layout& layout) {
     const nlohmann::json text = {{"lo", v.lo}, {"hi", v.hi}, {"linf", v.linf}, {"error_sum", v.error_sum},
                                  {"truth_sum", v.truth_sum}, {"faces", v.faces}, {"massless", v.massless},
                                  {"incoherent", v.incoherent}, {"least_coherence", v.least_coherence},
-                                 {"fallbacks", fallbacks}, {"estimator_fallbacks", v.estimator_fallbacks},
+                                 {"fallbacks", normals.fallbacks}, {"normals_repaired", normals.repaired},
+                                 {"normals_oriented_by_trivial", normals.oriented_by_trivial},
+                                 {"estimator_fallbacks", v.estimator_fallbacks},
                                  {"degenerate_balls", v.degenerate_balls}, {"small_area_balls", v.small_area_balls},
                                  {"header", layout.header},
                                  {"vertex_record", layout.vertex_record}, {"face_record", layout.face_record},
@@ -415,7 +427,7 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
                          "checks it anyway (with --brick N)");
   Owned_values values;
   Normals_info normals_info;
-  std::size_t fallbacks = 0;
+  std::size_t fallbacks = 0, repaired = 0, oriented = 0;
   const double start = progress.seconds();
   for (std::size_t i = 0; i < plan.slabs.size(); ++i) {
     const int owner = int(i % std::size_t(ranks.size));  // static, round robin
@@ -444,18 +456,18 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
       }
       Owned_values mine = owned_values(surface.mesh(), f0, f1);
       mine.count_report(e.report);
-      const std::size_t slab_fallbacks = surface.normals_info().fallbacks;
+      const Normals_info slab_normals = surface.normals_info();
       std::optional<Ply_slab_part> part;
       if (!output.output.empty()) part.emplace(surface.mesh(), f0, f1, output_comment(in), output.output);
       surface = Digital_surface();
       release_free_memory();  // the next slab's checks see the memory this one freed as free
       if (writes) {
         values.add(mine);
-        fallbacks += slab_fallbacks;
+        fallbacks += slab_normals.fallbacks, repaired += slab_normals.repaired, oriented += slab_normals.oriented_by_trivial;
         if (part) writer->append(*part);
       } else {
         const Ply_slab_layout layout = part ? part->layout() : Ply_slab_layout{};
-        send_slab(slab_text(mine, slab_fallbacks, layout), layout.owned_bytes(),
+        send_slab(slab_text(mine, slab_normals, layout), layout.owned_bytes(),
                   part ? part->owned_reader() : std::function<void(char*, std::size_t)>());
       }
       progress.step("slab " + std::to_string(i + 1) + "/" + std::to_string(plan.slabs.size()) + ": " +
@@ -464,6 +476,8 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
       const nlohmann::json text = nlohmann::json::parse(receive_slab_text(owner));
       values.add(values_of(text));
       fallbacks += text["fallbacks"].get<std::size_t>();
+      repaired += text["normals_repaired"].get<std::size_t>();
+      oriented += text["normals_oriented_by_trivial"].get<std::size_t>();
       if (writer) writer->append(layout_of(text), receive_slab_records(owner));
       progress.step("slab " + std::to_string(i + 1) + "/" + std::to_string(plan.slabs.size()) + " (rank " +
                     std::to_string(owner) + "): " + std::to_string(text["faces"].get<std::size_t>()) + " surfels");
@@ -485,9 +499,12 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
   if (estimator == "cnc" || estimator == "icnc")
     summary["degenerate_balls"] = values.degenerate_balls, summary["small_area_balls"] = values.small_area_balls;
   if (estimator == "lh") report_kernel_coherence(summary, plan.surfels, coherence_off ? "off" : kernel_coherence);
-  report_normal_counts(summary, normals_info, fallbacks, values.massless, plan.surfels);
+  normals_info.fallbacks = fallbacks, normals_info.repaired = repaired, normals_info.oriented_by_trivial = oriented;
+  normals_info.massless = values.massless;
+  report_normal_counts(summary, normals_info, plan.surfels);
   summary["fallback_counts_counted_in"] =
-      "the slabs' read boxes (normal_fallbacks, fallbacks, degenerate_balls, small_area_balls: a halo surfel is counted by each slab reading it)";
+      "the slabs' read boxes (normal_fallbacks, normal_repairs, fallbacks, degenerate_balls, small_area_balls: a halo "
+      "surfel is counted by each slab reading it)";
   report_radii(summary, h, plan.extent);
   summary["slab_voxels"] = source.reading();
   finish_timing(summary, progress, start);
@@ -508,19 +525,26 @@ Command add_curvature_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("curvature", "Estimate the mean curvature H of ∂_h M (METHOD §7)");
   add_input_options(*sub, command->input);
   add_output_options(*sub, command->output,
-                     "write the surface (.ply: face properties mean_curvature [ii_mean_curvature kernel_coherence truth error])");
+                     "write the surface (.ply: face properties mean_curvature [ii_mean_curvature normal_repair "
+                     "normal_radius kernel_coherence truth error])");
   sub->add_flag("--ascii", command->ascii, "write ASCII PLY instead of binary")->group("Output");
   add_brick_option(*sub, command->brick);
   sub->add_option("--estimator", command->estimator, "the estimator:" + registry_help(mean_curvature_estimator_names(), mean_curvature_estimator_description))
       ->check(CLI::IsMember(mean_curvature_estimator_names()))->capture_default_str()->group("Estimator");
   sub->add_option("--normals", command->normals, "normals that orient the estimate (and give μ for lh): ii, true, trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Estimator");
+  add_normal_repair_option(*sub, command->normal_repair, "Estimator");
   add_curvature_options(*sub, command->flags);
   sub->add_option("--kernel-coherence", command->kernel_coherence,
                   "lh: measure where the kernel mixes facing sheets or outgrows the curvature radius (normal coherence "
                   "< 1/2, counted and written as the face property kernel_coherence): auto (when the cost model "
                   "expects it to add at most " + std::to_string(int(kernel_coherence_budget_seconds)) + " s), on or off")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group("Estimator");
+  sub->add_option("--sheet-kernel", command->sheet_kernel,
+                  "lh: where the kernel's coherence is below " + number_text(sheet_kernel_coherence) +
+                  ", sum it over the surfel's own sheet only (the surfels reached along the surface within the "
+                  "kernel's reach), leaving out the facing sheet of a thin part or gap: on, or off (the article's L_h)")
+      ->check(CLI::IsMember({"on", "off"}))->capture_default_str()->group("Estimator");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -29,6 +29,7 @@ struct Laplace_command {
   Heat_kernel_flags kernel;
   std::string function = "z";
   std::string normals = "ii";
+  std::string normal_repair = "on";
   std::optional<double> radius_k;
   std::string operator_name = "lh";
   std::string method = "fast";
@@ -56,7 +57,7 @@ struct Laplace_command {
     if (method == "cut") gaussian_cut_normalisation(cut_sigmas, Gaussian_cut_normalisation::none);  // checks k
     if (!(operator_name == "lh" && method == "sparse") && operator_name.rfind("mesh", 0) != 0)
       reject_flags(input, {"--tolerance"}, "the kernel tolerance of lh --method sparse, mesh and mesh-p");
-    if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
+    if (normals != "ii") reject_flags(input, {"--radius-k", "--normal-repair"}, "the II normals of --normals ii");
     std::unique_ptr<Ambient_function> u;
     try {
       u = make_ambient_function(function);
@@ -85,7 +86,7 @@ struct Laplace_command {
                               {"normals", normals}, {"extension", ext}, {"method", method}};
     report_input_geometry(summary, in);
     const double length_scale = report_length_scale(summary, input, surface);
-    const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, length_scale, progress);
+    const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, length_scale, progress, normal_repair == "on");
     if (normals == "ii") summary["radius"] = info.radius;
     summary["area"] = info.area;
     report_normals(summary, surface);
@@ -201,6 +202,7 @@ Command add_laplace_command(CLI::App& app) {
   sub->add_option("--normals", command->normals, "normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
   sub->add_option("--radius-k", command->radius_k, "II normals' radius R = K L^(2/3) h^(1/3) (default K = 1.5)")->group("Normals");
+  add_normal_repair_option(*sub, command->normal_repair, "Normals");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -22,6 +22,7 @@ struct Normals_command {
   std::optional<double> radius_k;
   Length_flag radius{"--radius", 1};
   std::string kernel = "centroid";
+  std::string normal_repair = "on";
   std::optional<int> neighbors;
 
   // At grid step h with the length scale L.
@@ -30,13 +31,14 @@ struct Normals_command {
     if (radius_k) np = np.radius_k(*radius_k);
     if (radius.text) np = np.radius(*radius.value(h));
     if (neighbors) np = np.neighbors(*neighbors);
-    return np.ii_kernel(kernel == "dgtal" ? II_kernel::dgtal : II_kernel::centroid);
+    return np.ii_kernel(kernel == "dgtal" ? II_kernel::dgtal : II_kernel::centroid).normal_repair(normal_repair == "on");
   }
 
   int run() const {
     require_ply_output(output.output, "the normals");
     radius.check();
-    if (estimator != "ii") reject_flags(input, {"--kernel"}, "the ball of --estimator ii");
+    if (estimator != "ii") reject_flags(input, {"--kernel", "--normal-repair"}, "the ball of --estimator ii");
+    if (kernel == "dgtal") reject_flags(input, {"--normal-repair"}, "--kernel dgtal is DGtal's estimator as it is, without repair");
     if (estimator != "jet") reject_flags(input, {"--neighbors"}, "the neighbourhood of --estimator jet");
     if (estimator != "ii" && estimator != "vcm") reject_flags(input, {"--radius-k"}, "the radius rule of ii and vcm");
     if (estimator == "trivial" || estimator == "true") reject_flags(input, {"--radius"}, "the radius of ii, vcm and jet");
@@ -54,10 +56,10 @@ struct Normals_command {
     auto ii_curvature = mesh.add_property_map<Face_index, double>("f:ii_mean_curvature").first;
     auto estimated = mesh.add_property_map<Face_index, Vector_3>("f:estimated_normal").first;
     Normals_info info{estimator, 0.0, 0, 0.0, 0};
+    II_summary ii;
     if (estimator == "ii") {
-      const II_summary ii = estimate_ii_normals(surface, estimated, ii_curvature, np.callback(progress.percent("II normals")));
-      info.radius = ii.radius;
-      info.fallbacks = ii.fallbacks;
+      ii = estimate_ii_normals(surface, estimated, ii_curvature, np.callback(progress.percent("II normals")));
+      info = ii_normals_info(ii);
       summary["radius"] = ii.radius;
       summary["kernel"] = kernel;
       summary["fallbacks"] = ii.fallbacks;
@@ -84,6 +86,10 @@ struct Normals_command {
     progress.step("estimated " + estimator + " normals in " + std::to_string(seconds) + " s");
     surface.set_normals(estimated, info);
     mesh.remove_property_map(estimated);
+    if (estimator == "ii") {
+      record_normal_repairs(surface, ii);
+      add_normal_repair_properties(surface);
+    }
     const auto normals = surface.normal_map();
     summary["area"] = surface.normals_info().area;
     summary["seconds"] = seconds;
@@ -131,7 +137,7 @@ Command add_normals_command(CLI::App& app) {
   auto command = std::make_shared<Normals_command>();
   CLI::App* sub = app.add_subcommand("normals", "Estimate normals, surfel measures μ and the II mean curvature on ∂_h M");
   add_input_options(*sub, command->input);
-  add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature angle_error])");
+  add_output_options(*sub, command->output, "write the surface (.ply: face properties nx ny nz mu [ii_mean_curvature normal_repair normal_radius angle_error])");
   add_brick_refusal(*sub, "the normals are computed on the whole surface at once (only dlap curvature computes slabs)");
   sub->add_option("--estimator", command->estimator, "normal estimator")
       ->check(CLI::IsMember({"ii", "trivial", "true", "jet", "vcm"}))->capture_default_str()->group("Estimator");
@@ -140,6 +146,7 @@ Command add_normals_command(CLI::App& app) {
   k->excludes(r);
   sub->add_option("--kernel", command->kernel, "II ball: centroid (METHOD §3) or dgtal (DGtal 2.1's)")
       ->check(CLI::IsMember({"centroid", "dgtal"}))->capture_default_str()->group("Estimator");
+  add_normal_repair_option(*sub, command->normal_repair, "Estimator");
   sub->add_option("--neighbors", command->neighbors, "jet: number of nearest centroids (default 48)")->group("Estimator");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

@@ -33,6 +33,7 @@ struct Spectrum_command {
   std::string operator_name = "lh";
   Heat_kernel_flags kernel;
   std::string normals = "ii";
+  std::string normal_repair = "on";
   std::optional<double> radius_k;
   std::string evaluation = "auto";
   double kernel_tolerance = 1e-12;
@@ -72,10 +73,10 @@ struct Spectrum_command {
       throw Input_error("--t, --c, --alpha and --evaluation apply to --operator lh only");
     }
     if (operator_name != "lh")
-      reject_flags(input, {"--normals", "--radius-k"}, "the normals of μ, which only --operator lh uses");
+      reject_flags(input, {"--normals", "--radius-k", "--normal-repair"}, "the normals of μ, which only --operator lh uses");
     if (!(operator_name == "lh" && evaluation != "exact"))
       reject_flags(input, {"--kernel-tolerance"}, "the kernel tolerance of --operator lh --evaluation sparse or auto");
-    if (normals != "ii") reject_flags(input, {"--radius-k"}, "the II radius of --normals ii");
+    if (normals != "ii") reject_flags(input, {"--radius-k", "--normal-repair"}, "the II normals of --normals ii");
     if (!(operator_name == "lh" && evaluation != "sparse"))
       reject_flags(input, {"--convolution"}, "it sets how the exact L_h of --operator lh runs");
     if (!(tolerance > 0 && tolerance < 1)) throw Input_error("--tolerance must lie in (0, 1)");
@@ -108,7 +109,7 @@ struct Spectrum_command {
     double seconds = 0;
     try {
       if (operator_name == "lh") {
-        const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, L, progress);
+        const Normals_info info = estimate_chosen_normals(surface, normals, in, radius_k, L, progress, normal_repair == "on");
         if (normals == "ii") summary["radius"] = info.radius;
         summary["area"] = info.area;
         report_normals(summary, surface);
@@ -251,6 +252,7 @@ Command add_spectrum_command(CLI::App& app) {
   sub->add_option("--normals", command->normals, "lh: normals of μ = h^2 |n · n_s|: ii, true (known surfaces) or trivial")
       ->check(CLI::IsMember({"ii", "true", "trivial"}))->capture_default_str()->group("Normals");
   sub->add_option("--radius-k", command->radius_k, "lh: II normals' radius R = K L^(2/3) h^(1/3) (default K = 1.5)")->group("Normals");
+  add_normal_repair_option(*sub, command->normal_repair, "Normals");
   return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -172,10 +172,21 @@ double chosen_length_scale(const Input_options& o, double measured, double h) {
   return *Length_flag{"--length-scale", 1, o.length_scale}.value(h);
 }
 
+void add_normal_repair_option(CLI::App& command, std::string& repair, const std::string& group) {
+  command
+      .add_option("--normal-repair", repair,
+                  "II normals: where the ball of radius R holds more than the surfel's own sheet (a part or a gap "
+                  "thinner than R), estimate again with smaller balls down to 2 voxels (on), or keep R's estimate (off)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str()
+      ->group(group);
+}
+
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
-                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress) {
+                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress,
+                                     bool repair) {
   if (normals == "ii") {
-    Named_parameters ii = parameters::length_scale(length_scale);
+    Named_parameters ii = parameters::length_scale(length_scale).normal_repair(repair);
     if (radius_k) ii = ii.radius_k(*radius_k);
     return estimate_normals(surface, Normal_estimator::ii, ii.callback(progress.percent("II normals")));
   }

@@ -164,11 +164,17 @@ Digital_surface_options surface_options(const Input_options& options);
 /// resampled to cubes (--resample), "resampled_from" (the file's voxel sizes) and a warning.
 void report_input_geometry(nlohmann::json& summary, const Loaded_input& in);
 
+/// --normal-repair on|off (default on) into `repair`, in the group `group`: whether the II
+/// normals repair the surfels whose ball holds more than their own sheet (estimate_ii_normals).
+void add_normal_repair_option(CLI::App& command, std::string& repair, const std::string& group);
+
 /// The normals of --normals ii|true|trivial (ii with R = K L^(2/3) h^(1/3), K = `radius_k` or
-/// 1.5, L = `length_scale`, with progress), stored in `surface` with the measures μ. Throws
-/// Input_error for true normals of an input without a known surface.
+/// 1.5, L = `length_scale`, repaired as `repair` says, with progress), stored in `surface` with
+/// the measures μ (and the II repairs). Throws Input_error for true normals of an input without
+/// a known surface.
 Normals_info estimate_chosen_normals(Digital_surface& surface, const std::string& normals, const Loaded_input& in,
-                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress);
+                                     const std::optional<double>& radius_k, double length_scale, const Progress& progress,
+                                     bool repair = true);
 
 }  // namespace dlap::cli
 

@@ -63,20 +63,48 @@ void add_warning(nlohmann::json& summary, const std::string& message) {
 }
 
 void report_normals(nlohmann::json& summary, const Digital_surface& surface) {
-  const Normals_info& info = surface.normals_info();
-  report_normal_counts(summary, info, info.fallbacks, info.massless, surface.number_of_surfels());
+  report_normal_counts(summary, surface.normals_info(), surface.number_of_surfels());
 }
 
-void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t fallbacks, std::size_t massless,
-                          std::size_t n) {
-  summary["normal_fallbacks"] = fallbacks;
-  summary["massless_surfels"] = massless;
-  if (fallbacks > 0)
-    add_warning(summary, std::to_string(fallbacks) + " surfels (" + percent_of(fallbacks, n) + ") got their trivial normal: the " +
-                             info.estimator + " estimate was degenerate there (radius " + format(info.radius) + ")");
-  if (massless > 0)
-    add_warning(summary, std::to_string(massless) + " surfels (" + percent_of(massless, n) +
+void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t n) {
+  summary["normal_fallbacks"] = info.fallbacks;
+  summary["massless_surfels"] = info.massless;
+  const bool ii = info.estimator == "ii";
+  if (ii)
+    summary["normal_repairs"] = {{"smaller_ball", info.repaired},
+                                 {"oriented_by_trivial", info.oriented_by_trivial},
+                                 {"trivial_normal", info.fallbacks},
+                                 {"smallest_radius", info.smallest_radius}};
+  if (info.repaired > 0)
+    add_warning(summary, std::to_string(info.repaired) + " surfels (" + percent_of(info.repaired, n) + "): the II ball of radius " +
+                             format(info.radius) + " held more than their own sheet (a part or a gap thinner than it); "
+                             "their normals came from smaller balls, down to " + format(info.smallest_radius) +
+                             " (face properties normal_repair = 1, normal_radius)");
+  if (info.oriented_by_trivial > 0)
+    add_warning(summary, std::to_string(info.oriented_by_trivial) + " surfels (" + percent_of(info.oriented_by_trivial, n) +
+                             "): no II ball down to " + format(info.smallest_radius) +
+                             " oriented their normal clearly; it came from the largest ball with a clear direction, turned towards the surfel's own (normal_repair = 2)");
+  if (info.fallbacks > 0)
+    add_warning(summary, std::to_string(info.fallbacks) + " surfels (" + percent_of(info.fallbacks, n) + ") got their trivial normal: the " +
+                             info.estimator + " estimate was degenerate there (radius " + format(info.radius) +
+                             (ii && info.smallest_radius < info.radius ? " down to " + format(info.smallest_radius) : std::string()) +
+                             (ii ? "; normal_repair = 3)" : ")"));
+  if (info.massless > 0)
+    add_warning(summary, std::to_string(info.massless) + " surfels (" + percent_of(info.massless, n) +
                              ") have μ = 0 (estimated normal orthogonal to the surfel): they carry no area");
+}
+
+void add_normal_repair_properties(Digital_surface& surface) {
+  const std::vector<std::uint8_t>& repairs = surface.normal_repairs();
+  if (repairs.empty()) return;
+  const std::vector<double>& radii = surface.normal_radii();
+  Surface_mesh& mesh = surface.mesh();
+  auto code = mesh.add_property_map<Face_index, double>("f:normal_repair").first;  // doubles, as every face value
+  auto radius = mesh.add_property_map<Face_index, double>("f:normal_radius").first;
+  for (std::size_t i = 0; i < repairs.size(); ++i) {
+    code[Digital_surface::face(i)] = double(repairs[i]);
+    radius[Digital_surface::face(i)] = radii[i];
+  }
 }
 
 void report_kernel_coherence(nlohmann::json& summary, std::size_t surfels, const std::string& asked) {
@@ -89,6 +117,15 @@ void report_kernel_coherence(nlohmann::json& summary, std::size_t surfels, const
     return;
   }
   const auto incoherent = summary["incoherent_kernel_surfels"].get<std::size_t>();
+  if (summary.value("sheet_kernel", false)) {
+    const auto restricted = summary["sheet_kernel_surfels"].get<std::size_t>();
+    if (restricted > 0)
+      add_warning(summary, "lh: at " + std::to_string(restricted) + " surfels (" + percent_of(restricted, surfels) +
+                               ") the heat kernel's normal coherence is below " + format(sheet_kernel_coherence) +
+                               " (facing sheets, or a kernel wider than the curvature radius): Ĥ there sums the kernel "
+                               "over the surfel's own sheet only (--sheet-kernel on)");
+    return;
+  }
   if (incoherent > 0)
     add_warning(summary, "lh: at " + std::to_string(incoherent) + " surfels (" + percent_of(incoherent, surfels) +
                              ") the heat kernel mixes facing sheets or is wider than the curvature radius (normal "

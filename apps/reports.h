@@ -28,11 +28,18 @@ void report_heat_kernel_rule(nlohmann::json& summary, const Heat_kernel_flags& f
 /// Appends `message` to summary["warnings"].
 void add_warning(nlohmann::json& summary, const std::string& message);
 
-/// "normal_fallbacks" and "massless_surfels" of the surface's normals, warned when not 0.
+/// "normal_fallbacks", "massless_surfels" and, for II normals, "normal_repairs" (the surfels
+/// whose normal came from a smaller ball, was turned towards n_s, or is n_s) of the surface's
+/// normals, each warned when not 0.
 void report_normals(nlohmann::json& summary, const Digital_surface& surface);
-/// report_normals with the counts given (a surface computed in slabs: the owned surfels').
-void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t fallbacks, std::size_t massless,
-                          std::size_t surfels);
+/// report_normals with the counts of `info` (a surface computed in slabs: the slabs' sums).
+void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t surfels);
+
+/// The II normals' repairs of `surface` (Digital_surface::normal_repairs()) as the face
+/// properties f:normal_repair (0 none, 1 a smaller ball, 2 turned towards n_s, 3 n_s)
+/// and f:normal_radius (the radius of the ball each normal came from, a length; 0 for n_s).
+/// Nothing when the normals are not II normals.
+void add_normal_repair_properties(Digital_surface& surface);
 
 /// lh's kernel coherence (the estimator's report in `summary`): warns about the surfels whose
 /// kernel mixes facing sheets, or that the check was skipped (`asked` "auto" above the limit).

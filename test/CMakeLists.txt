@@ -14,7 +14,7 @@ set(test_surfaces_FILES test_convergence test_corrected_curvature test_digital_s
                         test_mean_curvature test_normal_estimation test_scale_rules test_surface_functions
                         test_voronoi_covariance)
 set(test_operators_FILES test_banded_rows test_classical_laplacians test_gaussian_sums test_generic_mesh_functions
-                         test_heat_laplacian test_polygonal_laplacians test_rloc_laplacian)
+                         test_heat_laplacian test_polygonal_laplacians test_rloc_laplacian test_sheet_heat_laplacian)
 set(test_applications_FILES test_experiments test_geodesics test_heat_diffusion test_spectrum)
 file(GLOB test_cli_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_cli*.cpp)
 list(TRANSFORM test_cli_FILES REPLACE "\\.cpp$" "")

@@ -9,7 +9,9 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -91,10 +93,11 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
   fs::remove_all(dir);
 }
 
-// lh's kernel coherence on the command line. A plate 4 voxels thick (|z| <= 0.1, h = 0.05, the
-// large faces 83 % of its surfels) at the default t (σ = 4.9 voxels): the other face weighs
-// w = e^(-d²/4t) = 0.71 of a face's own mass with the opposite normal, c = (1 - w) / (1 + w) =
-// 0.17: flagged. A sphere of radius 2 at h = 0.1: c = 1 - 2t/r² = 0.78 everywhere: not flagged.
+// lh's kernel coherence on the command line. A plate 5 voxels thick (|z| <= 0.1, h = 0.05: its
+// faces at z = ±0.125, d = 0.25 apart; the large faces 83 % of its surfels) at the default t
+// (σ = 4.9 voxels): the other face weighs w = e^(-d²/4t) = 0.59 of a face's own mass with the
+// opposite normal, c = (1 - w) / (1 + w) = 0.26 at the faces' centres (less near the rims):
+// flagged. A sphere of radius 2 at h = 0.1: c = 1 - 2t/r² = 0.78 everywhere: not flagged.
 TEST(CliCurvature, LhReportsWhereItsKernelMixesFacingSheets) {
   const fs::path dir = dlap_test::temp_dir("cli_coherence");
   const std::string out = (dir / "plate.ply").string();
@@ -102,7 +105,8 @@ TEST(CliCurvature, LhReportsWhereItsKernelMixesFacingSheets) {
   const nlohmann::json j = json(plate + " -o " + out);
   EXPECT_TRUE(j["kernel_coherence_checked"].get<bool>());
   EXPECT_GT(j["incoherent_kernel_surfels"].get<double>(), 0.8 * j["surfels"].get<double>());
-  EXPECT_LT(j["min_kernel_coherence"].get<double>(), 0.2);
+  const double w = std::exp(-0.25 * 0.25 / (4 * j["t"].get<double>()));
+  EXPECT_LE(j["min_kernel_coherence"].get<double>(), (1 - w) / (1 + w) + 1e-3);
   const std::string warnings = j["warnings"].dump();
   EXPECT_NE(warnings.find("mixes facing sheets"), std::string::npos) << warnings;
   std::ifstream ply(out, std::ios::binary);
@@ -154,3 +158,68 @@ TEST(CliCurvature, CurvatureStudyWritesTablesAndRates) {
 }
 
 }  // namespace
+
+// A ball of radius 16 inside a shell from 18 to 24 (voxels of side 1): across the gap of 2
+// voxels the II ball of the default radius holds both sheets. The repair is reported in the
+// summary, the warnings and the face properties; --normal-repair off gives the old normals.
+TEST(CliCurvature, NormalRepairAcrossAThinGapIsReported) {
+  const std::string r = "sqrt((x-0.173)^2+(y-0.311)^2+(z-0.237)^2)";
+  const std::string shape = "--formula 'min(" + r + "-16,max(18-" + r + "," + r + "-24))' --bbox -25,-25,-25,25,25,25 --h 1";
+  const nlohmann::json on = json("normals " + shape);
+  const std::size_t repaired = on["normal_repairs"]["smaller_ball"];
+  EXPECT_GT(repaired, on["surfels"].get<std::size_t>() / 10);
+  EXPECT_EQ(on["normal_repairs"]["trivial_normal"], on["normal_fallbacks"]);
+  EXPECT_EQ(on["normal_repairs"]["smallest_radius"], 1.5);
+  bool warned = false;
+  for (const auto& w : on["warnings"]) warned |= w.get<std::string>().find("came from smaller balls") != std::string::npos;
+  EXPECT_TRUE(warned) << on.dump();
+  const nlohmann::json off = json("normals " + shape + " --normal-repair off");
+  EXPECT_EQ(off["normal_repairs"]["smaller_ball"], 0);
+  EXPECT_EQ(off["normal_repairs"]["oriented_by_trivial"], 0);
+
+  // dlap curvature writes which surfels were repaired, and with which ball.
+  const std::string ply = testing::TempDir() + "gap_curvature.ply";
+  const nlohmann::json cnc = json("curvature " + shape + " --estimator cnc --ascii -o " + ply);
+  EXPECT_EQ(cnc["normal_repairs"]["smaller_ball"], repaired);
+  std::ifstream in(ply);
+  std::string line;
+  std::vector<std::string> face_properties;
+  std::size_t vertices = 0, faces = 0;
+  bool in_faces = false;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string a, b, c;
+    words >> a >> b >> c;
+    if (a == "element") in_faces = b == "face", (in_faces ? faces : vertices) = std::stoul(c);
+    if (a == "property" && in_faces && b != "list") face_properties.push_back(c);
+  }
+  const auto column = [&](const std::string& name) {
+    return std::size_t(std::find(face_properties.begin(), face_properties.end(), name) - face_properties.begin());
+  };
+  ASSERT_LT(column("normal_repair"), face_properties.size());
+  ASSERT_LT(column("normal_radius"), face_properties.size());
+  for (std::size_t v = 0; v < vertices; ++v) std::getline(in, line);
+  std::size_t ones = 0;
+  const double R = cnc["ii_radius"];
+  for (std::size_t f = 0; f < faces; ++f) {
+    std::getline(in, line);
+    std::istringstream words(line);
+    std::size_t corners = 0;
+    words >> corners;
+    std::vector<double> values(corners + face_properties.size());
+    for (double& v : values) words >> v;
+    const double code = values[corners + column("normal_repair")], radius = values[corners + column("normal_radius")];
+    ones += code == 1 ? 1 : 0;
+    if (code == 0) {
+      EXPECT_EQ(radius, R);
+    } else if (code == 1) {
+      EXPECT_TRUE(radius >= 1.5 && radius < R) << radius;
+    }
+  }
+  EXPECT_EQ(ones, repaired);
+  std::remove(ply.c_str());
+  // The flag belongs to the II normals.
+  std::string err;
+  EXPECT_EQ(run("curvature --shape sphere --normals trivial --normal-repair off --json", &err).code, 2);
+  EXPECT_NE(err.find("--normal-repair does not apply here"), std::string::npos) << err;
+}

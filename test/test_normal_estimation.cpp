@@ -61,6 +61,9 @@ void expect_fast_equals_brute_force(const Digital_surface& const_surface, const 
   const II_summary a = estimate_ii_normals(surface, fast_n, fast_h, np);
   const II_summary b = estimate_ii_normals_brute_force(surface, brute_n, brute_h, np);
   EXPECT_EQ(a.fallbacks, b.fallbacks);
+  EXPECT_EQ(a.repaired, b.repaired);
+  EXPECT_EQ(a.repairs, b.repairs);
+  EXPECT_EQ(a.radii, b.radii);
   EXPECT_DOUBLE_EQ(a.min_ball_volume_fraction, b.min_ball_volume_fraction);  // same voxel counts
   EXPECT_DOUBLE_EQ(a.max_ball_volume_fraction, b.max_ball_volume_fraction);
   for (auto f : surface.mesh().faces()) {
@@ -213,6 +216,170 @@ TEST(IntegralInvariants, ParallelAndSequentialAgreeAndCallbackCancels) {
   estimate_ii_normals(s, b, parameters::parallel(false));
   for (auto f : s.mesh().faces()) EXPECT_EQ(a[f], b[f]);
   EXPECT_THROW(estimate_ii_normals(s, a, parameters::callback([](double) { return false; })), Error);
+}
+
+// A ball of radius `ball` inside a shell from `shell_in` to `shell_out` (lengths in units of
+// `scale`; the centre off the lattice): across the gap shell_in - ball, the ball's sheet faces
+// the shell's inner sheet, and a ball of the default II radius around a surfel of either holds
+// both: the thin outside of two parts that nearly touch.
+struct Ball_in_shell {
+  double ball = 16, shell_in = 18, shell_out = 24, scale = 1;
+  Eigen::Vector3d centre() const { return scale * Eigen::Vector3d(0.173, 0.311, 0.237); }
+  Bounding_box bounding_box() const {
+    const Eigen::Vector3d reach = Eigen::Vector3d::Constant(scale * (std::max(ball, shell_out) + 1));
+    return {centre() - reach, centre() + reach};
+  }
+  bool contains(const Eigen::Vector3d& p) const {
+    const double r = (p - centre()).norm() / scale;
+    return r <= ball || (r >= shell_in && r <= shell_out);
+  }
+  // The outward normal of the sheet nearest p: inward on the shell's inner sheet.
+  Eigen::Vector3d normal(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d d = (p - centre()).normalized();
+    const double r = (p - centre()).norm() / scale;
+    const bool inner_sheet = r > 0.5 * (ball + shell_in) && r < 0.5 * (shell_in + shell_out);
+    return inner_sheet ? Eigen::Vector3d(-d) : d;
+  }
+};
+
+// Surfels whose normal points to the wrong side: n̂ · n_s < 0, and those pointing into the
+// object (ṡ + h n̂ inside, ṡ - h n̂ outside: the voxels whose centres are nearest).
+std::pair<std::size_t, std::size_t> wrong_sides(const Digital_surface& s, const Normal_map& normals) {
+  const auto centroids = s.centroid_map();
+  const auto trivial = s.trivial_normal_map();
+  const double h = s.h();
+  auto inside = [&](const Point_3& p) {
+    const Lattice_point z{int(std::lround((p.x() - s.grid().origin[0]) / h)), int(std::lround((p.y() - s.grid().origin[1]) / h)),
+                          int(std::lround((p.z() - s.grid().origin[2]) / h))};
+    return s.volume().contains(z);
+  };
+  std::size_t flipped = 0, inward = 0;
+  for (auto f : s.mesh().faces()) {
+    flipped += normals[f] * trivial[f] < 0 ? 1 : 0;
+    const Point_3& c = centroids[f];
+    inward += inside(c + h * normals[f]) && !inside(c - h * normals[f]) ? 1 : 0;
+  }
+  return {flipped, inward};
+}
+
+// Mean angle between the estimated normals and the true ones, over the faces `only` accepts.
+template <class Shape, class Only>
+double mean_angle_error(const Digital_surface& s, const Normal_map& normals, const Shape& shape, Only only) {
+  const auto centroids = s.centroid_map();
+  double sum = 0;
+  std::size_t count = 0;
+  for (auto f : s.mesh().faces()) {
+    if (!only(f)) continue;
+    const Point_3& c = centroids[f];
+    const Eigen::Vector3d truth = shape.normal(Eigen::Vector3d(c.x(), c.y(), c.z()));
+    sum += std::acos(std::clamp(normals[f].x() * truth[0] + normals[f].y() * truth[1] + normals[f].z() * truth[2], -1.0, 1.0));
+    ++count;
+  }
+  return sum / double(std::max<std::size_t>(count, 1));
+}
+
+TEST(NormalRepair, NormalsAcrossAThinGapNeverPointInward) {
+  const Ball_in_shell shape;  // a gap of 2 voxels; the default R is 5.9 voxels
+  Digital_surface s(gauss_digitize(shape, 1.0));
+  const Normal_map plain = test::add_vector_map(s, "f:plain"), repaired = test::add_vector_map(s, "f:repaired");
+  const II_summary before = estimate_ii_normals(s, plain, parameters::normal_repair(false));
+  const II_summary after = estimate_ii_normals(s, repaired);
+  const std::size_t n = s.number_of_surfels();
+  // Without the repair the ball holds the facing sheet: many normals are flipped (27 %).
+  EXPECT_GT(wrong_sides(s, plain).first, n / 10);
+  EXPECT_EQ(before.repaired + before.oriented_by_trivial, 0u);
+  const auto [flipped, inward] = wrong_sides(s, repaired);
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_EQ(inward, 0u);
+  EXPECT_GT(after.repaired, n / 10);
+  EXPECT_DOUBLE_EQ(after.smallest_radius, Scale_rule_defaults::ii_smallest_radius_steps);
+  // The per-surfel record agrees with the counts; a repaired normal came from a smaller ball.
+  ASSERT_EQ(after.repairs.size(), n);
+  std::size_t smaller = 0, trivial = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Normal_repair k = after.repairs[i];
+    smaller += k == Normal_repair::smaller_ball ? 1 : 0;
+    trivial += k == Normal_repair::trivial ? 1 : 0;
+    if (k == Normal_repair::none) {
+      EXPECT_EQ(after.radii[i], after.radius);
+    }
+    if (k == Normal_repair::smaller_ball) {
+      EXPECT_LT(after.radii[i], after.radius);
+      EXPECT_GE(after.radii[i], after.smallest_radius);
+    }
+  }
+  EXPECT_EQ(smaller, after.repaired);
+  EXPECT_EQ(trivial, after.fallbacks);
+  // The repaired normals are at least as good as those of the ball alone, without the shell,
+  // estimated everywhere with the smallest ball (a repaired normal comes from a ball that large
+  // or larger, on one sheet).
+  const auto is_repaired = [&](Face_index f) { return after.repairs[std::size_t(f)] == Normal_repair::smaller_ball; };
+  const double repaired_error = mean_angle_error(s, repaired, shape, is_repaired);
+  Ball_in_shell alone = shape;
+  alone.shell_in = alone.shell_out = 0;  // no shell (no lattice point at the centre itself)
+  Digital_surface lone(gauss_digitize(alone, 1.0));
+  const Normal_map smallest = test::add_vector_map(lone, "f:smallest");
+  estimate_ii_normals(lone, smallest, parameters::radius(after.smallest_radius));
+  const double lone_error = mean_angle_error(lone, smallest, alone, [](Face_index) { return true; });
+  EXPECT_LE(repaired_error, lone_error);
+  std::cout << "mean angle error: repaired " << repaired_error << ", the lone ball at R = " << after.smallest_radius << ": "
+            << lone_error << ", unrepaired " << mean_angle_error(s, plain, shape, is_repaired) << "\n";
+}
+
+TEST(NormalRepair, BallsOnOneSheetAreLeftAsTheyWere) {
+  // On smooth shapes thicker than the ball every estimate is consistent: the repair changes
+  // nothing, to the bit.
+  const Sphere_shape sphere;
+  const Ellipsoid_shape ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0.8, 0.6));
+  for (const Implicit_shape* shape : {static_cast<const Implicit_shape*>(&sphere), static_cast<const Implicit_shape*>(&ellipsoid)}) {
+    for (const double h : {0.1, 0.04}) {
+      Digital_surface s(gauss_digitize(*shape, h));
+      const Normal_map a = test::add_vector_map(s, "f:a"), b = test::add_vector_map(s, "f:b");
+      const II_summary on = estimate_ii_normals(s, a), off = estimate_ii_normals(s, b, parameters::normal_repair(false));
+      EXPECT_EQ(on.repaired + on.oriented_by_trivial + on.fallbacks, 0u) << shape->name() << " h " << h;
+      for (auto f : s.mesh().faces()) ASSERT_EQ(a[f], b[f]);
+    }
+  }
+}
+
+TEST(NormalRepair, IsExactUnderScaling) {
+  // The same voxels at voxel size 1 and 1/4 (a power of two: the lattice is the same): the same
+  // repairs, radii scaled by 1/4, the same normals.
+  Ball_in_shell big, small;
+  big.shell_in = 19;
+  small = big;
+  small.scale = 0.25;
+  Digital_surface a(gauss_digitize(big, 1.0)), b(gauss_digitize(small, 0.25));
+  ASSERT_EQ(a.number_of_surfels(), b.number_of_surfels());
+  const Normal_map na = test::add_vector_map(a, "f:n"), nb = test::add_vector_map(b, "f:n");
+  const II_summary sa = estimate_ii_normals(a, na), sb = estimate_ii_normals(b, nb);
+  EXPECT_GT(sa.repaired, 0u);
+  EXPECT_EQ(sa.repaired, sb.repaired);
+  EXPECT_EQ(sa.oriented_by_trivial, sb.oriented_by_trivial);
+  EXPECT_EQ(sa.fallbacks, sb.fallbacks);
+  EXPECT_NEAR(sb.smallest_radius, 0.25 * sa.smallest_radius, 1e-15);
+  for (std::size_t i = 0; i < a.number_of_surfels(); ++i) {
+    ASSERT_EQ(sa.repairs[i], sb.repairs[i]);
+    ASSERT_NEAR(sb.radii[i], 0.25 * sa.radii[i], 1e-12);
+    ASSERT_LE(std::sqrt((na[Digital_surface::face(i)] - nb[Digital_surface::face(i)]).squared_length()), 1e-12);
+  }
+}
+
+TEST(NormalRepair, FastEqualsBruteForceAndIsStoredWithTheNormals) {
+  Ball_in_shell shape;
+  shape.ball = 8, shape.shell_in = 10, shape.shell_out = 13;
+  Digital_surface s(gauss_digitize(shape, 1.0));
+  expect_fast_equals_brute_force(s, {});
+  // estimate_normals keeps the per-surfel record with the normals; other normals clear it.
+  const Normals_info info = estimate_normals(s);
+  EXPECT_GT(info.repaired, 0u);
+  ASSERT_EQ(s.normal_repairs().size(), s.number_of_surfels());
+  std::size_t ones = 0;
+  for (std::uint8_t k : s.normal_repairs()) ones += k == std::uint8_t(Normal_repair::smaller_ball) ? 1 : 0;
+  EXPECT_EQ(ones, info.repaired);
+  estimate_normals(s, Normal_estimator::trivial);
+  EXPECT_TRUE(s.normal_repairs().empty());
+  EXPECT_TRUE(s.normal_radii().empty());
 }
 
 TEST(PointSetNormals, JetAndVcmAreAccurateAndOutward) {

@@ -14,24 +14,35 @@ void warn(const std::string& message) {
   if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 2) != 0) throw py::error_already_set();
 }
 
-/// Warnings for what the normals could not do well: II fallbacks and massless surfels.
+/// Warnings for what the normals could not do well: II repairs and fallbacks, massless surfels.
 void warn_about(const Normals_info& info, std::size_t n) {
+  const std::string of_n = " of " + std::to_string(n) + " surfels";
+  if (info.repaired > 0)
+    warn(std::to_string(info.repaired) + of_n + ": the II ball of radius " + number_text(info.radius) +
+         " held more than their own sheet (a part or a gap thinner than it); their normals came from smaller balls, "
+         "down to " + number_text(info.smallest_radius) + " (normal_repairs() == 1, normal_radii())");
+  if (info.oriented_by_trivial > 0)
+    warn(std::to_string(info.oriented_by_trivial) + of_n + ": no II ball down to " + number_text(info.smallest_radius) +
+         " oriented their normal clearly; it came from the largest ball with a clear direction, turned towards the surfel's own (normal_repairs() == 2)");
   if (info.fallbacks > 0)
-    warn(std::to_string(info.fallbacks) + " of " + std::to_string(n) + " surfels kept their trivial normal (" +
-         info.estimator + ": the covariance had no clear smallest direction)");
+    warn(std::to_string(info.fallbacks) + of_n + " kept their trivial normal (" + info.estimator +
+         ": the covariance had no clear smallest direction" + (info.estimator == "ii" ? "; normal_repairs() == 3)" : ")"));
   if (info.massless > 0)
     warn(std::to_string(info.massless) + " surfels have measure 0 (estimated normal orthogonal to the surfel's)");
 }
 
 Normals_info estimate(Surface& s, const std::string& estimator, const std::optional<double>& radius,
-                      const std::optional<double>& radius_k, const std::optional<int>& neighbors, const py::object& callback) {
+                      const std::optional<double>& radius_k, const std::optional<int>& neighbors, const py::object& callback,
+                      const std::optional<bool>& repair = std::nullopt) {
   if (estimator != "ii" && estimator != "vcm" && radius_k) throw Input_error("radius_k applies to the ii and vcm normals");
+  if (estimator != "ii" && repair) throw Input_error("normal_repair applies to the ii normals");
   if ((estimator == "trivial" || estimator == "true") && radius) throw Input_error("radius applies to the ii, vcm and jet normals");
   if (estimator != "jet" && neighbors) throw Input_error("neighbors applies to the jet normals");
   Named_parameters np = s.with_length_scale(Named_parameters());
   if (radius) np = np.radius(*radius);
   if (radius_k) np = np.radius_k(*radius_k);
   if (neighbors) np = np.neighbors(*neighbors);
+  if (repair) np = np.normal_repair(*repair);
   Python_progress progress(callback);
   Normals_info info;
   if (estimator == "true") {
@@ -60,14 +71,16 @@ Normals_info estimate(Surface& s, const std::string& estimator, const std::optio
 py::object mean_curvature(Surface& s, const std::string& estimator, const std::optional<double>& t,
                           const std::optional<double>& c, const std::optional<double>& alpha,
                           const std::optional<double>& radius, const std::optional<double>& radius_k, bool return_report,
-                          const py::object& callback, const std::optional<bool>& kernel_coherence) {
+                          const py::object& callback, const std::optional<bool>& kernel_coherence,
+                          const std::optional<bool>& sheet_kernel) {
   const Surface_lock lock(s);
   Mean_curvature_parameters p;
   p.length_scale = s.length_scale;
   p.t = t, p.c = c, p.alpha = alpha, p.radius = radius, p.radius_k = radius_k, p.kernel_coherence = kernel_coherence;
+  p.sheet_kernel = sheet_kernel;
   // A parameter the estimator does not read is an error, as in the CLI.
-  if (estimator != "lh" && (t || c || alpha || kernel_coherence))
-    throw Input_error("t, c, alpha and kernel_coherence apply to the lh estimator");
+  if (estimator != "lh" && (t || c || alpha || kernel_coherence || sheet_kernel))
+    throw Input_error("t, c, alpha, kernel_coherence and sheet_kernel apply to the lh estimator");
   if (estimator != "ii" && radius_k) throw Input_error("radius_k applies to the ii estimator");
   if ((estimator == "lh" || estimator == "ii") && radius) throw Input_error("radius applies to jet, rloc, cnc and icnc");
   check_mean_curvature_parameters(estimator, p);
@@ -88,7 +101,12 @@ py::object mean_curvature(Surface& s, const std::string& estimator, const std::o
     if (std::holds_alternative<long long>(*small) && std::get<long long>(*small) > 0)
       warn(std::to_string(std::get<long long>(*small)) + " surfels have a ball of too small area μ0 for " + estimator +
            ": their H is set to 0");
-  if (const Report::Value* incoherent = report.find("incoherent_kernel_surfels"))
+  const Report::Value* restricted = report.find("sheet_kernel_surfels");
+  if (restricted && std::holds_alternative<long long>(*restricted) && std::get<long long>(*restricted) > 0)
+    warn(std::to_string(std::get<long long>(*restricted)) + " surfels: the heat kernel's normal coherence is below " +
+         number_text(sheet_kernel_coherence) + " (facing sheets, or a kernel wider than the curvature radius): H there "
+         "sums the kernel over the surfel's own sheet only (sheet_kernel=True)");
+  else if (const Report::Value* incoherent = report.find("incoherent_kernel_surfels"))
     if (std::holds_alternative<long long>(*incoherent) && std::get<long long>(*incoherent) > 0)
       warn(std::to_string(std::get<long long>(*incoherent)) +
            " surfels: the heat kernel mixes facing sheets or is wider than the curvature radius (normal coherence < 1/2): "
@@ -107,13 +125,13 @@ void bind_estimation(py::module_& m, Surface_class& c) {
   c.def(
       "normals",
       [](Surface& s, const std::string& estimator, std::optional<double> radius, std::optional<double> radius_k,
-         std::optional<int> neighbors, const py::object& progress) {
+         std::optional<int> neighbors, const py::object& progress, std::optional<bool> normal_repair) {
         const Surface_lock lock(s);
-        estimate(s, estimator, radius, radius_k, neighbors, progress);
+        estimate(s, estimator, radius, radius_k, neighbors, progress, normal_repair);
         return per_surfel_xyz(s.surface, s.surface.normal_map());
       },
       py::arg("estimator") = "ii", py::arg("radius") = py::none(), py::arg("radius_k") = py::none(),
-      py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), R"doc(
+      py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), py::arg("normal_repair") = py::none(), R"doc(
 Estimates unit normals (n, 3), keeps them in the surface with the measures μ = a(s) |n̂ · n_s|
 that the operators use, and returns them.
 
@@ -121,8 +139,37 @@ estimator: 'ii' (Integral Invariants, the default), 'trivial' (the surfel's own)
 fitting), 'vcm' (Voronoi covariance measure) or 'true' (the known surface's, at its closest point).
 radius (a length): of ii, vcm, jet; default R = K L^(2/3) h^(1/3) with K = radius_k (1.5 for ii).
 neighbors: jet's neighbour count. progress: callable(what, fraction) for the II pass.
-Ctrl-C stops the II pass (KeyboardInterrupt). Warns about fallbacks and massless surfels.
+normal_repair (ii, default True): where the ball of radius R holds more than the surfel's own
+sheet (a part or a gap thinner than R: no clear smallest direction, or an orientation that
+disagrees with the surfel's side), estimate again with balls R/√2, R/2, ... down to 2 voxels;
+normal_repairs() and normal_radii() say, per surfel, what was done and with which ball.
+Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and massless surfels.
 )doc");
+  c.def(
+      "normal_repairs",
+      [](Surface& s) -> py::object {
+        const Surface_lock lock(s);
+        const std::vector<std::uint8_t>& codes = s.surface.normal_repairs();
+        if (codes.empty()) return py::none();
+        py::array_t<std::uint8_t> out(py::ssize_t(codes.size()));
+        std::copy(codes.begin(), codes.end(), out.mutable_data());
+        return std::move(out);
+      },
+      "Per surfel (n,) uint8, how its II normal was obtained: 0 the ball of radius R, 1 a smaller ball, 2 the "
+      "smallest ball's direction turned towards the surfel's own normal, 3 the surfel's own normal; None when the "
+      "current normals are not II normals.");
+  c.def(
+      "normal_radii",
+      [](Surface& s) -> py::object {
+        const Surface_lock lock(s);
+        const std::vector<double>& radii = s.surface.normal_radii();
+        if (radii.empty()) return py::none();
+        py::array_t<double> out(py::ssize_t(radii.size()));
+        std::copy(radii.begin(), radii.end(), out.mutable_data());
+        return std::move(out);
+      },
+      "Per surfel (n,), the radius of the ball its II normal came from (a length; 0 where it is the surfel's own "
+      "normal); None when the current normals are not II normals.");
   c.def(
       "measures",
       [](Surface& s) {
@@ -141,13 +188,16 @@ Ctrl-C stops the II pass (KeyboardInterrupt). Warns about fallbacks and massless
         py::dict d;
         d["estimator"] = i.estimator, d["radius"] = i.radius, d["fallbacks"] = i.fallbacks;
         d["area"] = i.area, d["massless"] = i.massless;
+        if (i.estimator == "ii")
+          d["repaired"] = i.repaired, d["oriented_by_trivial"] = i.oriented_by_trivial, d["smallest_radius"] = i.smallest_radius;
         return d;
       },
-      "What produced the current normals (estimator, radius, fallbacks, area = Σ μ, massless), or None.");
+      "What produced the current normals (estimator, radius, fallbacks, area = Σ μ, massless; for ii also repaired, "
+      "oriented_by_trivial and smallest_radius: see normals()), or None.");
   c.def("mean_curvature", &mean_curvature, py::arg("estimator") = "lh", py::arg("t") = py::none(),
         py::arg("c") = py::none(), py::arg("alpha") = py::none(), py::arg("radius") = py::none(),
         py::arg("radius_k") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
-        py::arg("kernel_coherence") = py::none(), R"doc(
+        py::arg("kernel_coherence") = py::none(), py::arg("sheet_kernel") = py::none(), R"doc(
 Mean curvature Ĥ per surfel (n,), in 1 / the input's length unit, positive on a sphere.
 
 estimator: 'lh' (-1/2 n̂ · L_h x, the default), 'ii' (Integral Invariants), 'jet' (CGAL jet
@@ -158,6 +208,9 @@ K = 2. The current normals orient it (II normals first when none). return_report
 coherence in the same product (True), skip it (False), or by default when the cost model
 expects at most 10 s more; surfels below 1/2 are counted in the report
 (incoherent_kernel_surfels) and warned about (kernel_coherence() gives the values).
+sheet_kernel (lh): True sums the kernel over each surfel's own sheet (the surfels reached along
+the surface within the kernel's reach) where its coherence is below 0.9, leaving out the facing
+sheet of a thin part or gap; L_h's own Ĥ elsewhere (reported: sheet_kernel_surfels).
 )doc");
   m.def("mean_curvature_estimators", &mean_curvature_estimator_names, "The estimator names of mean_curvature().");
 }

@@ -11,6 +11,7 @@
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/operators/heat_laplacian.h"
 #include "dlap/operators/rloc_laplacian.h"
+#include "dlap/operators/sheet_heat_laplacian.h"
 #include "dlap/support/errors.h"
 #include "dlap/surface/dual_triangulation.h"
 #include "dlap/surface/surface_functions.h"
@@ -53,6 +54,27 @@ void check_positive(const std::optional<double>& v, const std::string& name) {
   if (v && !(*v > 0 && std::isfinite(*v))) throw Input_error(name + " must be a positive finite number");
 }
 
+// Ĥ = -1/2 n̂ · L_h^sheet x at the surfels of coherence below sheet_kernel_coherence.
+Report sheet_kernel_estimate(const Digital_surface& surface, double t, const Eigen::VectorXd& coherence,
+                             Mean_curvature_map H) {
+  std::vector<std::size_t> rows;
+  for (Eigen::Index i = 0; i < coherence.size(); ++i)
+    if (coherence[i] < sheet_kernel_coherence) rows.push_back(std::size_t(i));
+  Sheet_rows_summary s;
+  const Eigen::MatrixXd lx = sheet_restricted_heat_laplacian_rows(surface, t, rows, centroid_coordinates(surface), {}, &s);
+  const auto normals = surface.normal_map();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Vector_3& n = normals[Digital_surface::face(rows[k])];
+    const Eigen::Index r = Eigen::Index(k);
+    H[Digital_surface::face(rows[k])] = -0.5 * (n.x() * lx(r, 0) + n.y() * lx(r, 1) + n.z() * lx(r, 2));
+  }
+  return Report()
+      .set("sheet_kernel_surfels", rows.size())
+      .set("sheet_kernel_reach", s.reach)
+      .set("sheet_kernel_least_reached", s.least_reached)
+      .set("sheet_kernel_most_reached", s.most_reached);
+}
+
 Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p,
                                Mean_curvature_map H) {
   Named_parameters np = scale_parameters(surface, p);
@@ -65,7 +87,10 @@ Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvat
   // cost model expects them to take at most kernel_coherence_budget_seconds.
   const Heat_laplacian_plan alone = L.plan(3), checked = L.plan(6);
   const double extra = checked.seconds() - alone.seconds();
-  const bool coherence = p.kernel_coherence.value_or(extra <= kernel_coherence_budget_seconds);
+  const bool sheet = p.sheet_kernel.value_or(false);
+  if (sheet && p.kernel_coherence == false)
+    throw Input_error("lh: the sheet kernel is summed where the kernel's coherence is low: it cannot be left unmeasured");
+  const bool coherence = sheet || p.kernel_coherence.value_or(extra <= kernel_coherence_budget_seconds);
   Report report = Report().set("t", L.t()).merge((coherence ? checked : alone).report());
   report.set("kernel_coherence_checked", coherence).set("kernel_coherence_estimated_seconds", extra);
   if (!coherence) {
@@ -83,7 +108,10 @@ Report heat_laplacian_estimate(const Digital_surface& surface, const Mean_curvat
   for (Eigen::Index i = 0; i < c.size(); ++i) incoherent += c[i] < least_kernel_coherence;
   if (p.kernel_coherence_map)
     for (Face_index face : surface.mesh().faces()) (*p.kernel_coherence_map)[face] = c[Eigen::Index(std::size_t(face))];
-  return report.set("incoherent_kernel_surfels", incoherent).set("min_kernel_coherence", c.size() ? c.minCoeff() : 1.0);
+  report.set("incoherent_kernel_surfels", incoherent).set("min_kernel_coherence", c.size() ? c.minCoeff() : 1.0);
+  report.set("sheet_kernel", sheet);
+  if (sheet) report.merge(sheet_kernel_estimate(surface, L.t(), c, H));
+  return report;
 }
 
 Report jet_estimate(const Digital_surface& surface, const Mean_curvature_parameters& p, Mean_curvature_map H) {

@@ -30,6 +30,10 @@ using Mean_curvature_map = Surface_mesh::Property_map<Face_index, double>;
 /// this many seconds on the project's 2-core machine; beyond, on request.
 constexpr double kernel_coherence_budget_seconds = 10.0;
 
+/// lh with sheet_kernel: the surfels whose kernel coherence is below this get the sum over
+/// their own sheet; elsewhere Ĥ is L_h's own.
+constexpr double sheet_kernel_coherence = 0.9;
+
 /// Absent values take each estimator's default.
 /// The rules (support/scale_rules.h) use L = `length_scale`, by default the surface's own
 /// (Digital_surface::length_scale()); 1 gives the article's rules in the input's units.
@@ -46,6 +50,11 @@ struct Mean_curvature_parameters {
   std::optional<bool> kernel_coherence;
   /// lh: receives the coherence per surfel when it is measured.
   std::optional<Mean_curvature_map> kernel_coherence_map;
+  /// lh: at the surfels whose kernel coherence is below sheet_kernel_coherence, sum the kernel
+  /// over the surfel's own sheet only (sheet_heat_laplacian.h: the surfels reached along the
+  /// surface within the kernel's reach), leaving out a facing sheet. Default false (the
+  /// article's L_h); true measures the coherence (kernel_coherence must not be false).
+  std::optional<bool> sheet_kernel;
   std::optional<double> radius_k;      ///< ii: R = K L^(2/3) h^(1/3) (default K = 2)
   std::optional<double> radius;        ///< jet, cnc, icnc and rloc radius (default L^(2/3) h^(1/3))
   /// ii: Ĥ_II already computed with the II normals (estimate_ii_normals); without it, the

@@ -42,12 +42,28 @@
 
 namespace dlap {
 
+/// How the II normal of a surfel was obtained (estimate_ii_normals(), "normal repair").
+enum class Normal_repair : std::uint8_t {
+  none = 0,                 ///< the ball of radius R gave a consistent normal
+  smaller_ball = 1,         ///< the ball of radius R did not; a smaller one did (its radius is recorded)
+  oriented_by_trivial = 2,  ///< no ball gave one oriented clearly: the largest's with a clear direction, turned towards n_s
+  trivial = 3               ///< no ball had a clear smallest direction (or the covariance was degenerate): n_s
+};
+
 /// What estimate_ii_normals() did.
 struct II_summary {
   double radius = 0.0;          ///< R used
-  std::size_t fallbacks = 0;    ///< surfels whose covariance was degenerate: trivial normal used
-  double min_ball_volume_fraction = 1.0;  ///< min over surfels of |X_R| h^3 / (4/3 π R^3)
+  std::size_t fallbacks = 0;    ///< surfels given their trivial normal (Normal_repair::trivial)
+  std::size_t repaired = 0;     ///< surfels whose normal came from a smaller ball (Normal_repair::smaller_ball)
+  std::size_t oriented_by_trivial = 0;  ///< surfels whose normal was turned towards n_s (Normal_repair::oriented_by_trivial)
+  double smallest_radius = 0.0;  ///< the smallest ball radius the repair may use (a length; R when it is off)
+  double min_ball_volume_fraction = 1.0;  ///< min over surfels of |X_R| h^3 / (4/3 π R^3), at R
   double max_ball_volume_fraction = 0.0;  ///< max over surfels of the same
+  /// Per surfel (surfel order): how its normal was obtained. Filled by estimate_ii_normals.
+  std::vector<Normal_repair> repairs;
+  /// Per surfel (surfel order): the radius of the ball its normal came from (a length; 0 for
+  /// Normal_repair::trivial).
+  std::vector<double> radii;
 };
 
 /// The II radius for step h: parameters radius (absolute) or R = k L^(2/3) h^(1/3) (k =
@@ -227,7 +243,17 @@ struct II_estimate {
   double mean_curvature;
   double volume;  // h^3 |X_R|
   bool fallback;
+  bool separated;   // a clear smallest direction: λ0 <= ii_separation_ratio λ1
+  bool consistent;  // separated, oriented clearly by ṡ - b, and on the surfel's side (n̂ · n_s > 0)
 };
+
+// A ball on one sheet of a smooth surface has λ0 / λ1 <= 0.3 (a half ball: 19/64; a 90° edge:
+// 0.54); a ball across a tube thinner than it, or across a gap, has λ0 ≈ λ1 (its two smallest
+// directions are across the tube, or along the sheets): the smallest direction is then no normal.
+inline constexpr double ii_separation_ratio = 0.7;
+// |n̂ · (ṡ - b)| below this many voxels: the centroid b of X_R is too close to ṡ to orient n̂
+// (a ball half in each of two facing parts). On one sheet it is 3R/8, on a plate of one voxel 1/2.
+inline constexpr double ii_least_centroid_offset = 0.25;
 
 // Centred covariance Σ (d - mean)(d - mean)^T of the moments, in voxel units.
 inline Eigen::Matrix3d centred_covariance(const Ball_moments& m, Eigen::Vector3d& mean) {
@@ -258,6 +284,8 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
   const Eigen::Vector3d normal = solver.eigenvectors().col(0);
   e.fallback = !(solver.info() == Eigen::Success) || !normal.allFinite() || !(count > 0) ||
                !(values[1] - values[0] > 1e-12 * std::abs(values[2]));
+  e.separated = !e.fallback && values[0] <= ii_separation_ratio * values[1];
+  e.consistent = false;
   if (e.fallback) {
     e.normal = trivial;
     return e;
@@ -265,6 +293,7 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
   const double side = normal.dot(outward);
   const double orientation = std::abs(side) > 1e-9 ? side : normal.dot(trivial);
   e.normal = orientation < 0 ? Eigen::Vector3d(-normal) : normal;
+  e.consistent = e.separated && std::abs(side) >= ii_least_centroid_offset && e.normal.dot(trivial) > 0;
   return e;
 }
 
@@ -276,9 +305,10 @@ inline II_estimate ii_from_covariance(const Eigen::Matrix3d& J, const Eigen::Vec
 // Input_error when the ball is larger than the shape. Parallel and cancellable through
 // np.parallel and np.callback. `brute_force` scans the ball's bounding cube instead of summing
 // rows of runs (the reference, same integers).
+// `only`, when given, lists the surfels to visit (the others are skipped).
 template <bool brute_force, class Visit>
 void for_each_ii_covariance(const Digital_surface& surface, double R, const Named_parameters& np, const char* what,
-                            Visit&& visit) {
+                            Visit&& visit, const std::vector<std::size_t>* only = nullptr) {
   const double h = ii_length_unit(surface);
   const double rho = R / h;
   // Anisotropic voxels: the moments are summed in voxels and mapped to units of h, J' = (v / h^3)
@@ -290,12 +320,14 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
   const double volume_scale = scale[0] * scale[1] * scale[2];
   const Binary_volume<>& volume = surface.volume();
   const auto cells = surface.surfel_map();
-  const std::size_t n = surface.number_of_surfels();
-  if (n == 0) throw Input_error("the digital surface is empty");
+  const std::size_t surfels = surface.number_of_surfels();
+  if (surfels == 0) throw Input_error("the digital surface is empty");
+  const std::size_t n = only ? only->size() : surfels;  // the visits, surfel only[j] or j
+  auto surfel_of = [only](std::size_t j) { return only ? (*only)[j] : j; };
   {
     // R larger than the object: every ball would cover it whole and measure nothing local.
     Lattice_point lo = cells[Face_index(0)].voxel, hi = lo;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < surfels; ++i) {
       const Lattice_point& z = cells[Digital_surface::face(i)].voxel;
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], z[a]), hi[a] = std::max(hi[a], z[a]);
     }
@@ -356,7 +388,8 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
   auto estimate_grouped = [&](std::size_t first, std::size_t last) {
     std::vector<Centre> centres;
     centres.reserve(last - first);
-    for (std::size_t i = first; i < last; ++i) {
+    for (std::size_t j = first; j < last; ++j) {
+      const std::size_t i = surfel_of(j);
       const Surfel s = cells[Digital_surface::face(i)];
       const Lattice_point m = lower_voxel(s);
       centres.push_back({s.axis, m[2] - lower[2], m[1] - lower[1], m[0] - lower[0], i});
@@ -391,7 +424,8 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
         return;
       }
     }
-    for (std::size_t i = first; i < last && !cancelled; ++i) {
+    for (std::size_t j = first; j < last && !cancelled; ++j) {
+      const std::size_t i = surfel_of(j);
       const Surfel s = cells[Digital_surface::face(i)];
       Eigen::Vector3d mean;
       if (kernel == II_kernel::centroid) {
@@ -421,29 +455,112 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
   if (cancelled) throw Error(std::string(what) + " cancelled");
 }
 
-// II normals and Ĥ_II (METHOD §3) from the covariances.
+// The radii of the repair below R: R / √2, R / 2, ... while above R_min, then R_min (none when
+// R <= R_min).
+inline std::vector<double> ii_repair_radii(double R, double R_min) {
+  std::vector<double> radii;
+  for (double r = R / std::sqrt(2.0); R > R_min; r /= std::sqrt(2.0)) {
+    radii.push_back(std::max(r, R_min));
+    if (r <= R_min) break;
+  }
+  return radii;
+}
+
+// II normals and Ĥ_II (METHOD §3) from the covariances, with the repair: a surfel whose ball of
+// radius R gives no consistent normal (II_estimate::consistent) is estimated again with smaller
+// balls, down to R_min (Scale_rule_defaults::ii_smallest_radius_steps grid steps), and takes the
+// first consistent estimate; where none is, the largest ball's with a clear smallest direction,
+// turned towards n_s, or n_s where no ball had one.
+// Only the flagged surfels are visited again. No repair with II_kernel::dgtal (DGtal's
+// estimator, as it is) or with normal_repair(false).
 template <bool brute_force, class NormalMap, class CurvatureMap>
 II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
   const double h = ii_length_unit(surface);
   // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius.
   const double R = ii_radius(h, with_length_scale_of(surface, np), Scale_rule_defaults::ii_normal_radius_k);
-  std::vector<II_estimate> estimates(surface.number_of_surfels());
+  const std::size_t n = surface.number_of_surfels();
+  std::vector<II_estimate> estimates(n);
   II_summary summary;
   summary.radius = R;
+  summary.repairs.assign(n, Normal_repair::none);
+  summary.radii.assign(n, R);
   for_each_ii_covariance<brute_force>(
       surface, R, np, "integral invariant estimation",
       [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
         estimates[i] = ii_from_covariance(J, outward, count, s, h, R);
       });
   const double ball = 4.0 / 3.0 * M_PI * R * R * R;
-  for (std::size_t i = 0; i < estimates.size(); ++i) {
+  for (const II_estimate& e : estimates) {
+    summary.min_ball_volume_fraction = std::min(summary.min_ball_volume_fraction, e.volume / ball);
+    summary.max_ball_volume_fraction = std::max(summary.max_ball_volume_fraction, e.volume / ball);
+  }
+  const bool repair = np.normal_repair_or(true) && np.ii_kernel_or(II_kernel::centroid) == II_kernel::centroid;
+  summary.smallest_radius = repair ? std::min(R, Scale_rule_defaults::ii_smallest_radius_steps * h) : R;
+  // The passes of the repair keep the progress at its end and can still cancel.
+  const auto& callback = np.callback_value();
+  const Named_parameters repair_np =
+      callback && *callback ? np.callback([f = *callback](double) { return f(1.0); }) : np;
+  // The flagged surfels, and for each the largest ball with a clear direction so far (its
+  // orientation aside): what it keeps when no ball passes.
+  std::vector<std::size_t> flagged, slots;
+  std::vector<II_estimate> clear;
+  std::vector<double> clear_radius;
+  for (std::size_t i = 0; i < n && repair; ++i)
+    if (!estimates[i].consistent) {
+      slots.push_back(flagged.size());
+      flagged.push_back(i);
+      clear.push_back(estimates[i]);
+      clear_radius.push_back(estimates[i].separated ? R : 0.0);
+    }
+  for (const double r : ii_repair_radii(R, summary.smallest_radius)) {
+    if (flagged.empty()) break;
+    for_each_ii_covariance<brute_force>(
+        surface, r, repair_np, "integral invariant estimation",
+        [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
+          estimates[i] = ii_from_covariance(J, outward, count, s, h, r);
+          summary.radii[i] = r;
+        },
+        &flagged);
+    std::vector<std::size_t> still, still_slots;
+    for (std::size_t k = 0; k < flagged.size(); ++k) {
+      const std::size_t i = flagged[k], slot = slots[k];
+      if (estimates[i].consistent) {
+        summary.repairs[i] = Normal_repair::smaller_ball;
+        continue;
+      }
+      if (clear_radius[slot] == 0.0 && estimates[i].separated) clear[slot] = estimates[i], clear_radius[slot] = r;
+      still.push_back(i), still_slots.push_back(slot);
+    }
+    flagged.swap(still), slots.swap(still_slots);
+  }
+  const auto trivial_normals = surface.trivial_normal_map();
+  for (std::size_t k = 0; k < flagged.size(); ++k) {
+    const std::size_t i = flagged[k], slot = slots[k];
+    const Vector_3 t = trivial_normals[Digital_surface::face(i)];
+    const Eigen::Vector3d trivial(t.x(), t.y(), t.z());
+    II_estimate& e = estimates[i];
+    if (clear_radius[slot] > 0.0) {
+      e = clear[slot];
+      summary.repairs[i] = Normal_repair::oriented_by_trivial;
+      summary.radii[i] = clear_radius[slot];
+      if (e.normal.dot(trivial) < 0) e.normal = -e.normal;
+    } else {
+      summary.repairs[i] = Normal_repair::trivial;
+      summary.radii[i] = 0.0;
+      e.normal = trivial;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
     const Face_index f = Digital_surface::face(i);
     const II_estimate& e = estimates[i];
     put(normals, f, Vector_3(e.normal[0], e.normal[1], e.normal[2]));
     if (curvatures) put(*curvatures, f, e.mean_curvature);
-    summary.fallbacks += e.fallback ? 1 : 0;
-    summary.min_ball_volume_fraction = std::min(summary.min_ball_volume_fraction, e.volume / ball);
-    summary.max_ball_volume_fraction = std::max(summary.max_ball_volume_fraction, e.volume / ball);
+    // Without the repair, a degenerate covariance still gets n_s (the fallback of old).
+    if (!repair && e.fallback) summary.repairs[i] = Normal_repair::trivial;
+    const Normal_repair k = summary.repairs[i];
+    summary.fallbacks += k == Normal_repair::trivial ? 1 : 0;
+    summary.repaired += k == Normal_repair::smaller_ball ? 1 : 0;
+    summary.oriented_by_trivial += k == Normal_repair::oriented_by_trivial ? 1 : 0;
   }
   return summary;
 }
@@ -539,6 +656,23 @@ Normals_info store_estimated_normals(Digital_surface& surface, Estimate&& estima
 }
 }  // namespace internal
 
+/// The Normals_info of II normals (estimator "ii", their radius, fallbacks and repairs).
+inline Normals_info ii_normals_info(const II_summary& ii) {
+  Normals_info info{"ii", ii.radius, ii.fallbacks};
+  info.repaired = ii.repaired;
+  info.oriented_by_trivial = ii.oriented_by_trivial;
+  info.smallest_radius = ii.smallest_radius;
+  return info;
+}
+
+/// Keeps the per-surfel repairs of II normals in `surface` (Digital_surface::normal_repairs()),
+/// after set_normals() with them.
+inline void record_normal_repairs(Digital_surface& surface, const II_summary& ii) {
+  std::vector<std::uint8_t> codes(ii.repairs.size());
+  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = std::uint8_t(ii.repairs[i]);
+  surface.set_normal_repairs(std::move(codes), ii.radii);
+}
+
 /// The normal estimators of estimate_normals().
 enum class Normal_estimator {
   ii,       ///< Integral Invariants (estimate_ii_normals), the default
@@ -552,12 +686,12 @@ enum class Normal_estimator {
 /// Returns what is also kept as surface.normals_info().
 inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator estimator = Normal_estimator::ii,
                                      const Named_parameters& np = {}) {
-  return internal::store_estimated_normals(surface, [&](Digital_surface::Normal_map normals) -> Normals_info {
+  II_summary ii;
+  const Normals_info info = internal::store_estimated_normals(surface, [&](Digital_surface::Normal_map normals) -> Normals_info {
     switch (estimator) {
-      case Normal_estimator::ii: {
-        const II_summary summary = estimate_ii_normals(surface, normals, np);
-        return {"ii", summary.radius, summary.fallbacks, 0.0};
-      }
+      case Normal_estimator::ii:
+        ii = estimate_ii_normals(surface, normals, np);
+        return ii_normals_info(ii);
       case Normal_estimator::trivial:
         estimate_trivial_normals(surface, normals);
         return {"trivial", 0.0, 0, 0.0};
@@ -570,6 +704,8 @@ inline Normals_info estimate_normals(Digital_surface& surface, Normal_estimator 
     }
     throw Input_error("estimate_normals: unknown estimator");
   });
+  if (estimator == Normal_estimator::ii) record_normal_repairs(surface, ii);
+  return info;
 }
 
 /// The true normals of a known shape (estimate_true_normals), stored in `surface` with the

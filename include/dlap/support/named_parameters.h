@@ -63,6 +63,7 @@ namespace internal {
 struct Option_values {
   std::optional<double> length_scale, radius_k, radius, t, t_coefficient, alpha, tolerance, lambda;
   std::optional<II_kernel> ii_kernel;
+  std::optional<bool> normal_repair;
   std::optional<Rloc_weights> rloc_weights;
   std::optional<Heat_method_mode> heat_method_mode;
   std::optional<Heat_kernel_evaluation> heat_kernel_evaluation;
@@ -106,6 +107,9 @@ class Named_parameters_t {
   DLAP_NAMED_PARAMETER(double, radius)
   /// Which II ball (II_kernel::centroid by default).
   DLAP_NAMED_PARAMETER(II_kernel, ii_kernel)
+  /// Repair the II normals that a ball of radius R cannot give (thin parts, facing sheets) with
+  /// smaller balls (estimate_ii_normals; default true).
+  DLAP_NAMED_PARAMETER(bool, normal_repair)
   /// Heat-kernel time t (absolute; overrides t_coefficient and alpha) (METHOD §5).
   DLAP_NAMED_PARAMETER(double, t)
   /// c of t = c L^(2-alpha) h^alpha.
@@ -209,6 +213,8 @@ inline Named_parameters radius_k(double k) { return Named_parameters().radius_k(
 inline Named_parameters radius(double r) { return Named_parameters().radius(r); }
 /// Only Named_parameters::ii_kernel set.
 inline Named_parameters ii_kernel(II_kernel kernel) { return Named_parameters().ii_kernel(kernel); }
+/// Only Named_parameters::normal_repair set.
+inline Named_parameters normal_repair(bool repair) { return Named_parameters().normal_repair(repair); }
 /// Only Named_parameters::t set.
 inline Named_parameters t(double value) { return Named_parameters().t(value); }
 /// Only Named_parameters::t_coefficient set.

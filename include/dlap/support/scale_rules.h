@@ -30,6 +30,10 @@ struct Scale_rule_defaults {
   static constexpr double radius_k = 1.0;         ///< CNC, ICNC, jet, R-LOC: R = L^(2/3) h^(1/3)
   static constexpr double t_coefficient = 0.3;    ///< L_h: t = 0.3 L^(5/3) h^(1/3)
   static constexpr double alpha = 1.0 / 3.0;      ///< L_h: the exponent of h in t
+  /// The smallest ball of the II normals' repair, in grid steps: a surfel whose ball of radius R
+  /// sees more than its own sheet (a part or a gap thinner than R) is estimated with balls
+  /// R / √2, R / 2, ... down to this radius (estimate_ii_normals).
+  static constexpr double ii_smallest_radius_steps = 1.5;
 };
 
 /// Throws Input_error unless `value` (named `what`) is a positive finite number.

@@ -473,6 +473,9 @@ struct Normals_info {
   std::size_t fallbacks = 0;    ///< surfels given their trivial normal because the estimate was degenerate
   double area = 0.0;            ///< Σ μ(s), the estimated area
   std::size_t massless = 0;     ///< surfels with μ(s) = 0 (normal orthogonal to the surfel's own)
+  std::size_t repaired = 0;     ///< II: surfels whose normal came from a ball smaller than `radius`
+  std::size_t oriented_by_trivial = 0;  ///< II: surfels whose normal no ball oriented clearly, turned towards n_s
+  double smallest_radius = 0.0;  ///< II: the smallest ball the repair may use (a length)
 };
 
 class Digital_surface;
@@ -602,11 +605,28 @@ class Digital_surface {
     return normals_info_;
   }
 
+  /// How each surfel's normal was obtained (surfel order; the codes of Normal_repair of
+  /// normal_estimation.h: 0 none, 1 a smaller ball, 2 turned towards n_s, 3 n_s) and the radius
+  /// of the ball it came from (a length, 0 for n_s): set with the II normals by
+  /// estimate_normals(), empty for other normals.
+  const std::vector<std::uint8_t>& normal_repairs() const { return normal_repairs_; }
+  /// See normal_repairs().
+  const std::vector<double>& normal_radii() const { return normal_radii_; }
+  /// Records the repairs of the current normals (normal_repairs()); set_normals() clears them.
+  void set_normal_repairs(std::vector<std::uint8_t> repairs, std::vector<double> radii) {
+    if (repairs.size() != number_of_surfels() || radii.size() != number_of_surfels())
+      throw Input_error("set_normal_repairs: one repair code and one radius per surfel are needed");
+    normal_repairs_ = std::move(repairs);
+    normal_radii_ = std::move(radii);
+  }
+
   /// Sets the normals n̂ from any readable Face_index -> Vector_3 map (unit, outward) and
   /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` and
   /// `info.massless` are filled in.
   template <class NormalMap>
   void set_normals(const NormalMap& normals, Normals_info info) {
+    normal_repairs_.clear();
+    normal_radii_.clear();
     Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
     for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
@@ -647,6 +667,8 @@ class Digital_surface {
   Grid_geometry grid_;
   double length_scale_ = 0.0;
   Normals_info normals_info_;
+  std::vector<std::uint8_t> normal_repairs_;
+  std::vector<double> normal_radii_;
   bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
 
