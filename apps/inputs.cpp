@@ -176,7 +176,8 @@ void add_normal_repair_option(CLI::App& command, std::string& repair, const std:
   command
       .add_option("--normal-repair", repair,
                   "II normals: where the ball of radius R holds more than the surfel's own sheet (a part or a gap "
-                  "thinner than R), estimate again with smaller balls down to 2 voxels (on), or keep R's estimate (off)")
+                  "thinner than R), estimate again with smaller balls down to " +
+                      number_text(Scale_rule_defaults::ii_smallest_radius_steps) + " voxels (on), or keep R's estimate (off)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str()
       ->group(group);

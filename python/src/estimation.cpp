@@ -115,6 +115,15 @@ py::object mean_curvature(Surface& s, const std::string& estimator, const std::o
   return py::make_tuple(values, to_dict(report));
 }
 
+/// A per-surfel record as a numpy array (n,), or None when it is empty.
+template <class T>
+py::object array_or_none(const std::vector<T>& values) {
+  if (values.empty()) return py::none();
+  py::array_t<T> out(py::ssize_t(values.size()));
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return std::move(out);
+}
+
 }  // namespace
 
 void Surface::ensure_normals(const py::object& progress) {
@@ -141,32 +150,24 @@ radius (a length): of ii, vcm, jet; default R = K L^(2/3) h^(1/3) with K = radiu
 neighbors: jet's neighbour count. progress: callable(what, fraction) for the II pass.
 normal_repair (ii, default True): where the ball of radius R holds more than the surfel's own
 sheet (a part or a gap thinner than R: no clear smallest direction, or an orientation that
-disagrees with the surfel's side), estimate again with balls R/√2, R/2, ... down to 2 voxels;
+disagrees with the surfel's side), estimate again with balls R/√2, R/2, ... down to 1.5 voxels;
 normal_repairs() and normal_radii() say, per surfel, what was done and with which ball.
 Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and massless surfels.
 )doc");
   c.def(
       "normal_repairs",
-      [](Surface& s) -> py::object {
+      [](Surface& s) {
         const Surface_lock lock(s);
-        const std::vector<std::uint8_t>& codes = s.surface.normal_repairs();
-        if (codes.empty()) return py::none();
-        py::array_t<std::uint8_t> out(py::ssize_t(codes.size()));
-        std::copy(codes.begin(), codes.end(), out.mutable_data());
-        return std::move(out);
+        return array_or_none(s.surface.normal_repairs());
       },
       "Per surfel (n,) uint8, how its II normal was obtained: 0 the ball of radius R, 1 a smaller ball, 2 the "
-      "smallest ball's direction turned towards the surfel's own normal, 3 the surfel's own normal; None when the "
-      "current normals are not II normals.");
+      "direction of the largest ball with a clear one, turned towards the surfel's own normal, 3 the surfel's own "
+      "normal; None when the current normals are not II normals.");
   c.def(
       "normal_radii",
-      [](Surface& s) -> py::object {
+      [](Surface& s) {
         const Surface_lock lock(s);
-        const std::vector<double>& radii = s.surface.normal_radii();
-        if (radii.empty()) return py::none();
-        py::array_t<double> out(py::ssize_t(radii.size()));
-        std::copy(radii.begin(), radii.end(), out.mutable_data());
-        return std::move(out);
+        return array_or_none(s.surface.normal_radii());
       },
       "Per surfel (n,), the radius of the ball its II normal came from (a length; 0 where it is the surfel's own "
       "normal); None when the current normals are not II normals.");

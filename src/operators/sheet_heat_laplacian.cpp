@@ -4,10 +4,12 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "dlap/support/errors.h"
 #include "dlap/support/parallel.h"
+#include "dlap/surface/surface_functions.h"
 
 namespace dlap {
 namespace {
@@ -44,53 +46,62 @@ Eigen::MatrixXd sheet_restricted_heat_laplacian_rows(const Digital_surface& surf
   const double reach = std::sqrt(4.0 * t * std::log(1.0 / epsilon));
   const double reach2 = reach * reach, C = 1.0 / (4.0 * M_PI * t * t);
   const std::vector<double> mu = surface.measures();
-  const auto centroid_map = surface.centroid_map();
-  std::vector<Eigen::Vector3d> c(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point_3& p = centroid_map[Digital_surface::face(i)];
-    c[i] = Eigen::Vector3d(p.x(), p.y(), p.z());
-  }
+  const Eigen::MatrixXd c = centroid_coordinates(surface);
   const auto next = edge_neighbours(surface.mesh());
   Eigen::MatrixXd result = Eigen::MatrixXd::Zero(Eigen::Index(rows.size()), f.cols());
-  std::atomic<std::size_t> least{std::numeric_limits<std::size_t>::max()}, most{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
+  std::mutex merge;
+  std::size_t least = std::numeric_limits<std::size_t>::max(), most = 0;
   const auto& callback = np.callback_value();
-  auto run = [&](std::size_t first, std::size_t last) {
-    // Per range: a visit stamp per surfel (no clearing between rows) and the search's queue.
-    std::vector<std::uint32_t> stamp(n, 0);
-    std::vector<std::uint32_t> queue;
+  // A visit stamp per surfel (no clearing between rows) and the search's queue: one per range.
+  struct Scratch {
+    std::vector<std::uint32_t> stamp, queue;
     std::uint32_t mark = 0;
+  };
+  auto run = [&](std::size_t first, std::size_t last, Scratch& scratch) {
+    if (scratch.stamp.empty()) scratch.stamp.assign(n, 0);
+    std::vector<std::uint32_t>& queue = scratch.queue;
+    std::size_t fewest = std::numeric_limits<std::size_t>::max(), largest = 0;
     for (std::size_t k = first; k < last && !cancelled; ++k) {
       const std::size_t s = rows[k];
-      ++mark;
+      const std::uint32_t mark = ++scratch.mark;
       queue.assign(1, std::uint32_t(s));
-      stamp[s] = mark;
+      scratch.stamp[s] = mark;
       Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(f.cols());
       for (std::size_t q = 0; q < queue.size(); ++q) {
         const std::uint32_t r = queue[q];
-        const double d2 = (c[r] - c[s]).squaredNorm();
+        const double d2 = (c.row(Eigen::Index(r)) - c.row(Eigen::Index(s))).squaredNorm();
         if (r != s) sum += (std::exp(-d2 / (4.0 * t)) * mu[r]) * (f.row(Eigen::Index(r)) - f.row(Eigen::Index(s)));
         for (const std::uint32_t g : next[r])
-          if (stamp[g] != mark && (c[g] - c[s]).squaredNorm() <= reach2) stamp[g] = mark, queue.push_back(g);
+          if (scratch.stamp[g] != mark && (c.row(Eigen::Index(g)) - c.row(Eigen::Index(s))).squaredNorm() <= reach2)
+            scratch.stamp[g] = mark, queue.push_back(g);
       }
       result.row(Eigen::Index(k)) = C * sum;
-      std::size_t seen = least.load();
-      while (queue.size() < seen && !least.compare_exchange_weak(seen, queue.size())) {}
-      seen = most.load();
-      while (queue.size() > seen && !most.compare_exchange_weak(seen, queue.size())) {}
+      fewest = std::min(fewest, queue.size()), largest = std::max(largest, queue.size());
+    }
+    {
+      const std::lock_guard<std::mutex> lock(merge);
+      least = std::min(least, fewest), most = std::max(most, largest);
     }
     const std::size_t total = done += last - first;
     if (callback && *callback && !(*callback)(double(total) / double(std::max<std::size_t>(rows.size(), 1)))) cancelled = true;
   };
-  if (np.parallel_or(true))
-    internal::parallel_for_ranges(rows.size(), std::max<std::size_t>(64, rows.size() / 32), run);  // few ranges: one stamp array each
-  else
-    for (std::size_t i = 0; i < rows.size(); i += 64) run(i, std::min(rows.size(), i + 64));
+  if (np.parallel_or(true)) {
+    // Few ranges (at least rows / 32 each): each allocates its stamps.
+    internal::parallel_for_ranges(rows.size(), std::max<std::size_t>(64, rows.size() / 32), [&](std::size_t a, std::size_t b) {
+      Scratch scratch;
+      run(a, b, scratch);
+    });
+  } else {
+    Scratch scratch;
+    for (std::size_t i = 0; i < rows.size(); i += 64) run(i, std::min(rows.size(), i + 64), scratch);
+  }
   if (cancelled) throw Error("L_h on the sheet cancelled");
   if (summary) {
     summary->rows = rows.size();
-    summary->least_reached = rows.empty() ? 0 : least.load();
-    summary->most_reached = most.load();
+    summary->least_reached = rows.empty() ? 0 : least;
+    summary->most_reached = most;
     summary->reach = reach;
   }
   return result;
