@@ -368,11 +368,23 @@ struct Curvature_command {
     return {};
   }
 
+  // A double in a slab's text: JSON has no infinity (a slab without surfels has lo = +inf), so
+  // non-finite values travel as strings.
+  static nlohmann::json exact(double x) {
+    if (std::isfinite(x)) return x;
+    return std::isnan(x) ? "nan" : x > 0 ? "inf" : "-inf";
+  }
+  static double exact(const nlohmann::json& j) {
+    if (!j.is_string()) return j.get<double>();
+    const std::string s = j.get<std::string>();
+    return s == "inf" ? HUGE_VAL : s == "-inf" ? -HUGE_VAL : std::nan("");
+  }
   // What a rank sends rank 0 with a slab's records: its sums and the layout of its records.
   static std::string slab_text(const Owned_values& v, const Normals_info& normals, const Ply_slab_layout& layout) {
-    const nlohmann::json text = {{"lo", v.lo}, {"hi", v.hi}, {"linf", v.linf}, {"error_sum", v.error_sum},
-                                 {"truth_sum", v.truth_sum}, {"faces", v.faces}, {"massless", v.massless},
-                                 {"incoherent", v.incoherent}, {"least_coherence", v.least_coherence},
+    const nlohmann::json text = {{"lo", exact(v.lo)}, {"hi", exact(v.hi)}, {"linf", exact(v.linf)},
+                                 {"error_sum", exact(v.error_sum)}, {"truth_sum", exact(v.truth_sum)}, {"faces", v.faces},
+                                 {"massless", v.massless}, {"incoherent", v.incoherent},
+                                 {"least_coherence", exact(v.least_coherence)},
                                  {"fallbacks", normals.fallbacks}, {"normals_repaired", normals.repaired},
                                  {"normals_oriented_by_trivial", normals.oriented_by_trivial},
                                  {"estimator_fallbacks", v.estimator_fallbacks},
@@ -386,8 +398,9 @@ struct Curvature_command {
   }
   static Owned_values values_of(const nlohmann::json& t) {
     Owned_values v;
-    v.lo = t["lo"], v.hi = t["hi"], v.linf = t["linf"], v.error_sum = t["error_sum"], v.truth_sum = t["truth_sum"];
-    v.faces = t["faces"], v.massless = t["massless"], v.incoherent = t["incoherent"], v.least_coherence = t["least_coherence"];
+    v.lo = exact(t["lo"]), v.hi = exact(t["hi"]), v.linf = exact(t["linf"]), v.error_sum = exact(t["error_sum"]);
+    v.truth_sum = exact(t["truth_sum"]), v.faces = t["faces"], v.massless = t["massless"], v.incoherent = t["incoherent"];
+    v.least_coherence = exact(t["least_coherence"]);
     v.estimator_fallbacks = t["estimator_fallbacks"], v.degenerate_balls = t["degenerate_balls"];
     v.small_area_balls = t["small_area_balls"];
     return v;

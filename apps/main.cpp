@@ -14,8 +14,10 @@
 
 #include "commands.h"
 #include "processes.h"
+#include "dlap/io/volume_io.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/interrupt.h"
+#include "dlap/support/printable.h"
 #include "inputs.h"
 
 namespace {
@@ -49,6 +51,15 @@ std::vector<std::string> label_arguments(const std::vector<std::string>& args, c
   return out;
 }
 
+/// The value of --input in `args` ("" when none).
+std::string input_argument(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--input" && i + 1 < args.size()) return args[i + 1];
+    if (args[i].rfind("--input=", 0) == 0) return args[i].substr(8);
+  }
+  return "";
+}
+
 /// The parsed subcommands, nested ones included.
 void parsed_commands(const CLI::App& app, std::vector<const CLI::App*>& out) {
   for (const CLI::App* sub : app.get_subcommands()) {
@@ -57,9 +68,19 @@ void parsed_commands(const CLI::App& app, std::vector<const CLI::App*>& out) {
   }
 }
 
-/// Throws Input_error for an empty value (--input '', -o '', --h '': never a silent default)
-/// and for an output file that is the input file itself (same device and inode, whatever the
-/// name): dlap never overwrites what it reads.
+/// The name a file would have once written: two names of one file compare equal, whether it
+/// exists or not (./c.off and c.off).
+std::filesystem::path normal_name(const std::string& name) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(name, ec).lexically_normal();
+  const std::filesystem::path p = std::filesystem::weakly_canonical(absolute, ec);  // links resolved
+  return ec ? absolute : p;
+}
+
+/// Throws Input_error for an empty value (--input '', -o '', --h '': never a silent default),
+/// for an output file that is a file the input reads (its header or a data file the header
+/// names: same device and inode, whatever the name), and for two outputs naming one file:
+/// dlap never overwrites what it reads, and never writes one output over another.
 void check_arguments(const CLI::App& app) {
   std::vector<const CLI::App*> commands;
   parsed_commands(app, commands);
@@ -71,14 +92,25 @@ void check_arguments(const CLI::App& app) {
         if (value.empty()) throw dlap::Input_error(option->get_name() + " was given an empty value");
       if (option->check_lname("input")) input = option->results().front();
     }
-    if (input.empty()) continue;
+    const std::vector<std::string> read = input.empty() ? std::vector<std::string>{} : dlap::voxel_image_files(input);
+    std::vector<std::pair<std::filesystem::path, std::string>> outputs;
     for (const CLI::Option* option : command->get_options()) {
-      if (option->count() == 0 || option->get_type_size() == 0 || option->get_group() != "Output") continue;
+      const bool flag = option->get_items_expected_max() == 0;
+      if (option->count() == 0 || flag || option->get_group() != "Output") continue;
       const std::string& output = option->results().front();
-      std::error_code ec;
-      if (std::filesystem::equivalent(output, input, ec))
-        throw dlap::Input_error(option->get_name() + " " + output + " is the input file " + input +
+      for (const std::string& file : read) {
+        std::error_code ec;
+        if (!std::filesystem::equivalent(output, file, ec)) continue;
+        throw dlap::Input_error(option->get_name() + " " + output + " is " +
+                                (file == input ? "the input file " + input : "the file " + file + " that " + input + " reads") +
                                 ": dlap does not overwrite its input; choose another output file");
+      }
+      const std::filesystem::path name = normal_name(output);
+      for (const auto& [other, other_option] : outputs)
+        if (other == name)
+          throw dlap::Input_error(other_option + " and " + option->get_name() + " name the same file " + output +
+                                  ": each output needs its own file");
+      outputs.emplace_back(name, option->get_name());
     }
   }
 }
@@ -100,7 +132,7 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label);
 
 // Prints an error (rank 0 prints for every rank: the others send theirs to it) and returns `code`.
 int failure(int code, const std::string& kind, const std::string& message) {
-  std::cerr << "dlap: " << kind << message << std::endl;
+  std::cerr << "dlap: " << kind << dlap::printable_text(message) << std::endl;
   dlap::cli::report_failure(code, message);
   return code;
 }
@@ -135,12 +167,19 @@ int run_dlap(const std::vector<std::string>& args, bool allow_each_label) {
     app.parse(argc, argv.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
+    // Under mpirun the other ranks learn of it now, instead of waiting for this rank's slabs.
+    try {
+      dlap::cli::agree_on_command(args, input_argument(args), code == 0);
+    } catch (const dlap::Input_error& agreement) {
+      if (code == 0) return failure(2, "error: ", agreement.what());
+    }
     return code == 0 ? 0 : 2;
   } catch (const CLI::Error& e) {
     std::cerr << "dlap: internal error: " << e.what() << std::endl;
     return 1;
   }
   try {
+    dlap::cli::agree_on_command(args, input_argument(args), true);
     check_arguments(app);
     if (dlap::cli::processes().distributed() && !app.got_subcommand("curvature"))
       throw dlap::Input_error("under mpirun only dlap curvature shares its work (slabs) among the ranks; run dlap " +

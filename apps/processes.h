@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace dlap::cli {
 
@@ -31,6 +32,17 @@ int finish_processes(int code);
 /// Sends rank 0 this rank's failure (exit code and message), which rank 0 reports as its own
 /// when it next waits for this rank. Nothing on rank 0 or in one process.
 void report_failure(int code, const std::string& message);
+
+/// Seconds a rank waits for another (a slab, a broadcast) before the job fails, unless
+/// DLAP_MPI_TIMEOUT says otherwise. A rank on the same host that is stopped or has ended is
+/// noticed within a second, whatever the timeout.
+constexpr double default_mpi_timeout_seconds = 3600;
+
+/// Called by every rank right after parsing its command line (`parsed`: it parsed): checks that
+/// every rank parsed the same arguments and sees the same input files (sizes, modification
+/// times). Throws Input_error otherwise, on every rank, naming the first rank that differs.
+/// Nothing in one process.
+void agree_on_command(const std::vector<std::string>& args, const std::string& input, bool parsed);
 
 /// `value` of rank 0, on every rank (every rank calls it at the same point).
 int broadcast_from_rank_0(int value);

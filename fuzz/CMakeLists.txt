@@ -12,26 +12,14 @@ endif()
 set(DLAP_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs for the 'fuzz' target")
 set(DLAP_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -g)
-set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula nii nrrd mha tif inr inrgz hdr)
+set(DLAP_FUZZ_TARGETS vol longvol raw off ply obj formula nii niigz nrrd mha tif inr inrgz hdr hdf5)
 
 # The sources of the readers and what they use (no point-set normals, no output), and the
 # targets themselves (fuzz_entry.cpp); each program only adds its LLVMFuzzerTestOneInput.
+file(GLOB DLAP_FUZZ_READER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+list(FILTER DLAP_FUZZ_READER_SOURCES EXCLUDE REGEX "/src/io/(itk_reader|mesh_output|slab_ply)\\.cpp$")
 set(DLAP_FUZZ_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/io/volume_io.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/volume_payload.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/nifti_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/nrrd_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/metaimage_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/tiff_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/hdf5_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/mesh_input.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/mesh_text.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/off_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/ply_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/obj_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/polygon_triangulation.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/mesh_repair.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/mesh_shape.cpp
+  ${DLAP_FUZZ_READER_SOURCES}
   ${PROJECT_SOURCE_DIR}/src/shapes/formula.cpp
   ${PROJECT_SOURCE_DIR}/src/shapes/implicit_shapes.cpp
   ${PROJECT_SOURCE_DIR}/src/support/resources.cpp

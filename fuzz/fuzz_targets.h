@@ -123,8 +123,10 @@ inline void run_longvol(const std::uint8_t* data, std::size_t size) {
 // ------------------------------------------------------------------ NIfTI, NRRD, MetaImage, TIFF
 /// The file as the tool reads it; the selection is the default (nonzero values) or, for one
 /// input in two (by size), the labels 1 and 2 (the other branch of Volume_builder).
-inline void run_image(const std::uint8_t* data, std::size_t size, const std::string& suffix) {
-  const std::string path = scratch_file(data, size, suffix);
+/// `dataset`, when given, is appended to the path (an HDF5 file's FILE:/DATASET).
+inline void run_image(const std::uint8_t* data, std::size_t size, const std::string& suffix,
+                      const std::string& dataset = "") {
+  const std::string path = scratch_file(data, size, suffix) + dataset;
   expect_success_or_rejection([&] {
     dlap::Image_info info;
     const dlap::Voxel_selection sel = size % 2 ? dlap::Voxel_selection::labels_of({1, 2}) : dlap::Voxel_selection{};
@@ -224,12 +226,14 @@ inline bool run_by_name(const std::string& target, const std::uint8_t* data, std
   else if (target == "obj") run_mesh(data, size, ".obj");
   else if (target == "formula") run_formula(data, size);
   else if (target == "nii") run_image(data, size, ".nii");
+  else if (target == "niigz") run_image(data, size, ".nii.gz");
   else if (target == "nrrd") run_image(data, size, ".nrrd");
   else if (target == "mha") run_image(data, size, ".mha");
   else if (target == "tif") run_image(data, size, ".tif");
   else if (target == "inr") run_image(data, size, ".inr");
   else if (target == "inrgz") run_image(data, size, ".inr.gz");
   else if (target == "hdr") run_image(data, size, ".hdr");
+  else if (target == "hdf5") run_image(data, size, ".h5", ":/volume");
   else return false;
   return true;
 }

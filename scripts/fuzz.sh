@@ -5,7 +5,7 @@
 #   scripts/fuzz.sh [-t SECONDS] [TARGET...]      configure + build build-fuzz/, then run
 #   scripts/fuzz.sh --run-only BUILD_DIR [TARGET...]   run already built fuzzers (the `fuzz` target)
 #
-# TARGET: vol longvol raw off ply obj formula nii nrrd mha tif (default: all). Environment:
+# TARGET: vol longvol raw off ply obj formula nii niigz nrrd mha tif inr inrgz hdr hdf5 (default: all). Environment:
 #   DLAP_FUZZ_SECONDS    seconds per fuzzer (default 60; -t overrides)
 #   DLAP_FUZZ_BUILD_DIR  build folder (default build-fuzz)
 #   DLAP_JOBS            build jobs (default: nproc)
@@ -20,7 +20,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${DLAP_FUZZ_SECONDS:-60}"
 build="${DLAP_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 run_only=0
-all_targets=(vol longvol raw off ply obj formula nii nrrd mha tif)
+all_targets=(vol longvol raw off ply obj formula nii niigz nrrd mha tif inr inrgz hdr hdf5)
 
 while [ $# -gt 0 ]; do
   case "$1" in

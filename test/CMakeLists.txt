@@ -7,7 +7,8 @@ include(GoogleTest)
 # of files is one translation unit, so the headers they share are compiled once a batch). CTest
 # knows every test by its GoogleTest name (Suite.Test), whatever program holds it.
 set(DLAP_TEST_PROGRAMS test_volumes test_surfaces test_operators test_applications test_cli)
-set(test_volumes_FILES test_ambient_functions test_anisotropic_voxels test_bricks test_digitization test_fuzz_regressions
+set(test_volumes_FILES test_ambient_functions test_anisotropic_voxels test_bricks test_crafted_headers test_digitization
+                       test_fuzz_regressions
                        test_ground_truth test_image_formats test_implicit_shapes test_mesh_input test_resampling
                        test_volume_io)
 set(test_surfaces_FILES test_convergence test_corrected_curvature test_digital_surface test_jet_curvature

@@ -76,6 +76,24 @@ inline std::string nifti1_bytes(const Dims& d, const std::string& voxels, std::a
   return h + std::string(4, '\0') + voxels;
 }
 
+/// A NIfTI-2 single file (.nii) of 8-bit voxels, laid out field by field as in nifti2.h: a
+/// 540-byte header, 4 bytes of extension flag, the voxels at offset 544.
+inline std::string nifti2_bytes(const Dims& d, const std::string& voxels, std::array<double, 3> pixdim) {
+  std::string h(540, '\0');
+  auto at = [&](std::size_t offset, auto value) { std::memcpy(&h[offset], &value, sizeof value); };
+  at(0, std::int32_t(540));
+  std::memcpy(&h[4], "n+2\0\r\n\032\n", 8);
+  at(12, std::int16_t(2));  // datatype DT_UINT8
+  at(14, std::int16_t(8));  // bitpix
+  const std::int64_t dim[8] = {3, d[0], d[1], d[2], 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) at(16 + 8 * i, dim[i]);
+  const double pix[8] = {1, pixdim[0], pixdim[1], pixdim[2], 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) at(104 + 8 * i, pix[i]);
+  at(168, std::int64_t(544));  // vox_offset
+  at(500, std::int32_t(2));    // xyzt_units: mm
+  return h + std::string(4, '\0') + voxels;
+}
+
 /// A NRRD of 8-bit voxels; `geometry` holds header lines such as "spacings: 1 1 2\n".
 inline std::string nrrd_bytes(const Dims& d, const std::string& voxels, const std::string& encoding,
                               const std::string& geometry) {

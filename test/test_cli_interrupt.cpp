@@ -1,4 +1,5 @@
-// Interrupting the dlap tool (SIGINT, SIGTERM, SIGHUP, SIGQUIT) leaves no output file and no temporary, and the
+// Interrupting the dlap tool (SIGINT, SIGTERM, SIGHUP, SIGQUIT, and every other signal that ends
+// a process by default: SIGUSR1/2, SIGPIPE, SIGALRM, SIGXCPU, SIGXFSZ) leaves no output file and no temporary, and the
 // tool exits with 128 + the signal number (dlap/support/interrupt.h). The tool is started with
 // fork/exec, the signal sent while it writes its output (the temporary is seen in the folder)
 // or while it computes.
@@ -31,7 +32,8 @@ fs::path fresh_dir(const std::string& name) { return dlap_test::temp_dir("cli_in
 pid_t spawn(const std::vector<std::string>& args, const std::string& err_file = "") {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) ::signal(sig, SIG_DFL);  // a test runner may ignore some
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGXCPU, SIGXFSZ})
+      ::signal(sig, SIG_DFL);  // a test runner may ignore some
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 1);
     ::dup2(err_file.empty() ? null : ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
@@ -127,6 +129,11 @@ TEST(Cli_interrupt, SighupAndSigquitWhileWritingLeaveNoOutputAndNoTemporary) {
 
 // The first output is complete when the second is being written: it must not appear either,
 // and a file it would have replaced stays as it was (all outputs are committed together).
+// Every other signal whose default action ends the process (they left a 20 MB temporary).
+TEST(Cli_interrupt, EveryTerminatingSignalWhileWritingLeavesNoOutputAndNoTemporary) {
+  for (int signal_number : {SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGXCPU, SIGXFSZ}) interrupt_while_writing(signal_number);
+}
+
 TEST(Cli_interrupt, SigintWhileWritingTheSecondOutputLeavesNeither) {
   interrupt_while_writing(SIGINT, "dual.ply");
   interrupt_while_writing(SIGINT, "dual.ply", true);

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,56 @@ TEST_F(CliReliability, AnOutputThatIsTheInputIsRefused) {
   EXPECT_EQ(run("surface --input " + input + " --h 0.5 -q --dual " + path("alias.off"), &err).code, 2) << err;
   EXPECT_EQ(contents(input), before);  // untouched
   EXPECT_EQ(run("surface --input " + input + " --h 0.5 -q -o " + path("other.off")).code, 0);
+}
+
+// A detached header's data file is input too: an output over it (under any of its names, or
+// one label's output name of --each-label) would destroy the image. Two outputs naming one
+// file would leave one of them, holding the other's content.
+TEST_F(CliReliability, AnOutputOverADataFileOfTheInputOrAnotherOutputIsRefused) {
+  std::string voxels(4 * 4 * 4, '\0');
+  for (int i : {21, 22, 25, 26, 37, 38, 41, 42}) voxels[std::size_t(i)] = 1;  // a 2 x 2 x 2 cube of label 1
+  const std::string data = path("data.ply");
+  std::ofstream(data, std::ios::binary) << voxels;
+  std::ofstream(path("img.nhdr")) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: data.ply\n";
+  std::ofstream(path("img.mhd")) << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\n"
+                                    "ElementDataFile = data.ply\n";
+  fs::create_directories(path("sub"));
+  for (const std::string header : {"img.nhdr", "img.mhd"})
+    for (const std::string& output : {data, path("sub/../data.ply")}) {
+      std::string err;
+      EXPECT_EQ(run("surface -q --input " + path(header) + " -o " + output, &err).code, 2) << header << " " << output;
+      EXPECT_NE(err.find("is the file " + path("data.ply") + " that " + path(header) + " reads"), std::string::npos) << err;
+    }
+  std::string err;
+  fs::copy_file(data, path("out_label1.ply"));
+  std::ofstream(path("label.nhdr")) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n"
+                                       "data file: out_label1.ply\n";
+  EXPECT_EQ(run("surface -q --input " + path("label.nhdr") + " --each-label -o " + path("out.ply"), &err).code, 2);
+  EXPECT_NE(err.find("is the file " + path("out_label1.ply")), std::string::npos) << err;
+  EXPECT_EQ(contents(data), voxels);  // untouched
+  EXPECT_EQ(contents(path("out_label1.ply")), voxels);
+
+  const std::string input = "surface -q --input " + path("img.nhdr");
+  EXPECT_EQ(run(input + " -o " + path("c.off") + " --dual " + path("./c.off"), &err).code, 2);
+  EXPECT_NE(err.find("--output and --dual name the same file"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(path("c.off")));
+  EXPECT_EQ(run(input + " -o " + path("c.off") + " --dual " + path("d.off")).code, 0);
+  EXPECT_TRUE(fs::exists(path("c.off")) && fs::exists(path("d.off")));
+}
+
+// Positions are doubles: 10^15 voxels from the world origin a double resolves an eighth of a
+// voxel, and lh was 4 % off there with exit 0. Such a grid is refused; one 10^6 voxels away
+// gives the results of the grid at the origin.
+TEST_F(CliReliability, AGridTooFarFromTheOriginIsRefused) {
+  const std::string bunny = "curvature --input " + std::string(DLAP_DATA_DIR) + "/bunny-32.vol -q --json --estimator lh";
+  std::string err;
+  EXPECT_EQ(run(bunny + " --origin 1e15,0,0", &err).code, 2);
+  EXPECT_NE(err.find("the grid lies 1e+15 voxels from the world origin along x"), std::string::npos) << err;
+  const nlohmann::json near = dlap_test::json(bunny), far = dlap_test::json(bunny + " --origin 0,-1e6,0");
+  for (const char* key : {"min", "max"}) {
+    ASSERT_TRUE(near.contains(key) && far.contains(key)) << near.dump();
+    EXPECT_NEAR(far[key].get<double>(), near[key].get<double>(), 1e-6 * std::abs(near[key].get<double>())) << key;
+  }
 }
 
 TEST_F(CliReliability, AFailedStandardOutputIsAnError) {
@@ -173,7 +224,7 @@ TEST_F(CliReliability, AFailedRunLeavesNoneOfItsOutputs) {
   // Two outputs to one file: refused before anything is written.
   r = run("surface --shape sphere --h 0.25 -q -o " + path("twice.off") + " --dual " + path("./twice.off"), &err);
   EXPECT_EQ(r.code, 2) << err;
-  EXPECT_NE(err.find("given as two outputs of one run"), std::string::npos) << err;
+  EXPECT_NE(err.find("name the same file"), std::string::npos) << err;
   EXPECT_EQ(contents(path("out.ply")), "earlier\n");
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
@@ -241,6 +292,17 @@ TEST_F(CliReliability, PeakMemoryStaysWithinTheLimit) {
   const Measured fits = run_measured(digitize + step + " > /dev/null 2> " + path("err"));
   EXPECT_EQ(fits.code, 0) << step << ": " << contents(path("err"));
   EXPECT_LE(fits.peak_bytes, 64 * MiB) << step;
+
+  // A 4 MiB image of 12.6 million surfels (every other voxel inside): refused once they are
+  // counted, before their keys (100 MB) are stored.
+  std::string checkerboard(std::size_t(128) * 128 * 256, '\0');
+  for (std::size_t i = 0; i < checkerboard.size(); ++i) checkerboard[i] = char((i % 128 + i / 128 % 128 + i / (128 * 128)) % 2);
+  std::ofstream(path("checker.raw"), std::ios::binary) << checkerboard;
+  const Measured many = run_measured("DLAP_MEMORY_LIMIT=64M " + std::string(DLAP_CLI) + " surface -q --input " +
+                                     path("checker.raw") + " --raw-dims 128,128,256 --raw-type uint8 > /dev/null 2> " + path("err"));
+  EXPECT_EQ(many.code, 3) << contents(path("err"));
+  EXPECT_NE(contents(path("err")).find("a digital surface of 12582912 surfels"), std::string::npos) << contents(path("err"));
+  EXPECT_LE(many.peak_bytes, 64 * MiB);
 }
 
 }  // namespace

@@ -10,7 +10,11 @@
 #include <sstream>
 #include <vector>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
 #include <cstdlib>
 #include <iterator>
 
@@ -315,6 +319,47 @@ TEST_F(CliSlabs, ARankThatFailsEndsTheJobWithItsErrorAndNoOutput) {
   const int surface = std::system((mpirun(2) + " surface " + torus + " -q -o " + path("s.ply") + " 2> " + path("err")).c_str());
   EXPECT_NE(surface, 0);
   EXPECT_NE(file_bytes(path("err")).find("under mpirun only dlap curvature"), std::string::npos) << file_bytes(path("err"));
+}
+
+// A job whose ranks cannot work together ends at once with a clear error (exit 2 or 3), never
+// an internal error or a hang: a rank whose command line does not parse, a rank given another
+// input, a rank stopped while the others wait for it; and a slab without surfels is no error.
+TEST_F(CliSlabs, RanksThatDisagreeOrStopEndTheJobWithAClearError) {
+  if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const std::string launcher = mpirun(2).substr(0, mpirun(2).size() - std::string(DLAP_CLI).size());
+  auto on_rank_1 = [&](const std::string& rank_1, const std::string& others) {
+    return "timeout 120 " + launcher + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + rank_1 + "; else " + others + "; fi'";
+  };
+  auto exit_code = [](int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; };
+  const std::string dlap = std::string(DLAP_CLI) + " curvature " + torus + " --brick 8 -q -o " + path("x.ply");
+
+  int status = std::system((on_rank_1("exec " + dlap + " --no-such-flag", "exec " + dlap) + " > /dev/null 2> " + path("err")).c_str());
+  EXPECT_TRUE(exit_code(status) == 2 || exit_code(status) == 3) << status << file_bytes(path("err"));
+  EXPECT_NE(file_bytes(path("err")).find("rank 1: its command line does not parse"), std::string::npos) << file_bytes(path("err"));
+
+  const std::string other = std::string(DLAP_CLI) + " curvature --shape sphere --h 0.04 --brick 8 -q -o " + path("x.ply");
+  status = std::system((on_rank_1("exec " + other, "exec " + dlap) + " > /dev/null 2> " + path("err")).c_str());
+  EXPECT_EQ(exit_code(status), 2) << file_bytes(path("err"));
+  EXPECT_NE(file_bytes(path("err")).find("rank 1 was given another command line or sees other input files"), std::string::npos)
+      << file_bytes(path("err"));
+
+  // Rank 1 stopped two seconds in, while a job of a few seconds more runs.
+  const std::string slow = std::string(DLAP_CLI) + " curvature --shape sphere --h 0.006 --estimator ii --brick 40 -q -o " + path("x.ply");
+  const auto start = std::chrono::steady_clock::now();
+  status = std::system((on_rank_1(slow + " & p=$!; sleep 2; kill -STOP $p; wait $p", "exec " + slow) + " > /dev/null 2> " +
+                        path("err")).c_str());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(exit_code(status), 3) << file_bytes(path("err"));
+  EXPECT_NE(file_bytes(path("err")).find(") is stopped: the job cannot go on without it"), std::string::npos) << file_bytes(path("err"));
+  EXPECT_LT(seconds, 100.0);
+  EXPECT_FALSE(std::filesystem::exists(path("x.ply")));
+
+  // A 16^3 image whose last slabs hold no surfel: the file of one process.
+  const std::string ball = "curvature --input " + (std::filesystem::path(DLAP_DATA_DIR).parent_path() / "test" /
+                                                   "fuzz_regressions" / "nrrd" / "ball_16.nrrd").string() + " --brick 2 -q -o ";
+  ASSERT_EQ(std::system((std::string(DLAP_CLI) + " " + ball + path("one.ply")).c_str()), 0);
+  ASSERT_EQ(std::system((mpirun(2) + " " + ball + path("two.ply") + " 2> " + path("err")).c_str()), 0) << file_bytes(path("err"));
+  EXPECT_TRUE(file_bytes(path("one.ply")) == file_bytes(path("two.ply")));
 }
 
 }  // namespace

@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path source_dir = fs::path(DLAP_DATA_DIR).parent_path();
-const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula", "nii",
-                               "nrrd", "mha", "tif", "inr", "inrgz", "hdr"};
+const char* const targets[] = {"vol", "longvol", "raw", "off", "ply", "obj", "formula", "nii", "niigz",
+                               "nrrd", "mha", "tif", "inr", "inrgz", "hdr", "hdf5"};
 
 std::vector<fs::path> files_in(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -78,8 +78,9 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
     const std::vector<std::uint8_t> bytes = bytes_of(file);
     bool accepted = false;
     if (target == "vol" || target == "longvol" || target == "nii" || target == "nrrd" || target == "mha" || target == "tif" ||
-        target == "inr" || target == "inrgz") {
-      const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), target == "inrgz" ? ".inr.gz" : "." + target);
+        target == "inr" || target == "inrgz" || target == "niigz" || target == "hdf5") {
+      const std::string suffix = target == "inrgz" ? ".inr.gz" : target == "niigz" ? ".nii.gz" : target == "hdf5" ? ".h5" : "." + target;
+      const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), suffix) + (target == "hdf5" ? ":/volume" : "");
       accepted = dlap_fuzz::expect_success_or_rejection([&] { dlap::read_voxel_image(path); });
     } else {
       const std::string path = dlap_fuzz::scratch_file(bytes.data(), bytes.size(), "." + target);
@@ -100,6 +101,8 @@ TEST(Fuzz_regressions, seed_files_that_are_valid_are_accepted) {
   EXPECT_TRUE(ok("tif", corpus / "tif" / "pages_4x3x2.tif"));
   EXPECT_TRUE(ok("inr", corpus / "inr" / "u8_3x2x2.inr"));
   EXPECT_TRUE(ok("inrgz", corpus / "inrgz" / "u8_3x2x2.inr.gz"));
+  EXPECT_TRUE(ok("niigz", corpus / "niigz" / "ball_4x3x2.nii.gz"));
+  EXPECT_TRUE(ok("hdf5", corpus / "hdf5" / "u8_4x3x2.h5"));
 }
 
 // Formulas muParser accepts but that are not a function of x, y, z (found while fuzzing the

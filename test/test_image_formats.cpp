@@ -548,7 +548,7 @@ TEST_F(Image_formats, BadFilesGiveErrorsThatNameTheProblem) {
   write_file(file("short.nii"), nii.substr(0, nii.size() - 10));
   expect_input_error([&] { read_voxel_image(file("short.nii")); }, "short.nii: truncated payload: 1277 bytes");
   write_file(file("garbage.nii"), std::string(400, 'x'));
-  expect_input_error([&] { read_voxel_image(file("garbage.nii")); }, "not a readable NIfTI");
+  expect_input_error([&] { read_voxel_image(file("garbage.nii")); }, "not a NIfTI file: sizeof_hdr is");
   std::string four_d = nii;
   const std::int16_t d4[2] = {4, 2};
   std::memcpy(&four_d[40], &d4[0], 2);
@@ -579,7 +579,7 @@ TEST_F(Image_formats, BadFilesGiveErrorsThatNameTheProblem) {
   write_file(file("type.mha"), metaimage_header("", "LOCAL").replace(metaimage_header("", "LOCAL").find("MET_UCHAR"), 9, "MET_RGB"));
   expect_input_error([&] { read_voxel_image(file("type.mha")); }, "ElementType = MET_RGB is not supported");
   write_file(file("nodata.mhd"), metaimage_header("", "missing.raw"));
-  expect_input_error([&] { read_voxel_image(file("nodata.mhd")); }, "missing.raw: cannot open: no such file");
+  expect_input_error([&] { read_voxel_image(file("nodata.mhd")); }, "missing.raw cannot be opened: no such file");
   write_file(file("bomb.mha"), test::metaimage_header({1000, 1000, 1000}, "CompressedData = True\n", "LOCAL") + gzip("tiny"));
   expect_input_error([&] { read_voxel_image(file("bomb.mha")); }, "truncated compressed payload");
   write_file(file("text.mha"), "hello world\n");

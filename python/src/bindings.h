@@ -39,6 +39,7 @@ struct Surface {
   std::optional<double> length_scale;           // L given (empty: the surface's own, 3V/A)
   std::string length_scale_rule = "auto";       // auto, article or given
   mutable std::recursive_mutex mutex;           // see Surface_lock
+  mutable std::atomic<int> locks_held{0};       // Surface_locks taken outside progress callbacks
 
   /// `np` with L when one was chosen (the library's default is the surface's own L).
   Named_parameters with_length_scale(Named_parameters np) const {
@@ -54,18 +55,38 @@ struct Surface {
   void ensure_normals(const py::object& progress);
 };
 
+/// How many Python progress callbacks run on this thread now (Python_progress::check).
+int& progress_callbacks_running();
+
 /// Serializes the methods of one DigitalSurface across Python threads (they release the GIL
 /// while they compute, and estimators add face properties to the mesh). Taken with the GIL
 /// released, so that a thread waiting for it never blocks one that needs the GIL; recursive, for
-/// methods that call others.
+/// methods that call others. A progress callback that calls a method of a surface whose
+/// computation is running (the one it reports, or another one) gets a RuntimeError: on the
+/// computing thread it would change the surface under the computation, on another it would
+/// wait for a computation that waits for it.
 class Surface_lock {
  public:
-  explicit Surface_lock(const Surface& s) {
-    py::gil_scoped_release release;
-    lock_ = std::unique_lock<std::recursive_mutex>(s.mutex);
+  explicit Surface_lock(const Surface& s) : s_(s), in_callback_(progress_callbacks_running() > 0) {
+    if (in_callback_ && s.locks_held.load() > 0)
+      throw std::runtime_error(
+          "DigitalSurface: a progress callback called a method of a surface whose computation is still running "
+          "(the one it reports?); call it after that computation returns");
+    {
+      py::gil_scoped_release release;
+      lock_ = std::unique_lock<std::recursive_mutex>(s.mutex);
+    }
+    if (!in_callback_) s.locks_held.fetch_add(1);
   }
+  ~Surface_lock() {
+    if (!in_callback_) s_.locks_held.fetch_sub(1);
+  }
+  Surface_lock(const Surface_lock&) = delete;
+  Surface_lock& operator=(const Surface_lock&) = delete;
 
  private:
+  const Surface& s_;
+  bool in_callback_;  // taken by a method a progress callback called (its nested locks too)
   std::unique_lock<std::recursive_mutex> lock_;
 };
 

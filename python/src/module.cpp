@@ -24,12 +24,23 @@ void Python_progress::report(const std::string& what, double fraction) {
   throw Cancelled{};
 }
 
+int& progress_callbacks_running() {
+  thread_local int running = 0;
+  return running;
+}
+
 bool Python_progress::check(const std::string& what, double fraction) {
   if (cancelled_) return false;
   try {
     // Ctrl-C: Python's handler only sets a flag; running it here raises KeyboardInterrupt.
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    if (callback_ && !callback_.is_none()) callback_(what, fraction);
+    if (callback_ && !callback_.is_none()) {
+      struct Running {
+        Running() { ++progress_callbacks_running(); }
+        ~Running() { --progress_callbacks_running(); }
+      } running;
+      callback_(what, fraction);
+    }
     return true;
   } catch (py::error_already_set& e) {
     if (!cancelled_.exchange(true)) error_ = std::make_unique<py::error_already_set>(std::move(e));

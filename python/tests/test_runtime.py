@@ -79,6 +79,30 @@ def test_an_exception_in_the_callback_stops_the_computation_and_propagates():
         s.normals("ii", progress=lambda: None)  # a callback of the wrong signature
 
 
+@pytest.mark.parametrize("h", [0.1, 0.05])
+def test_a_callback_calling_back_into_its_surface_raises_instead_of_crashing(h):
+    # In a fresh interpreter: before the fix this segfaulted (h = 0.1) or hung (h = 0.05).
+    result = run_python(f"""
+        import dlap
+        s = dlap.DigitalSurface.from_shape("sphere", h={h})
+        def reenter(what, fraction):
+            s.mean_curvature("ii")
+        try:
+            s.heat_laplacian(progress=reenter)
+        except RuntimeError as e:
+            print("raised:", e)
+        other = dlap.DigitalSurface.from_shape("sphere", h=0.2)
+        calls = []
+        s.normals("ii", progress=lambda what, fraction: calls.append(other.centroids().shape))
+        print("other surface:", len(calls) > 0, calls[0] == (len(other), 3))
+        print("after:", s.mean_curvature("ii").shape[0] == len(s))
+    """)
+    assert result.returncode == 0, result.stderr
+    assert "raised: DigitalSurface: a progress callback called a method of a surface whose computation" in result.stdout
+    assert "other surface: True True" in result.stdout  # another surface's methods stay callable
+    assert "after: True" in result.stdout
+
+
 # Ctrl-C is checked every 256 surfels (II normals) or after each product with L_h (Lanczos).
 # The call runs once to the end (T seconds; the surface is refined until T > 1 s, whatever the
 # machine's speed), then again with SIGINT after 0.3 s: it must stop well before T (a call that

@@ -4,9 +4,11 @@
 #define DLAP_IO_FILE_CHECKS_H
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <string_view>
@@ -36,6 +38,31 @@ inline std::string printable(std::string_view token) {
   if (token.size() > 40) s += "...";
   return s;
 }
+
+/// Sends stderr to a scratch file while it lives: the libraries that print their own
+/// diagnostics ("_readAnalyzeHeader: error ...", libnifti2's "** ERROR") would print them
+/// before and beside dlap's message. Taken under the reader's mutex; the tool's other output
+/// is not written meanwhile.
+class Stderr_silenced {
+ public:
+  Stderr_silenced() {
+    std::fflush(stderr);
+    scratch_ = std::tmpfile();
+    saved_ = scratch_ ? ::dup(2) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(scratch_), 2);
+  }
+  ~Stderr_silenced() {
+    std::fflush(stderr);
+    if (saved_ >= 0) ::dup2(saved_, 2), ::close(saved_);
+    if (scratch_) std::fclose(scratch_);
+  }
+  Stderr_silenced(const Stderr_silenced&) = delete;
+  Stderr_silenced& operator=(const Stderr_silenced&) = delete;
+
+ private:
+  std::FILE* scratch_ = nullptr;
+  int saved_ = -1;
+};
 
 }  // namespace dlap::io_detail
 

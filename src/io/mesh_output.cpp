@@ -98,6 +98,7 @@ void Output_batch::write_mesh(const std::string& path, const Surface_mesh& mesh,
   write(path, [&](const std::string& temporary) {
     std::ofstream out(temporary, std::ios::binary);
     if (!out) throw Input_error(path + ": cannot open the output file for writing");
+    errno = 0;  // the system's reason when a write fails (a full disk, a file size limit)
     bool ok = false;
     if (ply) {
       CGAL::IO::set_mode(out, ascii_ply ? CGAL::IO::ASCII : CGAL::IO::BINARY);
@@ -106,7 +107,8 @@ void Output_batch::write_mesh(const std::string& path, const Surface_mesh& mesh,
       ok = CGAL::IO::write_OFF(out, mesh, CGAL::parameters::stream_precision(17));
     }
     out.flush();
-    if (!ok || !out) throw Input_error(path + ": writing the mesh failed");
+    if (!ok || !out)
+      throw Input_error(path + ": writing the mesh failed" + (errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : ""));
   });
 }
 

@@ -175,6 +175,7 @@ Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& s
     if (lower_case(data_file) == "list" || data_file.find('%') != std::string::npos || data_file.find(' ') != std::string::npos)
       fail(path, "ElementDataFile = " + data_file + ": slice lists and patterns are not supported (one data file only)");
     data_path = (std::filesystem::path(path).parent_path() / data_file).string();
+    check_data_file(path, data_path);
     data_size = regular_file_size(data_path);
     open_input(data_path, separate);
     data = &separate;
@@ -203,6 +204,15 @@ Binary_volume<> read_metaimage(const std::string& path, const Voxel_selection& s
     decode_payload(data_path, src, count, type->bytes, decode, builder);
   }
   return builder.finish(std::string("MetaImage") + (compressed ? " zlib" : ""), info);
+}
+
+std::string metaimage_data_file(const std::string& path) {
+  std::ifstream in;
+  open_input(path, in);
+  const Meta_header h = read_header(in, path);
+  const std::string* data_file = h.find("elementdatafile");
+  if (!data_file || lower_case(*data_file) == "local") return "";
+  return (std::filesystem::path(path).parent_path() / *data_file).string();
 }
 
 }  // namespace dlap::volume_detail

@@ -62,10 +62,15 @@ double as_written(double stored) {
 Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info,
                            const std::optional<Voxel_box>& box) {
   const std::uintmax_t file_size = regular_file_size(path);
+  check_nifti_header(path, file_size);
   std::lock_guard<std::mutex> lock(nifti_mutex);
   nifti_set_debug_level(0);  // its messages would go to stderr; the Input_error says it instead
   using Image = std::unique_ptr<nifti_image, void (*)(nifti_image*)>;
-  Image nim(nifti_image_read(path.c_str(), 0), [](nifti_image* p) { nifti_image_free(p); });
+  Image nim(nullptr, [](nifti_image* p) { nifti_image_free(p); });
+  {
+    const io_detail::Stderr_silenced silenced;  // some of its errors ignore the debug level
+    nim.reset(nifti_image_read(path.c_str(), 0));
+  }
   if (!nim) fail(path, "not a readable NIfTI-1 or NIfTI-2 file (bad magic, header or size)");
   for (int d = 4; d <= 7; ++d)
     if (nim->dim[d] > 1)
@@ -120,13 +125,19 @@ Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, 
       if (src.skip(std::size_t(nim->iname_offset)) < std::size_t(nim->iname_offset))
         fail(path, "truncated file: the stream ends before the voxel data");
       decode_payload(path, src, count, bytes, decode, builder, false);
+      if (!builder.box_complete()) src.expect_nothing_after_stream();
     } else {
       in.seekg(std::streamoff(nim->iname_offset));
       File_source src(in, path);
       decode_payload(path, src, count, bytes, decode, builder, false);
     }
   } else {
-    if (nifti_image_load(nim.get()) < 0 || !nim->data) fail(path, "truncated or unreadable voxel data");
+    int loaded = 0;
+    {
+      const io_detail::Stderr_silenced silenced;
+      loaded = nifti_image_load(nim.get());
+    }
+    if (loaded < 0 || !nim->data) fail(path, "truncated or unreadable voxel data");
     // nifti_image_load swaps the data to the host's byte order.
     const Word_decoder decode = pick_word_decoder(kind, bytes, host_big_endian());
     const unsigned char* data = static_cast<const unsigned char*>(nim->data);

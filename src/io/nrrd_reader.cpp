@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -57,53 +56,23 @@ struct Data_location {
   std::string reason;     // refused: why
 };
 
-std::string trimmed_value(const std::string& line) {
-  std::size_t b = line.find(':') + 1, e = line.size();
-  while (b < e && (line[b] == ' ' || line[b] == '\t')) ++b;
-  while (e > b && (line[e - 1] == ' ' || line[e - 1] == '\t')) --e;
-  return line.substr(b, e - b);
-}
-
-Data_location data_location(const std::string& path, const std::string& encoding) {
+Data_location data_location(const std::string& path, const std::string& encoding, const Nrrd_header_scan& scan) {
   const bool gzip = encoding == "gzip";
   if (encoding != "raw" && !gzip) return {};
-  std::ifstream in;
-  open_input(path, in);
-  // Lines end at \n, \r\n or a lone \r, as teem reads them; the header ends at an empty line
-  // (for teem, a C string: a line that starts with a NUL byte is empty too) or, for a detached
-  // header, at the end of the file.
-  std::string line, data_file;
-  bool skips = false, ended = false;
-  std::size_t header_bytes = 0;
-  for (int c; !ended && (c = in.get()) != std::char_traits<char>::eof();) {
-    if (++header_bytes > (std::size_t(1) << 20)) break;
-    if (c != '\n' && c != '\r') {
-      line.push_back(char(c));
-      continue;
-    }
-    if (c == '\r' && in.peek() == '\n') in.get();
-    if (line.empty() || line[0] == '\0') ended = true;
-    for (const char* key : {"line skip:", "lineskip:", "byte skip:", "byteskip:"})
-      if (line.rfind(key, 0) == 0) skips = true;
-    for (const char* key : {"data file:", "datafile:"})
-      if (line.rfind(key, 0) == 0) data_file = trimmed_value(line);
-    line.clear();
-  }
   Data_location where;
   // teem's gzip decoder leaks its stream on a corrupt payload: it is never given gzip data.
   auto refuse_gzip = [&](const std::string& why) {
     if (gzip) where = {Data_location::refused, "", 0, why};
     return where;
   };
-  if (skips) return refuse_gzip("line skip and byte skip are not supported with gzip data");
-  if (data_file.empty()) {
-    if (!ended) return refuse_gzip("no blank line ends the header before the gzip data");
-    return {Data_location::own, path, static_cast<long long>(in.tellg()), ""};
+  if (scan.skips) return refuse_gzip("line skip and byte skip are not supported with gzip data");
+  if (scan.data_files.empty()) {
+    if (!scan.ended) return refuse_gzip("no blank line ends the header before the gzip data");
+    return {Data_location::own, path, scan.data_offset, ""};
   }
-  if (data_file == "LIST" || data_file.find_first_of(" \t%") != std::string::npos)
+  if (scan.data_files.size() > 1 || scan.data_list_or_pattern)
     return refuse_gzip("lists and patterns of gzip data files are not supported (one data file)");
-  const std::filesystem::path name(data_file);
-  return {Data_location::own, (name.is_absolute() ? name : std::filesystem::path(path).parent_path() / name).string(), 0, ""};
+  return {Data_location::own, scan.data_files.front(), 0, ""};
 }
 
 using Nrrd_ptr = std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)>;
@@ -113,30 +82,8 @@ using Io_ptr = std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)>;
 
 Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, Image_info* info,
                           const std::optional<Voxel_box>& box) {
-  regular_file_size(path);
-  {
-    // teem would also take plain text, PNM and VTK files for a NRRD (and leaks on some of
-    // them): a .nrrd or .nhdr must start with the NRRD magic.
-    std::ifstream in;
-    open_input(path, in);
-    char magic[9] = {};
-    in.read(magic, sizeof magic);
-    const bool known = in.gcount() == 9 && std::string(magic, 7) == "NRRD000" && magic[7] >= '1' && magic[7] <= '5' &&
-                       (magic[8] == '\n' || magic[8] == '\r');
-    if (!known) fail(path, "not a NRRD file (its first line must be NRRD0001 ... NRRD0005)");
-    // teem leaks when a per-axis field comes before `dimension` (the format requires this
-    // order): refused here first.
-    std::string line;
-    if (magic[8] == '\r' && in.peek() == '\n') in.get();  // a CRLF magic line
-    for (int n = 0; n < 4096 && std::getline(in, line); ++n) {
-      if (line.rfind("dimension:", 0) == 0 || line.empty() || line == "\r") break;
-      for (const char* field : {"sizes:", "spacings:", "thicknesses:", "axis mins:", "axismins:", "axis maxs:", "axismaxs:",
-                                "centers:", "centerings:", "labels:", "units:", "kinds:", "space directions:"})
-        if (line.rfind(field, 0) == 0)
-          fail(path, std::string("the per-axis field '") + field +
-                         "' comes before 'dimension:' (the format requires dimension first)");
-    }
-  }
+  // Every line teem will parse and every data file it will open, checked first.
+  const Nrrd_header_scan scan = scan_nrrd_header(path);
   std::lock_guard<std::mutex> lock(teem_mutex);
   nrrdStateVerboseIO = 0;
   // The header first, without the data, so that the memory is checked before teem allocates.
@@ -180,7 +127,7 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
   const std::string encoding = io->encoding ? io->encoding->name : "?";
 
   const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
-  const Data_location where = data_location(path, encoding);
+  const Data_location where = data_location(path, encoding, scan);
   if (where.kind == Data_location::refused) fail(path, where.reason);
   // teem reads the data into a buffer of its own, except the raw and gzip payloads read here.
   check_volume_memory(path, dims, where.kind == Data_location::own ? 0.0 : double(bytes), box);

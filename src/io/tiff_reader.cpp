@@ -91,6 +91,49 @@ Page_format page_format(TIFF* tif, const std::string& where) {
   return f;
 }
 
+/// The bytes read_page() holds for one page: the page and, when tiled, one tile.
+double page_buffer_bytes(TIFF* tif, const Page_format& f) {
+  const double page = double(f.width) * double(f.height) * double(f.bits / 8);
+  return page + (TIFFIsTiled(tif) ? double(TIFFTileSize64(tif)) : 0.0);
+}
+
+/// Every strip or tile of the current page lies inside the file, and an uncompressed page has
+/// the bytes its pixels need: a header cannot make the reader take memory for data the file
+/// does not hold (a 134-byte file claiming an 8000 x 8000 page of doubles).
+void check_page_data(TIFF* tif, const Page_format& f, const std::string& where, std::uintmax_t file_size) {
+  const bool tiled = TIFFIsTiled(tif);
+  const std::uint32_t n = tiled ? TIFFNumberOfTiles(tif) : TIFFNumberOfStrips(tif);
+  std::uint64_t* offsets = nullptr;
+  std::uint64_t* counts = nullptr;
+  if (!TIFFGetField(tif, tiled ? TIFFTAG_TILEOFFSETS : TIFFTAG_STRIPOFFSETS, &offsets) ||
+      !TIFFGetField(tif, tiled ? TIFFTAG_TILEBYTECOUNTS : TIFFTAG_STRIPBYTECOUNTS, &counts) || !offsets || !counts || n == 0)
+    fail(where, std::string("no ") + (tiled ? "tile" : "strip") + " offsets or byte counts" + because());
+  std::uint64_t total = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (counts[i] > file_size || offsets[i] > file_size - counts[i])
+      fail(where, std::string("truncated or corrupt file: ") + (tiled ? "tile " : "strip ") + std::to_string(i) + "'s " +
+                      std::to_string(counts[i]) + " bytes at byte " + std::to_string(offsets[i]) + " lie beyond its " +
+                      std::to_string(file_size) + " bytes");
+    total += counts[i];
+  }
+  std::uint16_t compression = COMPRESSION_NONE;
+  TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
+  const std::uint64_t needed = std::uint64_t(f.width) * f.height * (f.bits / 8);
+  if (compression == COMPRESSION_NONE && total < needed)
+    fail(where, "truncated page: " + std::to_string(total) + " bytes of pixel data for the " + std::to_string(needed) +
+                    " its " + f.describe() + " pixels need");
+}
+
+/// The number of pages; Input_error when the chain of pages breaks (a cut file), which
+/// libtiff reports only to its error handler.
+std::size_t page_count(TIFF* tif, const std::string& path) {
+  tiff_last_error.clear();
+  const std::size_t pages = TIFFNumberOfDirectories(tif);
+  if (!tiff_last_error.empty())
+    fail(path, "the chain of pages breaks after page " + std::to_string(pages) + ": truncated or corrupt file" + because());
+  return pages;
+}
+
 Word_decoder decoder_of(const Page_format& f) {
   const Value_kind kind = f.sample_format == SAMPLEFORMAT_IEEEFP ? Value_kind::floating
                           : f.sample_format == SAMPLEFORMAT_INT  ? Value_kind::signed_int
@@ -190,13 +233,16 @@ static bool skip_page(Volume_builder& builder, const Page_format& f) {
 Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, Image_info* info,
                           const std::optional<Voxel_box>& box) {
   Quiet_tiff quiet;
+  const std::uintmax_t file_size = regular_file_size(path);
   Tiff_ptr tif = open_tiff(path);
   const Page_format f = page_format(tif.get(), path + " page 0");
-  const std::size_t pages = TIFFNumberOfDirectories(tif.get());
+  const std::size_t pages = page_count(tif.get(), path);
+  if (!TIFFSetDirectory(tif.get(), 0)) fail(path + " page 0", "cannot be read" + because());
   const std::array<int, 3> dims{checked_dimension(path, "image width", f.width),
                                 checked_dimension(path, "image length", f.height),
                                 checked_dimension(path, "number of pages", (long long)pages)};
-  check_volume_memory(path, dims, 0, box);
+  // One page's buffers beside the volume: per voxel, a page's bytes over the page count.
+  check_volume_memory(path, dims, page_buffer_bytes(tif.get(), f) / (double(f.width) * double(f.height) * double(pages)), box);
   Volume_builder builder(path, dims, sel, {}, box);
   builder.set_box_reading("by page (only the box's pages)");
   std::vector<unsigned char> page;
@@ -206,6 +252,7 @@ Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, I
     const Page_format fk = page_format(tif.get(), where);
     if (!(fk == f)) fail(where, "is " + fk.describe() + ", page 0 is " + f.describe() + ": every page must match");
     if (skip_page(builder, f)) continue;
+    check_page_data(tif.get(), f, where, file_size);
     read_page(tif.get(), f, where, page);
     push_page(page, f, builder);
   }
@@ -228,16 +275,18 @@ Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Vo
   std::unique_ptr<Volume_builder> builder;
   std::vector<unsigned char> page;
   for (std::size_t k = 0; k < slices.size(); ++k) {
+    const std::uintmax_t file_size = regular_file_size(slices[k]);
     Tiff_ptr tif = open_tiff(slices[k]);
     const Page_format fk = page_format(tif.get(), slices[k]);
-    if (TIFFNumberOfDirectories(tif.get()) != 1)
-      fail(slices[k], "a stack slice must have one page (it has " + std::to_string(TIFFNumberOfDirectories(tif.get())) + ")");
+    if (const std::size_t pages = page_count(tif.get(), slices[k]); pages != 1)
+      fail(slices[k], "a stack slice must have one page (it has " + std::to_string(pages) + ")");
+    if (!TIFFSetDirectory(tif.get(), 0)) fail(slices[k], "cannot be read" + because());
     if (k == 0) {
       f = fk;
       const std::array<int, 3> dims{checked_dimension(first, "image width", f.width),
                                     checked_dimension(first, "image length", f.height),
                                     checked_dimension(first, "number of slices", (long long)slices.size())};
-      check_volume_memory(first, dims, 0, box);
+      check_volume_memory(first, dims, page_buffer_bytes(tif.get(), f) / (double(f.width) * double(f.height) * double(slices.size())), box);
       builder = std::make_unique<Volume_builder>(first, dims, sel, Axis_map{}, box);
       builder->set_box_reading("by slice (only the box's slices)");
     } else if (!(fk == f)) {
@@ -246,6 +295,7 @@ Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Vo
     }
     if (builder->box_complete()) break;
     if (skip_page(*builder, f)) continue;
+    check_page_data(tif.get(), f, slices[k], file_size);
     read_page(tif.get(), f, slices[k], page);
     push_page(page, f, *builder);
   }

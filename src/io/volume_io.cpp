@@ -35,6 +35,7 @@ namespace dlap {
 namespace {
 
 using namespace volume_detail;
+using io_detail::Stderr_silenced;
 
 constexpr std::size_t max_header_line = 4096;
 constexpr int max_header_lines = 256;
@@ -140,8 +141,6 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     }
   }
 
-  check_volume_memory(path, dims, 0, box);
-  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   const std::size_t word = longvol ? 8 : 1;
 
   if (version == 1) {
@@ -160,23 +159,17 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     if (block[12] != '\n') fail(path, "malformed version-less header: no newline after the binary size block");
   }
 
+  // The payload is checked against the file before the volume is allocated (after the memory
+  // check, which also bounds the products). Deflate expands at most 1032 times: a stream too
+  // short for the declared voxels is rejected too (a 100-byte file must not cost gigabytes).
+  check_volume_memory(path, dims, 0, box);
+  const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+  const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
+  const std::uintmax_t available = file_size >= offset ? file_size - offset : 0;
+  const std::uintmax_t needed = std::uintmax_t(count) * word;
   if (version == 3) {
-    // Deflate expands at most 1032 times: a stream too short for the declared voxels is
-    // rejected before the volume is allocated (a 100-byte file must not cost gigabytes).
-    const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
-    const double available = file_size >= offset ? double(file_size - offset) : 0.0;
-    const double needed = double(count) * double(word);
-    check_payload_fits(path, std::uintmax_t(available), needed, true, dims_text(dims) + " voxels", offset, box);
-  }
-  Volume_builder builder(path, dims, sel, {}, box);
-  const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;
-  if (version == 3) {
-    Zlib_source src(in, path);
-    decode_payload(path, src, count, word, decode, builder);
+    check_payload_fits(path, available, double(needed), true, dims_text(dims) + " voxels", offset, box);
   } else {
-    const std::uintmax_t offset = static_cast<std::uintmax_t>(in.tellg());
-    const std::uintmax_t available = file_size >= offset ? file_size - offset : 0;
-    const std::uintmax_t needed = std::uintmax_t(count) * word;
     if (available < needed)
       fail(path, "truncated payload: " + std::to_string(available) + " bytes of voxel data instead of the " +
                      std::to_string(needed) + " declared (" + dims_text(dims) + " voxels of " + std::to_string(word) +
@@ -184,6 +177,13 @@ Binary_volume<> read_dgtal_volume(const std::string& path, bool longvol, const V
     if (available > needed)
       fail(path, "payload longer than declared: " + std::to_string(available - needed) +
                      " bytes follow the declared " + dims_text(dims) + " voxels (wrong dimensions?)");
+  }
+  Volume_builder builder(path, dims, sel, {}, box);
+  const Word_decoder decode = longvol ? &decode_word<std::uint64_t, false> : &decode_word<std::uint8_t, false>;
+  if (version == 3) {
+    Zlib_source src(in, path);
+    decode_payload(path, src, count, word, decode, builder);
+  } else {
     File_source src(in, path);
     decode_payload(path, src, count, word, decode, builder);
   }
@@ -200,30 +200,6 @@ double native_word(const unsigned char* p) {
   return double(v);
 }
 
-// ImageIO prints its own diagnostics on stderr ("_readAnalyzeHeader: error ..."), before and
-// beside dlap's message: they go to a scratch file while it runs (under imageio_mutex; the
-// tool's other output is not written meanwhile).
-class Stderr_silenced {
- public:
-  Stderr_silenced() {
-    std::fflush(stderr);
-    scratch_ = std::tmpfile();
-    saved_ = scratch_ ? ::dup(2) : -1;
-    if (saved_ >= 0) ::dup2(::fileno(scratch_), 2);
-  }
-  ~Stderr_silenced() {
-    std::fflush(stderr);
-    if (saved_ >= 0) ::dup2(saved_, 2), ::close(saved_);
-    if (scratch_) std::fclose(scratch_);
-  }
-  Stderr_silenced(const Stderr_silenced&) = delete;
-  Stderr_silenced& operator=(const Stderr_silenced&) = delete;
-
- private:
-  std::FILE* scratch_ = nullptr;
-  int saved_ = -1;
-};
-
 // ImageIO reads a 4-byte magic number without checking that it got 4 bytes (an uninitialised
 // read on shorter files): those are refused first, gzip files by their decompressed content.
 void check_imageio_magic(const std::string& path) {
@@ -238,10 +214,43 @@ void check_imageio_magic(const std::string& path) {
     fail(path, status != Z_OK ? "unreadable or corrupt gzip data (" + reason + ")" : "too short to be an image");
 }
 
+// An Analyze 7.5 pair (.hdr and .img): ImageIO reads the 348-byte header without checking
+// that the file holds it, and opens the .img by itself.
+void check_analyze_pair(const std::string& path) {
+  const bool gz = has_suffix_nocase(path, ".hdr.gz");
+  if (!gz && !has_suffix_nocase(path, ".hdr")) return;
+  const std::string header = leading_bytes(path, 348);
+  if (header.size() < 348)
+    fail(path, "truncated Analyze header: " + std::to_string(header.size()) + " of its 348 bytes");
+  std::uint32_t size;
+  std::memcpy(&size, header.data(), 4);
+  const std::uint32_t swapped_size = (size >> 24) | ((size >> 8) & 0xff00u) | ((size << 8) & 0xff0000u) | (size << 24);
+  if (size != 348 && swapped_size != 348)
+    fail(path, "not an Analyze header: sizeof_hdr is " + std::to_string(std::int32_t(size)) + " (348 expected)");
+  const bool swapped = size != 348;
+  auto short_at = [&](std::size_t at) {
+    unsigned char b[2] = {static_cast<unsigned char>(header[at]), static_cast<unsigned char>(header[at + 1])};
+    if (swapped) std::swap(b[0], b[1]);
+    std::int16_t v;
+    std::memcpy(&v, b, 2);
+    return v;
+  };
+  for (int i = 1; i <= 3; ++i)
+    if (short_at(40 + 2 * std::size_t(i)) < 1)
+      fail(path, "Analyze header: dim[" + std::to_string(i) + "] = " + std::to_string(short_at(40 + 2 * std::size_t(i))) +
+                     " (a dimension must be positive)");
+  const std::string stem = path.substr(0, path.size() - (gz ? 7 : 4));
+  for (const char* data : {".img", ".img.gz"}) {
+    std::error_code ec;
+    if (std::filesystem::exists(stem + data, ec)) check_data_file(path, stem + data);
+  }
+}
+
 Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info,
                                   const std::optional<Voxel_box>& box) {
   regular_file_size(path);
   check_imageio_magic(path);
+  check_analyze_pair(path);
   std::lock_guard<std::mutex> lock(imageio_mutex);
   int error = ImageIO_NO_ERROR;
   std::unique_ptr<_image, void (*)(_image*)> im(nullptr, [](_image* p) { ::_freeImage(p); });
@@ -260,8 +269,8 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
   const std::string format = std::string("ImageIO ") + (im->imageFormat ? im->imageFormat->realName : "?");
   const std::size_t max_dim = std::size_t(std::numeric_limits<int>::max());
   if (im->xdim == 0 || im->ydim == 0 || im->zdim == 0 || im->xdim > max_dim || im->ydim > max_dim || im->zdim > max_dim)
-    fail(path, "invalid image dimensions " + std::to_string(im->xdim) + " x " + std::to_string(im->ydim) + " x " +
-                   std::to_string(im->zdim));
+    fail(path, "invalid image dimensions " + std::to_string(static_cast<long long>(im->xdim)) + " x " +
+                   std::to_string(static_cast<long long>(im->ydim)) + " x " + std::to_string(static_cast<long long>(im->zdim)));
   if (im->vdim != 1) fail(path, "vector images are not supported (" + std::to_string(im->vdim) + " values per voxel)");
   const std::array<int, 3> dims{int(im->xdim), int(im->ydim), int(im->zdim)};
   const std::size_t w = im->wdim;
@@ -341,6 +350,27 @@ Word_decoder pick_decoder(bool big_endian) {
 }  // namespace
 
 bool reads_dicom() { return itk_backend_available(); }
+
+std::vector<std::string> voxel_image_files(const std::string& path) {
+  std::vector<std::string> files{path};
+  try {
+    if (const std::size_t h5 = hdf5_separator(path); h5 != std::string::npos) return {path.substr(0, h5)};
+    std::error_code ec;
+    if (path.find('*') != std::string::npos || std::filesystem::is_directory(path, ec)) return tiff_slices(path);
+    if (has_suffix_nocase(path, ".nrrd") || has_suffix_nocase(path, ".nhdr")) {
+      const Nrrd_header_scan scan = scan_nrrd_header(path);
+      files.insert(files.end(), scan.data_files.begin(), scan.data_files.end());
+    } else if (has_suffix_nocase(path, ".mha") || has_suffix_nocase(path, ".mhd")) {
+      if (std::string data = metaimage_data_file(path); !data.empty()) files.push_back(data);
+    } else if (has_suffix_nocase(path, ".hdr") || has_suffix_nocase(path, ".hdr.gz")) {
+      const std::string stem = path.substr(0, path.size() - (has_suffix_nocase(path, ".gz") ? 7 : 4));
+      files.push_back(stem + ".img");
+      files.push_back(stem + ".img.gz");
+    }
+  } catch (const Input_error&) {
+  }
+  return files;
+}
 
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel, Image_info* info,
                                  const std::optional<Voxel_box>& box) {

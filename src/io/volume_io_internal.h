@@ -31,6 +31,8 @@ std::string dims_text(const std::array<int, 3>& d);
 /// Size of a regular, readable file; Input_error otherwise.
 std::uintmax_t regular_file_size(const std::string& path);
 void open_input(const std::string& path, std::ifstream& in);
+/// The first n bytes of a file (fewer when it is shorter), inflated when it is gzip data.
+std::string leading_bytes(const std::string& path, std::size_t n);
 /// Checks the memory of the volume (plus `extra_bytes_per_voxel` of reader buffers) before
 /// anything large exists. Also guards the products below: after this, X * Y * Z * 8 fits.
 /// With a box, the volume is the box: its voxels are counted, and the reader buffers are still
@@ -184,6 +186,9 @@ class Zlib_source final : public Byte_source {
   Zlib_source& operator=(const Zlib_source&) = delete;
   std::size_t read(unsigned char* out, std::size_t n) override;
   void expect_end() override;
+  /// Inflates what the stream holds after the declared payload (which a format may allow, as
+  /// NIfTI does), then Input_error if bytes follow the stream's end in the file.
+  void expect_nothing_after_stream();
   /// Starts at the file's last indexed place before the skipped bytes' end, when there is one.
   std::size_t skip(std::size_t n) override;
   const char* box_reading() const override;
@@ -245,6 +250,35 @@ bool host_big_endian();
 
 /// Case-insensitive suffix test.
 bool has_suffix_nocase(const std::string& s, const std::string& suffix);
+
+/// Refuses a NIfTI-1 or NIfTI-2 header that libnifti2 must not be given (nifti_header.cpp):
+/// dim[0] outside 1..7, a dimension outside 1..INT_MAX, a 4-D image, non-finite pixdim, qform
+/// or sform, a single file's vox_offset inside its header or beyond its end, an image larger
+/// than the memory limit (Resource_error).
+void check_nifti_header(const std::string& path, std::uintmax_t file_size);
+
+/// What a NRRD header holds that must be known before teem reads it (nrrd_header.cpp).
+struct Nrrd_header_scan {
+  std::vector<std::string> data_files;  // detached data, resolved against the header's folder
+  bool data_list_or_pattern = false;    // `data file: LIST` or `data file: FORMAT MIN MAX STEP`
+  bool skips = false;                   // line skip or byte skip
+  bool ended = false;                   // a blank line ends the header (attached data follows it)
+  long long data_offset = 0;            // the byte after that blank line
+};
+/// Reads the header of a .nrrd or .nhdr as teem will, and refuses what teem must not be given:
+/// no NRRD magic, a per-axis field before `dimension`, a field line over 512 bytes (teem formats
+/// its messages into 1 KB buffers; comments, `content` and `key:=value` lines are stored, not
+/// formatted),
+/// a data file that is missing or not a regular file (a FIFO would block), a data file pattern
+/// with anything but one integer conversion (teem gives it to sprintf), a list or pattern of
+/// more than 65536 files.
+Nrrd_header_scan scan_nrrd_header(const std::string& path);
+/// A data file named by a header: a regular file (so that opening it cannot block or read a
+/// device), else Input_error naming both.
+void check_data_file(const std::string& header, const std::string& data_file);
+
+/// The ElementDataFile of a MetaImage header, resolved against its folder; "" for LOCAL.
+std::string metaimage_data_file(const std::string& path);
 
 // The readers of the other files of src/io, chosen by read_voxel_image.
 Binary_volume<> read_nifti(const std::string& path, const Voxel_selection& sel, Image_info* info,

@@ -1,6 +1,8 @@
 // The shared parts of the voxel-image readers (src/io/volume_io_internal.h): payloads are
 // decoded in chunks straight into the Binary_volume, so no buffer of the size of the image is
 // needed, and the only large allocation (the volume) is checked against the memory limit first.
+#include <zlib.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -52,6 +54,20 @@ std::uintmax_t regular_file_size(const std::string& path) {
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) fail(path, "cannot open: " + ec.message());
   return size;
+}
+
+std::string leading_bytes(const std::string& path, std::size_t n) {
+  gzFile file = ::gzopen(path.c_str(), "rb");
+  if (!file) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
+  std::string bytes(n, '\0');
+  const int got = ::gzread(file, bytes.data(), unsigned(n));
+  int status = Z_OK;
+  const std::string reason = ::gzerror(file, &status);
+  ::gzclose(file);
+  if (got < 0 || (status != Z_OK && status != Z_BUF_ERROR))
+    fail(path, "unreadable or corrupt gzip data (" + reason + ")");
+  bytes.resize(std::size_t(got));
+  return bytes;
 }
 
 void open_input(const std::string& path, std::ifstream& in) {

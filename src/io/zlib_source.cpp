@@ -190,6 +190,15 @@ void Zlib_source::expect_end() {
   if (!stream_end_ && read(&probe, 1) == 1)
     fail(path_, "payload longer than declared: the zlib stream holds more bytes than the declared voxels "
                 "(wrong dimensions?)");
+  expect_nothing_after_stream();
+}
+
+void Zlib_source::expect_nothing_after_stream() {
+  std::vector<unsigned char> rest(chunk_bytes);
+  while (!stream_end_ && read(rest.data(), rest.size()) == rest.size()) {
+  }
+  // A stream restarted at an indexed place is raw deflate: its gzip trailer follows it.
+  if (jumped_) return;
   std::size_t trailing = zs_.avail_in;
   char buffer[4096];
   while (in_.read(buffer, sizeof buffer), in_.gcount() > 0) trailing += std::size_t(in_.gcount());

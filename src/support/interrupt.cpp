@@ -1,4 +1,5 @@
-// SIGINT/SIGTERM/SIGHUP/SIGQUIT: remove the registered temporaries and exit (see include/dlap/support/interrupt.h).
+// Every signal whose default action ends the process (SIGINT, SIGTERM, SIGPIPE, SIGXFSZ, ...):
+// remove the registered temporaries and exit (see include/dlap/support/interrupt.h).
 #include "dlap/support/interrupt.h"
 
 #include <signal.h>
@@ -42,6 +43,11 @@ extern "C" void on_interrupt(int signal_number) {
   if (open_deferrals.load() == 0) remove_temporaries_and_exit(signal_number);
 }
 
+// The signals whose default action ends the process, other than SIGKILL and SIGSTOP (which no
+// handler sees) and the faults (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT: a core is worth more).
+constexpr int handled_signals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT,   SIGUSR1, SIGUSR2,
+                                   SIGPIPE, SIGALRM, SIGXCPU, SIGVTALRM, SIGPROF, SIGXFSZ};
+
 }  // namespace
 
 void install_interrupt_handlers() {
@@ -52,8 +58,8 @@ void install_interrupt_handlers() {
   action.sa_flags = SA_RESTART;  // a deferred signal returns: the call it interrupted goes on
   sigemptyset(&action.sa_mask);
   // A second signal while the first is handled waits: the clean-up finishes once.
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&action.sa_mask, s);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+  for (int s : handled_signals) sigaddset(&action.sa_mask, s);
+  for (int s : handled_signals) {
     struct sigaction previous;
     // Keep "ignored" (e.g. a background job started with nohup): do not override it.
     if (::sigaction(s, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) continue;

@@ -1,5 +1,7 @@
 #include "dlap/support/progress.h"
 
+#include "dlap/support/printable.h"
+
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -8,7 +10,7 @@ namespace dlap {
 
 void Progress::step(const std::string& what) const {
   if (quiet_) return;
-  std::fprintf(stderr, "[dlap %7.2f s] %s\n", seconds(), what.c_str());
+  std::fprintf(stderr, "[dlap %7.2f s] %s\n", seconds(), printable_text(what).c_str());
 }
 
 std::function<bool(double)> Progress::percent(const std::string& what) const {

@@ -128,6 +128,12 @@ struct Image_info {
 Binary_volume<> read_voxel_image(const std::string& path, const Voxel_selection& sel = {},
                                  Image_info* info = nullptr, const std::optional<Voxel_box>& box = std::nullopt);
 
+/// The files read_voxel_image(path) reads: `path` and the data files its header names (a NRRD's
+/// data files, a MetaImage's ElementDataFile, an Analyze header's .img), the slices of a TIFF
+/// stack, the HDF5 file of FILE:/DATASET. A program that writes files refuses to write over
+/// any of them. A header that cannot be read gives `path` alone (reading it fails anyway).
+std::vector<std::string> voxel_image_files(const std::string& path);
+
 /// True when dlap was built with its optional ITK backend (CMake DLAP_WITH_ITK, on when ITK
 /// is found): DICOM series and files, .vtk, .gipl and .mrc.
 bool reads_dicom();

@@ -1,12 +1,16 @@
 /// \file
-/// Interruption (SIGINT, SIGTERM, SIGHUP, SIGQUIT) without partial output files.
+/// Interruption (SIGINT, SIGTERM, SIGHUP, SIGQUIT, and every other signal whose default action
+/// ends the process: SIGUSR1/2, SIGPIPE, SIGALRM, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF) without
+/// partial output files.
 ///
 /// Output files are written to a temporary next to the target and renamed at the end
 /// (write_atomically in dlap/io/mesh_output.h). While a temporary exists it is registered here;
 /// the handler installed by install_interrupt_handlers() removes every registered temporary
 /// and ends the process with exit status 128 + the signal number (130 for SIGINT, 143 for
-/// SIGTERM, 129 for SIGHUP, 131 for SIGQUIT), as a shell reports a process killed by that signal. So an interrupted run leaves
-/// neither the output file nor a temporary.
+/// SIGTERM, 129 for SIGHUP, 131 for SIGQUIT, 141 for SIGPIPE, 153 for SIGXFSZ), as a shell
+/// reports a process killed by that signal. So an interrupted run leaves neither the output file
+/// nor a temporary. SIGKILL cannot be handled: its temporary (FILE.tmpXXXXXX) stays. The faults
+/// (SIGSEGV, SIGABRT, ...) keep their default action and core dump.
 ///
 /// The registry is a fixed table in static storage, written with atomics only, so that the
 /// handler (which may run on any thread, at any moment) only reads it and calls unlink() and
@@ -18,8 +22,8 @@
 
 namespace dlap {
 
-/// Installs the SIGINT, SIGTERM, SIGHUP and SIGQUIT handlers (idempotent; a signal that is
-/// ignored when they are installed, e.g. SIGHUP under nohup, stays ignored). The dlap tool calls it first thing.
+/// Installs the handlers of the signals above (idempotent; a signal that is ignored when they
+/// are installed, e.g. SIGHUP under nohup or SIGPIPE in some shells, stays ignored). The dlap tool calls it first thing.
 /// A library user that wants the same behaviour calls it too; without it, signals keep their
 /// default action (the process dies and a temporary may be left behind).
 void install_interrupt_handlers();

@@ -245,16 +245,16 @@ Surfel next_surfel_across_linel(const Volume& volume, const Surfel& s, int b, in
 
 namespace internal {
 
-// Step 1 of the builder: the keys of every surfel, slab by slab (z), in key order. Throws
-// Input_error when there is none.
+// Step 1 of the builder: the keys of every surfel, slab by slab (z), in key order. The
+// surfels are counted first, so that the memory is checked before any key is stored and the
+// keys are written once, in place. Throws Input_error when there is none.
 template <class Storage>
 std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, const Surfel_index& key_maker, bool parallel) {
   const Lattice_point lo = volume.lower();
   const std::array<int, 3> dims = volume.dims();
   const std::size_t nx = std::size_t(dims[0]), ny = std::size_t(dims[1]), nz = std::size_t(dims[2]);
-  std::vector<std::vector<std::uint64_t>> slab_keys(nz);
-  auto scan_slab = [&](std::size_t k) {
-    std::vector<std::uint64_t>& keys = slab_keys[k];
+  // Calls emit(z, axis, sign) for each surfel of slab k, in key order.
+  auto for_each_surfel_of_slab = [&](std::size_t k, auto&& emit) {
     Lattice_point z{0, 0, lo[2] + int(k)};
     for (std::size_t j = 0; j < ny; ++j) {
       z[1] = lo[1] + int(j);
@@ -265,29 +265,36 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
           for (int sign = -1; sign <= 1; sign += 2) {
             Lattice_point w = z;
             w[axis] += sign;
-            if (!volume.contains(w)) keys.push_back(key_maker.key(z, axis, sign));
+            if (!volume.contains(w)) emit(z, axis, sign);
           }
       }
     }
   };
-  if (parallel)
-    internal::parallel_for_each_index(nz, scan_slab);
-  else
-    for (std::size_t k = 0; k < nz; ++k) scan_slab(k);
-  std::size_t n = 0;
-  for (const auto& keys : slab_keys) n += keys.size();
+  auto for_each_slab = [&](auto&& f) {
+    if (parallel)
+      internal::parallel_for_each_index(nz, f);
+    else
+      for (std::size_t k = 0; k < nz; ++k) f(k);
+  };
+  std::vector<std::size_t> first(nz + 1, 0);  // first[k]: the slabs before k's surfel count
+  for_each_slab([&](std::size_t k) {
+    std::size_t count = 0;
+    for_each_surfel_of_slab(k, [&](const Lattice_point&, int, int) { ++count; });
+    first[k + 1] = count;
+  });
+  for (std::size_t k = 0; k < nz; ++k) first[k + 1] += first[k];
+  const std::size_t n = first[nz];
   if (n == 0) throw Input_error("the voxel set is empty: there is no surface to build");
   // Surface_mesh numbers its halfedges (4 a surfel) with 32-bit integers.
   if (n >= (std::size_t(1) << 30))
     throw Resource_error("a digital surface of " + std::to_string(n) + " surfels: more than 2^30, the most a Surface_mesh "
                          "of quads can number (32-bit indices); process the volume in parts");
   check_memory(double(n) * internal::surface_bytes_per_surfel, "a digital surface of " + std::to_string(n) + " surfels");
-  std::vector<std::uint64_t> keys;
-  keys.reserve(n);
-  for (auto& slab : slab_keys) {
-    keys.insert(keys.end(), slab.begin(), slab.end());
-    std::vector<std::uint64_t>().swap(slab);
-  }
+  std::vector<std::uint64_t> keys(n);
+  for_each_slab([&](std::size_t k) {
+    std::uint64_t* out = keys.data() + first[k];
+    for_each_surfel_of_slab(k, [&](const Lattice_point& z, int axis, int sign) { *out++ = key_maker.key(z, axis, sign); });
+  });
   return keys;
 }
 
@@ -413,6 +420,27 @@ inline void wire_quad_mesh(const Surfel_index& index, const std::vector<std::uin
 
 }  // namespace internal
 
+/// Throws Input_error when a voxel of `volume` (or the one beside it) lies more than 2^32 voxel
+/// sizes from the world origin along an axis: positions are doubles, which resolve a point there
+/// only to 2^-20 voxel, and every distance the estimators and operators take between surfels
+/// would carry that error (10^15 voxels away, an eighth of a voxel). Such a grid is refused
+/// rather than computed wrong.
+template <class Storage>
+void check_grid_resolves_voxels(const Binary_volume<Storage>& volume) {
+  constexpr double farthest = 4294967296.0;  // 2^32 voxels
+  static const char* const axes[] = {"x", "y", "z"};
+  const Lattice_point lo = volume.lower(), hi = volume.upper();
+  for (int a = 0; a < 3; ++a) {
+    const double s = volume.spacing()[a], o = volume.origin()[a];
+    const double far = std::max(std::abs(o + s * (double(lo[a]) - 1)), std::abs(o + s * (double(hi[a]) + 1))) / s;
+    if (!(far <= farthest))
+      throw Input_error("the grid lies " + number_text(far) + " voxels from the world origin along " + axes[a] +
+                        " (origin " + number_text(o) + ", voxel size " + number_text(s) +
+                        "): positions that far are resolved only to " + number_text(far * 0x1p-52) +
+                        " voxel; place the origin within 2^32 voxels of the object (--origin, or origin= in Python)");
+  }
+}
+
 /// Builds the quad mesh of ∂_h M of `volume` into `mesh` (cleared first), for any voxel
 /// storage; Digital_surface (below) owns one built this way. Face i is the i-th surfel in the
 /// order of the voxels (x fastest), then of the directions (-x, +x, -y, +y, -z, +z). Returns
@@ -520,6 +548,7 @@ class Digital_surface {
   /// volume has no inside voxel, Resource_error when the surface would not fit in memory.
   explicit Digital_surface(Binary_volume<> volume, const Digital_surface_options& options = {})
       : volume_(std::move(volume)) {
+    check_grid_resolves_voxels(volume_);
     index_ = make_digital_surface_mesh(volume_, mesh_, options);
     grid_.origin = volume_.origin();
     grid_.spacing = volume_.spacing();
