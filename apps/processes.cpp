@@ -30,6 +30,7 @@ Processes this_run;
 constexpr int text_tag = 1, records_tag = 2, failure_tag = 3;
 constexpr std::size_t piece_bytes = std::size_t(4) << 20;
 bool joined = false;
+bool failure_undelivered = false;  // this rank's failure could not reach rank 0
 
 bool started_by_mpirun() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
@@ -163,7 +164,7 @@ void start_processes(int* argc, char*** argv) {
 int finish_processes(int code) {
 #if defined(DLAP_WITH_MPI)
   if (!joined) return code;
-  if (this_run.rank == 0 && code != 0 && this_run.distributed()) {
+  if ((this_run.rank == 0 || failure_undelivered) && code != 0 && this_run.distributed()) {
     std::fflush(stdout), std::fflush(stderr);
     MPI_Abort(MPI_COMM_WORLD, code);
   }
@@ -176,7 +177,11 @@ void report_failure(int code, const std::string& message) {
 #if defined(DLAP_WITH_MPI)
   if (!joined || this_run.rank == 0) return;
   std::string text = std::to_string(code) + " " + message;
-  send_bytes(text.data(), text.size(), failure_tag);
+  try {
+    send_bytes(text.data(), text.size(), failure_tag);
+  } catch (const Error&) {
+    failure_undelivered = true;  // rank 0 is stopped or gone: finish_processes ends the job
+  }
 #else
   (void)code, (void)message;
 #endif

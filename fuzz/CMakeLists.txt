@@ -22,6 +22,7 @@ set(DLAP_FUZZ_SOURCES
   ${DLAP_FUZZ_READER_SOURCES}
   ${PROJECT_SOURCE_DIR}/src/shapes/formula.cpp
   ${PROJECT_SOURCE_DIR}/src/shapes/implicit_shapes.cpp
+  ${PROJECT_SOURCE_DIR}/src/support/printable.cpp
   ${PROJECT_SOURCE_DIR}/src/support/resources.cpp
   fuzz_entry.cpp)
 add_library(dlap_fuzz_readers STATIC ${DLAP_FUZZ_SOURCES})

@@ -59,6 +59,12 @@ max_len() {
 # The harness writes each input to a scratch file; libFuzzer ends without running destructors,
 # so keep the scratch folders in the build folder.
 export DLAP_FUZZ_SCRATCH="$build/scratch"
+# Leaks inside third-party libraries on malformed files (libhdf5's error paths) are not dlap's.
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/scripts/lsan-third-party.supp:print_suppressions=0}"
+# A library asking for an absurd allocation (libhdf5 on a crafted size) gets NULL, as it would
+# without the sanitizer, and reports its error; a dlap allocation that fails still escapes as
+# std::bad_alloc, which the harness does not swallow.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-allocator_may_return_null=1}"
 mkdir -p "$DLAP_FUZZ_SCRATCH"
 failed=()
 for t in "${targets[@]}"; do

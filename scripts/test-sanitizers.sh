@@ -20,9 +20,13 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DDLAP_SANITIZE=ON -DDLAP_BUILD_TESTS=ON -DDLAP_BUILD_APPS=ON \
       -DDLAP_BUILD_EXAMPLES=OFF -DDLAP_BUILD_BENCHMARKS=OFF > /dev/null
 
-# Every report is an error: no leak is tolerated, UBSan stops at the first finding.
+# Every report is an error: no leak of ours is tolerated, UBSan stops at the first finding.
+# Open MPI's own allocations kept until exit are suppressed (scripts/lsan-third-party.supp; its
+# components stay loaded so that their frames have names, and the MPI tests unwind fully).
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/scripts/lsan-third-party.supp:print_suppressions=0}"
+export OMPI_MCA_mca_base_component_disable_dlclose=1
 
 if [ $# -gt 0 ]; then
   # A subset: build those test programs and run them directly (CTest knows the tests by their

@@ -90,6 +90,16 @@ inline Measured run_measured(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, double(usage.ru_maxrss) * 1024.0};
 }
 
+/// Whether the tool starts small enough for the tests of tens of MiB of memory limit: not in an
+/// AddressSanitizer build (scripts/test-sanitizers.sh), whose shadow memory alone is over 100 MiB.
+inline bool tool_starts_small() {
+#if defined(__SANITIZE_ADDRESS__)
+  return false;
+#else
+  return true;
+#endif
+}
+
 }  // namespace dlap_test
 
 #endif

@@ -293,15 +293,15 @@ TEST_F(CliReliability, PeakMemoryStaysWithinTheLimit) {
   EXPECT_EQ(fits.code, 0) << step << ": " << contents(path("err"));
   EXPECT_LE(fits.peak_bytes, 64 * MiB) << step;
 
-  // A 4 MiB image of 12.6 million surfels (every other voxel inside): refused once they are
-  // counted, before their keys (100 MB) are stored.
+  // A 4 MiB image of 12.6 million surfels (every other voxel inside): refused while they are
+  // found, before their keys (100 MB) are stored.
   std::string checkerboard(std::size_t(128) * 128 * 256, '\0');
   for (std::size_t i = 0; i < checkerboard.size(); ++i) checkerboard[i] = char((i % 128 + i / 128 % 128 + i / (128 * 128)) % 2);
   std::ofstream(path("checker.raw"), std::ios::binary) << checkerboard;
   const Measured many = run_measured("DLAP_MEMORY_LIMIT=64M " + std::string(DLAP_CLI) + " surface -q --input " +
                                      path("checker.raw") + " --raw-dims 128,128,256 --raw-type uint8 > /dev/null 2> " + path("err"));
   EXPECT_EQ(many.code, 3) << contents(path("err"));
-  EXPECT_NE(contents(path("err")).find("a digital surface of 12582912 surfels"), std::string::npos) << contents(path("err"));
+  EXPECT_NE(contents(path("err")).find("a digital surface of at least "), std::string::npos) << contents(path("err"));
   EXPECT_LE(many.peak_bytes, 64 * MiB);
 }
 

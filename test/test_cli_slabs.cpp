@@ -263,9 +263,13 @@ TEST_F(CliSlabs, WhatSlabsCannotDoIsRefusedWithAReason) {
   }
 }
 
-// mpirun as this user: OpenMPI refuses root unless told (CI runs as root).
+// mpirun as this user: OpenMPI refuses root unless told (CI runs as root). Under the
+// sanitizers (scripts/test-sanitizers.sh sets ASAN_OPTIONS) the ranks unwind every allocation
+// fully, so that Open MPI's own leaks match the suppressions by name.
 std::string mpirun(int ranks) {
-  return std::string(DLAP_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np " +
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string sanitized = asan ? "ASAN_OPTIONS='" + std::string(asan) + ":fast_unwind_on_malloc=0' " : "";
+  return sanitized + DLAP_MPIEXEC + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np " +
          std::to_string(ranks) + " " + DLAP_CLI;
 }
 
@@ -302,6 +306,7 @@ TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {
 TEST_F(CliSlabs, ARankThatFailsEndsTheJobWithItsErrorAndNoOutput) {
   if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
   // Rank 1 alone runs under a memory limit its slabs cannot fit.
+  if (!dlap_test::tool_starts_small()) GTEST_SKIP() << "the tool starts above rank 1's 40 MiB limit";
   const std::string rank1_limited = "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then export DLAP_MEMORY_LIMIT=40M; fi; exec " +
                                     std::string(DLAP_CLI) + " curvature " + foam + " --brick 9 -q -o " + path("x.ply") + "'";
   std::string command = mpirun(2);
@@ -328,7 +333,7 @@ TEST_F(CliSlabs, RanksThatDisagreeOrStopEndTheJobWithAClearError) {
   if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
   const std::string launcher = mpirun(2).substr(0, mpirun(2).size() - std::string(DLAP_CLI).size());
   auto on_rank_1 = [&](const std::string& rank_1, const std::string& others) {
-    return "timeout 120 " + launcher + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + rank_1 + "; else " + others + "; fi'";
+    return "timeout 120 env " + launcher + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + rank_1 + "; else " + others + "; fi'";
   };
   auto exit_code = [](int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; };
   const std::string dlap = std::string(DLAP_CLI) + " curvature " + torus + " --brick 8 -q -o " + path("x.ply");

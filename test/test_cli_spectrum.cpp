@@ -181,6 +181,7 @@ TEST(CliSpectrum, Errors) {
   }
   // Memory for the surface (about 11 MiB besides the 16 in use at the start) but not for the
   // Krylov basis (52 MiB here): exit code 3.
+  if (!dlap_test::tool_starts_small()) GTEST_SKIP() << "the tool starts above the 48 MiB limit of this case";
   ::setenv("DLAP_MEMORY_LIMIT", "48M", 1);
   std::string err;
   const Result r = run("spectrum --shape sphere --h 0.02 --count 8", &err);

@@ -110,6 +110,10 @@ TEST_F(Crafted_headers, TheProbesInputsAreRefusedWithTheFieldNamed) {
       {"vol/big.vol", "truncated payload: 4000 bytes of voxel data instead of the 2147483647 declared"},
   };
   for (const auto& [name, fragment] : cases) expect_refused((regressions / name).string(), fragment);
+  // libhdf5 1.10 itself crashes on this file's metadata (found by fuzz_hdf5): read first in a
+  // child process, it is refused.
+  fs::copy_file(regressions / "hdf5" / "h5lexists_null_memcpy", file("crash.h5"));
+  expect_refused(file("crash.h5") + ":/volume", "libhdf5 crashed reading this file's metadata");
   fs::copy_file(regressions / "nii" / "trail_gz", file("trail.nii.gz"));
   expect_refused(file("trail.nii.gz"), "22 bytes of unexpected data follow the zlib stream");
 }
@@ -166,6 +170,13 @@ TEST_F(Crafted_headers, NrrdLinesTeemWouldOverflowAreRefusedAndTheOthersKept) {
                  "header line 6 is 2014 bytes long ('spacings: 1 1 vvvvvvvvvvvvvvvvvvvvvvvvvv...')");
   expect_refused(written("unknown.nrrd", start + "foo: bar:=" + long_text + "\n\n" + voxels()), "header line 6 is 2010 bytes");
   expect_refused(written("path.nrrd", start + "data file: " + std::string(600, 'd') + "\n"), "header line 6 is 611 bytes");
+  // teem's "nan" spacing is a spacing not given: for all axes (voxel units) or none.
+  expect_refused(written("nan.nrrd", start + "spacings: nan 0.5 0.5\n\n" + voxels()),
+                 "spacings: 1 of the 3 axes have none (nan) while the others do");
+  Image_info info;
+  expect_voxels(read_voxel_image(written("none.nrrd", start + "spacings: nan nan nan\n\n" + voxels()), {}, &info));
+  EXPECT_EQ(info.spacing, (std::array<double, 3>{1, 1, 1}));
+  EXPECT_EQ(info.geometry_source, "");
   const std::string at_limit = "foo: " + std::string(507, 'v');  // 512 bytes: teem's own error, not dlap's limit
   EXPECT_NE(read_error(written("limit.nrrd", start + at_limit + "\n\n" + voxels())).find("not a readable NRRD file"),
             std::string::npos);
@@ -218,6 +229,15 @@ TEST_F(Crafted_headers, AnalyzeAndTiffDataMustLieInTheirFiles) {
   const std::string header((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   write_file(file("short.img"), std::string(12, '\1'));
   expect_refused(written("short.hdr", header.substr(0, 300)), "truncated Analyze header: 300 of its 348 bytes");
+  // ImageIO sprintf()s `orient` into room for two characters and strlen()s the text fields.
+  std::string orient = header;
+  orient[252] = char(100);
+  expect_refused(written("orient.hdr", orient), "Analyze header: orient = 100 (the orientation code is 0 to 5)");
+  std::string unterminated = header;
+  for (std::size_t i = 253; i < 348; ++i) unterminated[i] = 'x';
+  expect_refused(written("text.hdr", unterminated), "the text field originator has no end");
+  // Any file that starts with sizeof_hdr = 348 is an Analyze header to ImageIO, whatever its name.
+  expect_refused(written("orient.unknown", orient), "orient = 100");
   ASSERT_EQ(::mkfifo(file("pipe.img").c_str(), 0600), 0);
   fs::copy_file(analyze, file("pipe.hdr"));
   expect_refused(file("pipe.hdr"), "its data file " + file("pipe.img") + " is not a regular file");

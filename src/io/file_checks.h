@@ -42,10 +42,18 @@ inline std::string printable(std::string_view token) {
 /// Sends stderr to a scratch file while it lives: the libraries that print their own
 /// diagnostics ("_readAnalyzeHeader: error ...", libnifti2's "** ERROR") would print them
 /// before and beside dlap's message. Taken under the reader's mutex; the tool's other output
-/// is not written meanwhile.
+/// is not written meanwhile. Not in a sanitizer build: a report from inside the library must
+/// be seen.
 class Stderr_silenced {
  public:
   Stderr_silenced() {
+#if defined(__SANITIZE_ADDRESS__)
+    return;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    return;
+#endif
+#endif
     std::fflush(stderr);
     scratch_ = std::tmpfile();
     saved_ = scratch_ ? ::dup(2) : -1;

@@ -2,8 +2,15 @@
 // buffer of doubles (HDF5 converts every integer and float type), so that the memory used
 // beyond the volume is one slab, and a sub-box reads only its hyperslab of the file.
 #include <hdf5.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <mutex>
 #include <vector>
@@ -22,6 +29,10 @@ std::mutex hdf5_mutex;  // the error-printing switch is process-wide
 class Quiet_hdf5 {
  public:
   Quiet_hdf5() : lock_(hdf5_mutex) {
+    // libhdf5's own clean-up at exit prints "HDF5: infinite loop closing library" after a
+    // corrupt file; the process's end frees its memory anyway. Only before its first call.
+    static const bool no_atexit = H5dont_atexit() >= 0;
+    (void)no_atexit;
     H5Eget_auto2(H5E_DEFAULT, &function_, &data_);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }
@@ -89,6 +100,56 @@ std::string type_name(hid_t type) {
   return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
 }
 
+/// The metadata the read uses, read as read_hdf5_volume() reads it, to decide nothing.
+void touch_metadata(const char* path, const char* dataset) {
+  if (H5Fis_hdf5(path) <= 0) return;
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fclose_degree(access, H5F_CLOSE_STRONG);
+  const hid_t file = H5Fopen(path, H5F_ACC_RDONLY, access);
+  if (file < 0 || H5Lexists(file, dataset, H5P_DEFAULT) <= 0) return;
+  std::vector<std::string> names;
+  H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
+  const hid_t ds = H5Dopen2(file, dataset, H5P_DEFAULT);
+  if (ds < 0) return;
+  H5Tget_class(H5Dget_type(ds));
+  const hid_t space = H5Dget_space(ds);
+  hsize_t extent[3] = {1, 1, 1};
+  if (H5Sget_simple_extent_ndims(space) > 0 && H5Sget_simple_extent_ndims(space) <= 3)
+    H5Sget_simple_extent_dims(space, extent, nullptr);
+  const hid_t plist = H5Dget_create_plist(ds);
+  hsize_t chunk[3] = {1, 1, 1};
+  if (H5Pget_layout(plist) == H5D_CHUNKED && H5Sget_simple_extent_ndims(space) <= 3)
+    H5Pget_chunk(plist, H5Sget_simple_extent_ndims(space), chunk);
+  for (const char* name : {"element_size_um", "spacing"})
+    if (H5Aexists(ds, name) > 0) H5Sget_simple_extent_npoints(H5Aget_space(H5Aopen(ds, name, H5P_DEFAULT)));
+}
+
+/// libhdf5 1.10 trusts the sizes in a file's metadata: a crafted one makes it copy into the
+/// NULL a failed allocation gave it (a SIGSEGV inside H5Lexists). The metadata the read
+/// needs is therefore read first in a child process, and a file whose child dies is refused.
+/// The voxels are read in this process (their B-tree and chunks are not probed).
+void probe_metadata_in_a_child(const std::string& path, const std::string& dataset) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no child to spare: read as without the probe
+  if (pid == 0) {
+    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) ::signal(s, SIG_DFL);  // the parent cleans up
+    const int null = ::open("/dev/null", O_WRONLY);  // what a crash prints (a sanitizer's report) is not ours
+    if (null >= 0) ::dup2(null, 2);
+    touch_metadata(path.c_str(), dataset.c_str());
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  // A crash ends the child by its signal, or (under a sanitizer, which catches it) by exit 1.
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) != 0))
+    fail(path, "libhdf5 crashed reading this file's metadata (" +
+                   (WIFSIGNALED(status) ? std::string(::strsignal(WTERMSIG(status)))
+                                        : "exit " + std::to_string(WEXITSTATUS(status))) +
+                   "): a corrupt or crafted file, refused");
+}
+
 }  // namespace
 
 Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
@@ -97,8 +158,13 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
   check_selection(where, sel);
   regular_file_size(path);
   Quiet_hdf5 quiet;
+  if (!dataset.empty() && dataset[0] == '/') probe_metadata_in_a_child(path, dataset);
   if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "not an HDF5 file");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  // Closing the file closes whatever the library still holds of it (on a corrupt file some of
+  // its objects stay open otherwise, and their memory with them, read after read).
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!access.valid() || H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG) < 0) fail(path, "cannot set up HDF5");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get()), H5Fclose);
   if (!file.valid()) fail(path, "cannot open as an HDF5 file");
   if (dataset.empty() || dataset[0] != '/') fail(where, "the dataset must be an absolute path such as /volume");
   if (H5Lexists(file.get(), dataset.c_str(), H5P_DEFAULT) <= 0)

@@ -112,14 +112,21 @@ Binary_volume<> read_nrrd(const std::string& path, const Voxel_selection& sel, I
     out.geometry_source = "space directions";
     if (h.spaceUnits[0]) out.length_unit = h.spaceUnits[0];
   } else if (h.spaceDim == 0) {
-    bool any = false;
+    // teem's NaN spacing is "not given": all of them (voxel units) or none, not a mix that
+    // would make the missing ones 1.
+    unsigned given = 0;
     for (unsigned a = 0; a < h.dim; ++a)
       if (std::isfinite(h.axis[a].spacing)) {
         g.axis[a] = {0, 0, 0};
         g.axis[a][a] = h.axis[a].spacing;
-        any = true;
+        ++given;
+      } else if (!std::isnan(h.axis[a].spacing)) {
+        fail(path, "spacings: axis " + std::to_string(a) + " has the spacing " + number_text(h.axis[a].spacing));
       }
-    if (any) out.geometry_source = "spacings";
+    if (given > 0 && given < h.dim)
+      fail(path, "spacings: " + std::to_string(h.dim - given) + " of the " + std::to_string(h.dim) +
+                     " axes have none (nan) while the others do: give every axis a spacing, or none");
+    if (given > 0) out.geometry_source = "spacings";
   } else {
     fail(path, "a " + std::to_string(h.spaceDim) + "-D space: dlap reads images in 3-D space");
   }

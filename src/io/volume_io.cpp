@@ -214,19 +214,23 @@ void check_imageio_magic(const std::string& path) {
     fail(path, status != Z_OK ? "unreadable or corrupt gzip data (" + reason + ")" : "too short to be an image");
 }
 
-// An Analyze 7.5 pair (.hdr and .img): ImageIO reads the 348-byte header without checking
-// that the file holds it, and opens the .img by itself.
-void check_analyze_pair(const std::string& path) {
+// An Analyze 7.5 header (ImageIO takes any file that starts with sizeof_hdr = 348 for one,
+// whatever its name): ImageIO reads the 348 bytes without checking that the file holds them,
+// copies its text fields with strlen (a field without a NUL byte runs past the header) into
+// buffers it sizes for two digits of `orient`, and opens the .img by itself.
+void check_analyze_header(const std::string& path) {
   const bool gz = has_suffix_nocase(path, ".hdr.gz");
-  if (!gz && !has_suffix_nocase(path, ".hdr")) return;
+  const bool named = gz || has_suffix_nocase(path, ".hdr");
   const std::string header = leading_bytes(path, 348);
+  std::uint32_t size = 0;
+  if (header.size() >= 4) std::memcpy(&size, header.data(), 4);
+  const std::uint32_t swapped_size = (size >> 24) | ((size >> 8) & 0xff00u) | ((size << 8) & 0xff0000u) | (size << 24);
+  if (size != 348 && swapped_size != 348) {
+    if (named) fail(path, "not an Analyze header: sizeof_hdr is " + std::to_string(std::int32_t(size)) + " (348 expected)");
+    return;  // another format of ImageIO's
+  }
   if (header.size() < 348)
     fail(path, "truncated Analyze header: " + std::to_string(header.size()) + " of its 348 bytes");
-  std::uint32_t size;
-  std::memcpy(&size, header.data(), 4);
-  const std::uint32_t swapped_size = (size >> 24) | ((size >> 8) & 0xff00u) | ((size << 8) & 0xff0000u) | (size << 24);
-  if (size != 348 && swapped_size != 348)
-    fail(path, "not an Analyze header: sizeof_hdr is " + std::to_string(std::int32_t(size)) + " (348 expected)");
   const bool swapped = size != 348;
   auto short_at = [&](std::size_t at) {
     unsigned char b[2] = {static_cast<unsigned char>(header[at]), static_cast<unsigned char>(header[at + 1])};
@@ -239,6 +243,16 @@ void check_analyze_pair(const std::string& path) {
     if (short_at(40 + 2 * std::size_t(i)) < 1)
       fail(path, "Analyze header: dim[" + std::to_string(i) + "] = " + std::to_string(short_at(40 + 2 * std::size_t(i))) +
                      " (a dimension must be positive)");
+  const int orient = static_cast<signed char>(header[252]);
+  if (orient < -9 || orient > 99)
+    fail(path, "Analyze header: orient = " + std::to_string(orient) + " (the orientation code is 0 to 5)");
+  const std::pair<const char*, std::size_t> texts[] = {{"descrip", 148}, {"originator", 253}, {"generated", 263},
+                                                       {"scannum", 273}, {"patient_id", 283}, {"exp_date", 293},
+                                                       {"exp_time", 303}};
+  for (const auto& [name, at] : texts)
+    if (header.find('\0', at) == std::string::npos)
+      fail(path, std::string("Analyze header: the text field ") + name + " has no end (no NUL byte before the header's end)");
+  if (!named) return;
   const std::string stem = path.substr(0, path.size() - (gz ? 7 : 4));
   for (const char* data : {".img", ".img.gz"}) {
     std::error_code ec;
@@ -250,7 +264,7 @@ Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection
                                   const std::optional<Voxel_box>& box) {
   regular_file_size(path);
   check_imageio_magic(path);
-  check_analyze_pair(path);
+  check_analyze_header(path);
   std::lock_guard<std::mutex> lock(imageio_mutex);
   int error = ImageIO_NO_ERROR;
   std::unique_ptr<_image, void (*)(_image*)> im(nullptr, [](_image* p) { ::_freeImage(p); });

@@ -1,10 +1,10 @@
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include "dlap/support/resources.h"
 
 #include <sys/resource.h>
-#include <unistd.h>
+#include <unistd.h>  // defines __GLIBC__ on glibc systems, before the test below
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cctype>
 #include <cmath>

@@ -22,7 +22,9 @@
 #include "dlap/support/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <array>
 #include <cstdint>
 #include <future>
@@ -245,16 +247,29 @@ Surfel next_surfel_across_linel(const Volume& volume, const Surfel& s, int b, in
 
 namespace internal {
 
-// Step 1 of the builder: the keys of every surfel, slab by slab (z), in key order. The
-// surfels are counted first, so that the memory is checked before any key is stored and the
-// keys are written once, in place. Throws Input_error when there is none.
+// Step 1 of the builder: the keys of every surfel, slab by slab (z), in key order. The memory
+// of the surface is checked as the keys are found, each time their count doubles (from 2^20),
+// so that the keys stored before a refusal are a small part of the limit; then for the total.
+// Throws Input_error when there is no surfel.
 template <class Storage>
 std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, const Surfel_index& key_maker, bool parallel) {
   const Lattice_point lo = volume.lower();
   const std::array<int, 3> dims = volume.dims();
   const std::size_t nx = std::size_t(dims[0]), ny = std::size_t(dims[1]), nz = std::size_t(dims[2]);
-  // Calls emit(z, axis, sign) for each surfel of slab k, in key order.
-  auto for_each_surfel_of_slab = [&](std::size_t k, auto&& emit) {
+  // `partial`: n surfels found so far, the surface has at least these.
+  auto check = [](std::size_t n, bool partial) {
+    const std::string what = std::string("a digital surface of ") + (partial ? "at least " : "") + std::to_string(n) + " surfels";
+    // Surface_mesh numbers its halfedges (4 a surfel) with 32-bit integers.
+    if (n >= (std::size_t(1) << 30))
+      throw Resource_error(what + ": more than 2^30, the most a Surface_mesh of quads can number (32-bit indices); "
+                           "process the volume in parts");
+    check_memory(double(n) * internal::surface_bytes_per_surfel, what);
+  };
+  std::atomic<std::size_t> found{0}, next_check{std::size_t(1) << 20};
+  std::mutex checking;
+  std::vector<std::vector<std::uint64_t>> slab_keys(nz);
+  auto scan_slab = [&](std::size_t k) {
+    std::vector<std::uint64_t>& keys = slab_keys[k];
     Lattice_point z{0, 0, lo[2] + int(k)};
     for (std::size_t j = 0; j < ny; ++j) {
       z[1] = lo[1] + int(j);
@@ -265,36 +280,32 @@ std::vector<std::uint64_t> surfel_keys(const Binary_volume<Storage>& volume, con
           for (int sign = -1; sign <= 1; sign += 2) {
             Lattice_point w = z;
             w[axis] += sign;
-            if (!volume.contains(w)) emit(z, axis, sign);
+            if (!volume.contains(w)) keys.push_back(key_maker.key(z, axis, sign));
           }
       }
     }
+    const std::size_t so_far = found.fetch_add(keys.size()) + keys.size();
+    if (so_far >= next_check.load()) {
+      const std::lock_guard<std::mutex> lock(checking);
+      if (so_far >= next_check.load()) {
+        check(so_far, true);
+        next_check.store(2 * so_far);
+      }
+    }
   };
-  auto for_each_slab = [&](auto&& f) {
-    if (parallel)
-      internal::parallel_for_each_index(nz, f);
-    else
-      for (std::size_t k = 0; k < nz; ++k) f(k);
-  };
-  std::vector<std::size_t> first(nz + 1, 0);  // first[k]: the slabs before k's surfel count
-  for_each_slab([&](std::size_t k) {
-    std::size_t count = 0;
-    for_each_surfel_of_slab(k, [&](const Lattice_point&, int, int) { ++count; });
-    first[k + 1] = count;
-  });
-  for (std::size_t k = 0; k < nz; ++k) first[k + 1] += first[k];
-  const std::size_t n = first[nz];
+  if (parallel)
+    internal::parallel_for_each_index(nz, scan_slab);
+  else
+    for (std::size_t k = 0; k < nz; ++k) scan_slab(k);
+  const std::size_t n = found.load();
   if (n == 0) throw Input_error("the voxel set is empty: there is no surface to build");
-  // Surface_mesh numbers its halfedges (4 a surfel) with 32-bit integers.
-  if (n >= (std::size_t(1) << 30))
-    throw Resource_error("a digital surface of " + std::to_string(n) + " surfels: more than 2^30, the most a Surface_mesh "
-                         "of quads can number (32-bit indices); process the volume in parts");
-  check_memory(double(n) * internal::surface_bytes_per_surfel, "a digital surface of " + std::to_string(n) + " surfels");
-  std::vector<std::uint64_t> keys(n);
-  for_each_slab([&](std::size_t k) {
-    std::uint64_t* out = keys.data() + first[k];
-    for_each_surfel_of_slab(k, [&](const Lattice_point& z, int axis, int sign) { *out++ = key_maker.key(z, axis, sign); });
-  });
+  check(n, false);
+  std::vector<std::uint64_t> keys;
+  keys.reserve(n);
+  for (auto& slab : slab_keys) {
+    keys.insert(keys.end(), slab.begin(), slab.end());
+    std::vector<std::uint64_t>().swap(slab);
+  }
   return keys;
 }
 
