@@ -4,6 +4,8 @@
 #ifndef DLAP_TEST_IMAGE_WRITERS_H
 #define DLAP_TEST_IMAGE_WRITERS_H
 
+#include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <array>
@@ -21,6 +23,26 @@ namespace dlap::test {
 using Dims = std::array<int, 3>;
 /// The sform of a NIfTI file: three rows (x, y, z) of four numbers.
 using Sform = std::array<std::array<float, 4>, 3>;
+
+/// A test with a folder of its own, <tmp>/dlap_<name>_<pid>_<test>, removed after it.
+class Test_with_folder : public ::testing::Test {
+ protected:
+  explicit Test_with_folder(std::string name) : name_(std::move(name)) {}
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("dlap_" + name_ + "_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+
+ private:
+  std::string name_;
+};
 
 inline void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);

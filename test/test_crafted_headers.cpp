@@ -68,23 +68,13 @@ std::string read_error(const std::string& path, std::string* printed = nullptr) 
   return message;
 }
 
-class Crafted_headers : public ::testing::Test {
+class Crafted_headers : public test::Test_with_folder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("dlap_crafted_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  Crafted_headers() : Test_with_folder("crafted") {}
   std::string written(const std::string& name, const std::string& bytes) const {
     write_file(file(name), bytes);
     return file(name);
   }
-  fs::path dir_;
 };
 
 void expect_refused(const std::string& path, const std::string& fragment) {

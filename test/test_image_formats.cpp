@@ -87,19 +87,9 @@ std::string metaimage_header(const std::string& extra, const std::string& data_f
 }
 std::string multipage_tiff_bytes() { return test::multipage_tiff_bytes(dims, payload()); }
 
-class Image_formats : public ::testing::Test {
+class Image_formats : public test::Test_with_folder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("dlap_test_image_formats_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  Image_formats() : Test_with_folder("test_image_formats") {}
 };
 
 // ------------------------------------------------------------------ one voxel set, every format

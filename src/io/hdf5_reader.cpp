@@ -100,35 +100,16 @@ std::string type_name(hid_t type) {
   return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
 }
 
-/// The metadata the read uses, read as read_hdf5_volume() reads it, to decide nothing.
-void touch_metadata(const char* path, const char* dataset) {
-  if (H5Fis_hdf5(path) <= 0) return;
-  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_fclose_degree(access, H5F_CLOSE_STRONG);
-  const hid_t file = H5Fopen(path, H5F_ACC_RDONLY, access);
-  if (file < 0 || H5Lexists(file, dataset, H5P_DEFAULT) <= 0) return;
-  std::vector<std::string> names;
-  H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
-  const hid_t ds = H5Dopen2(file, dataset, H5P_DEFAULT);
-  if (ds < 0) return;
-  H5Tget_class(H5Dget_type(ds));
-  const hid_t space = H5Dget_space(ds);
-  hsize_t extent[3] = {1, 1, 1};
-  if (H5Sget_simple_extent_ndims(space) > 0 && H5Sget_simple_extent_ndims(space) <= 3)
-    H5Sget_simple_extent_dims(space, extent, nullptr);
-  const hid_t plist = H5Dget_create_plist(ds);
-  hsize_t chunk[3] = {1, 1, 1};
-  if (H5Pget_layout(plist) == H5D_CHUNKED && H5Sget_simple_extent_ndims(space) <= 3)
-    H5Pget_chunk(plist, H5Sget_simple_extent_ndims(space), chunk);
-  for (const char* name : {"element_size_um", "spacing"})
-    if (H5Aexists(ds, name) > 0) H5Sget_simple_extent_npoints(H5Aget_space(H5Aopen(ds, name, H5P_DEFAULT)));
-}
+Binary_volume<> read_hdf5(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
+                          Image_info* info, const std::optional<Voxel_box>& box, bool metadata_only);
 
 /// libhdf5 1.10 trusts the sizes in a file's metadata: a crafted one makes it copy into the
-/// NULL a failed allocation gave it (a SIGSEGV inside H5Lexists). The metadata the read
-/// needs is therefore read first in a child process, and a file whose child dies is refused.
-/// The voxels are read in this process (their B-tree and chunks are not probed).
-void probe_metadata_in_a_child(const std::string& path, const std::string& dataset) {
+/// NULL a failed allocation gave it (a SIGSEGV inside H5Lexists). The read is therefore done
+/// first in a child process up to its voxels (read_hdf5's metadata_only), and a file whose
+/// child dies is refused. The voxels are read in this process (their B-tree and chunks are not
+/// probed).
+void probe_metadata_in_a_child(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
+                               const std::optional<Voxel_box>& box) {
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) return;  // no child to spare: read as without the probe
@@ -136,7 +117,10 @@ void probe_metadata_in_a_child(const std::string& path, const std::string& datas
     for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) ::signal(s, SIG_DFL);  // the parent cleans up
     const int null = ::open("/dev/null", O_WRONLY);  // what a crash prints (a sanitizer's report) is not ours
     if (null >= 0) ::dup2(null, 2);
-    touch_metadata(path.c_str(), dataset.c_str());
+    try {
+      read_hdf5(path, dataset, sel, nullptr, box, true);
+    } catch (...) {  // the read in this process says it again
+    }
     ::_exit(0);
   }
   int status = 0;
@@ -150,15 +134,11 @@ void probe_metadata_in_a_child(const std::string& path, const std::string& datas
                    "): a corrupt or crafted file, refused");
 }
 
-}  // namespace
-
-Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
-                                 Image_info* info, const std::optional<Voxel_box>& box) {
+/// The read, with hdf5_mutex held (Quiet_hdf5); with `metadata_only`, it stops before the
+/// volume is allocated.
+Binary_volume<> read_hdf5(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
+                          Image_info* info, const std::optional<Voxel_box>& box, bool metadata_only) {
   const std::string where = path + ":" + dataset;
-  check_selection(where, sel);
-  regular_file_size(path);
-  Quiet_hdf5 quiet;
-  if (!dataset.empty() && dataset[0] == '/') probe_metadata_in_a_child(path, dataset);
   if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "not an HDF5 file");
   // Closing the file closes whatever the library still holds of it (on a corrupt file some of
   // its objects stay open otherwise, and their memory with them, read after read).
@@ -195,9 +175,6 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
   }
   slab = std::min<hsize_t>(slab, hsize_t(b.dims[2]));
   check_volume_memory(where, b.dims, 8.0 * double(slab) / double(b.dims[2]));
-  Volume_builder builder(where, dims, sel, {}, box);
-  builder.set_box_reading("by hyperslab");
-
   Image_info local;
   Image_info& out = info ? *info : local;
   out = Image_info{};
@@ -209,6 +186,9 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
     out.geometry_source = "spacing";
   }
   if (!size.empty()) out.spacing = {size[2], size[1], size[0]};
+  if (metadata_only) return {};
+  Volume_builder builder(where, dims, sel, {}, box);
+  builder.set_box_reading("by hyperslab");
   std::vector<double> buffer(std::size_t(slab) * slice);
   for (hsize_t z = 0; z < hsize_t(b.dims[2]); z += slab) {
     const hsize_t n = std::min<hsize_t>(slab, hsize_t(b.dims[2]) - z);
@@ -230,6 +210,17 @@ Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dat
       }
   }
   return builder.finish("HDF5 " + type_name(type.get()), &out);
+}
+
+}  // namespace
+
+Binary_volume<> read_hdf5_volume(const std::string& path, const std::string& dataset, const Voxel_selection& sel,
+                                 Image_info* info, const std::optional<Voxel_box>& box) {
+  check_selection(path + ":" + dataset, sel);
+  regular_file_size(path);
+  Quiet_hdf5 quiet;
+  probe_metadata_in_a_child(path, dataset, sel, box);
+  return read_hdf5(path, dataset, sel, info, box, false);
 }
 
 }  // namespace dlap

@@ -2,12 +2,17 @@
 // libnifti2 trusts dim[0] as the length of its 8-entry arrays (a crafted dim[0] smashes its
 // stack), multiplies the dimensions without overflow checks, reads a vox_offset below the
 // header as voxels, and prints its own errors. Only a header that passes here reaches it.
+// The Analyze 7.5 header (NIfTI-1's 348-byte ancestor, read by CGAL ImageIO) likewise.
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <initializer_list>
 #include <limits>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "volume_io_internal.h"
 
@@ -114,23 +119,76 @@ void check_fields(const std::string& path, const Header_fields& f, const Layout&
   }
 }
 
+/// The byte order of a header whose first field, sizeof_hdr, is one of `sizes`: true when
+/// swapped, false when native; nullopt when it is none of them.
+std::optional<bool> swapped_for(const std::string& bytes, std::initializer_list<std::int32_t> sizes) {
+  if (bytes.size() < 4) return std::nullopt;
+  std::int32_t size;
+  std::memcpy(&size, bytes.data(), 4);
+  for (std::int32_t s : sizes)
+    if (size == s) return false;
+  for (std::int32_t s : sizes)
+    if (swapped32(size) == s) return true;
+  return std::nullopt;
+}
+
 }  // namespace
+
+std::vector<std::string> analyze_image_files(const std::string& path) {
+  const bool gz = has_suffix_nocase(path, ".hdr.gz");
+  if (!gz && !has_suffix_nocase(path, ".hdr")) return {};
+  const std::string stem = path.substr(0, path.size() - (gz ? 7 : 4));
+  return {stem + ".img", stem + ".img.gz"};
+}
+
+void check_analyze_header(const std::string& path, const std::string& head) {
+  const std::vector<std::string> images = analyze_image_files(path);
+  const std::optional<bool> swapped = swapped_for(head, {std::int32_t(analyze_header_size)});
+  if (!swapped) {
+    if (!images.empty()) {
+      std::int32_t size = 0;
+      std::memcpy(&size, head.data(), std::min<std::size_t>(4, head.size()));
+      fail(path, "not an Analyze header: sizeof_hdr is " + std::to_string(size) + " (348 expected)");
+    }
+    return;  // another format of ImageIO's
+  }
+  if (head.size() < analyze_header_size)
+    fail(path, "truncated Analyze header: " + std::to_string(head.size()) + " of its 348 bytes");
+  const Header_fields f(head, *swapped);
+  for (int i = 1; i <= 3; ++i)
+    if (const std::int16_t d = f.at<std::int16_t>(40 + 2 * std::size_t(i)); d < 1)
+      fail(path, "Analyze header: dim[" + std::to_string(i) + "] = " + std::to_string(d) + " (a dimension must be positive)");
+  // ImageIO sprintf()s `orient` into room for two characters.
+  const int orient = f.at<signed char>(252);
+  if (orient < -9 || orient > 99)
+    fail(path, "Analyze header: orient = " + std::to_string(orient) + " (the orientation code is 0 to 5)");
+  // ... and strlen()s these text fields.
+  const std::pair<const char*, std::size_t> texts[] = {{"descrip", 148}, {"originator", 253}, {"generated", 263},
+                                                       {"scannum", 273}, {"patient_id", 283}, {"exp_date", 293},
+                                                       {"exp_time", 303}};
+  for (const auto& [name, at] : texts)
+    if (head.find('\0', at) == std::string::npos)
+      fail(path, std::string("Analyze header: the text field ") + name + " has no end (no NUL byte before the header's end)");
+  for (const std::string& image : images) {
+    std::error_code ec;
+    if (std::filesystem::exists(image, ec)) check_data_file(path, image);
+  }
+}
 
 void check_nifti_header(const std::string& path, std::uintmax_t file_size) {
   const bool compressed = has_suffix_nocase(path, ".gz");
   const std::string bytes = leading_bytes(path, nifti2_size);
   if (bytes.size() < 4) fail(path, "too short to be a NIfTI file (" + std::to_string(bytes.size()) + " bytes)");
+  const std::optional<bool> swapped = swapped_for(bytes, {nifti1_size, nifti2_size});
   std::int32_t size;
   std::memcpy(&size, bytes.data(), 4);
-  const bool swapped = size != nifti1_size && size != nifti2_size;
-  if (swapped) size = swapped32(size);
-  if (size != nifti1_size && size != nifti2_size)
-    fail(path, "not a NIfTI file: sizeof_hdr is " + std::to_string(swapped32(size)) + " (348 for NIfTI-1, 540 for NIfTI-2)");
+  if (!swapped) fail(path, "not a NIfTI file: sizeof_hdr is " + std::to_string(size) + " (348 for NIfTI-1, 540 for NIfTI-2)");
+  if (*swapped) size = swapped32(size);
   const Layout& layout = size == nifti1_size ? nifti1 : nifti2;
   if (bytes.size() < layout.size)
     fail(path, "truncated NIfTI-" + std::to_string(layout.version) + " header: " + std::to_string(bytes.size()) + " of " +
                    std::to_string(layout.size) + " bytes");
-  check_fields(path, Header_fields(bytes, swapped), layout, file_size, compressed);
+  check_fields(path, Header_fields(bytes, *swapped), layout, file_size, compressed);
 }
 
 }  // namespace dlap::volume_detail

@@ -91,10 +91,12 @@ Page_format page_format(TIFF* tif, const std::string& where) {
   return f;
 }
 
-/// The bytes read_page() holds for one page: the page and, when tiled, one tile.
-double page_buffer_bytes(TIFF* tif, const Page_format& f) {
-  const double page = double(f.width) * double(f.height) * double(f.bits / 8);
-  return page + (TIFFIsTiled(tif) ? double(TIFFTileSize64(tif)) : 0.0);
+/// The bytes read_page() holds for one page (the page and, when tiled, one tile), per voxel of
+/// a volume of `pages` such pages: the reader's buffers for check_volume_memory.
+double page_buffer_bytes_per_voxel(TIFF* tif, const Page_format& f, std::size_t pages) {
+  const double pixels = double(f.width) * double(f.height);
+  const double buffers = pixels * double(f.bits / 8) + (TIFFIsTiled(tif) ? double(TIFFTileSize64(tif)) : 0.0);
+  return buffers / (pixels * double(pages));
 }
 
 /// Every strip or tile of the current page lies inside the file, and an uncompressed page has
@@ -241,8 +243,7 @@ Binary_volume<> read_tiff(const std::string& path, const Voxel_selection& sel, I
   const std::array<int, 3> dims{checked_dimension(path, "image width", f.width),
                                 checked_dimension(path, "image length", f.height),
                                 checked_dimension(path, "number of pages", (long long)pages)};
-  // One page's buffers beside the volume: per voxel, a page's bytes over the page count.
-  check_volume_memory(path, dims, page_buffer_bytes(tif.get(), f) / (double(f.width) * double(f.height) * double(pages)), box);
+  check_volume_memory(path, dims, page_buffer_bytes_per_voxel(tif.get(), f, pages), box);
   Volume_builder builder(path, dims, sel, {}, box);
   builder.set_box_reading("by page (only the box's pages)");
   std::vector<unsigned char> page;
@@ -286,7 +287,7 @@ Binary_volume<> read_tiff_stack(const std::vector<std::string>& slices, const Vo
       const std::array<int, 3> dims{checked_dimension(first, "image width", f.width),
                                     checked_dimension(first, "image length", f.height),
                                     checked_dimension(first, "number of slices", (long long)slices.size())};
-      check_volume_memory(first, dims, page_buffer_bytes(tif.get(), f) / (double(f.width) * double(f.height) * double(slices.size())), box);
+      check_volume_memory(first, dims, page_buffer_bytes_per_voxel(tif.get(), f, slices.size()), box);
       builder = std::make_unique<Volume_builder>(first, dims, sel, Axis_map{}, box);
       builder->set_box_reading("by slice (only the box's slices)");
     } else if (!(fk == f)) {

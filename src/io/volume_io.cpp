@@ -200,71 +200,14 @@ double native_word(const unsigned char* p) {
   return double(v);
 }
 
-// ImageIO reads a 4-byte magic number without checking that it got 4 bytes (an uninitialised
-// read on shorter files): those are refused first, gzip files by their decompressed content.
-void check_imageio_magic(const std::string& path) {
-  gzFile file = ::gzopen(path.c_str(), "rb");  // reads plain files as they are
-  if (!file) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
-  char magic[4];
-  const int got = ::gzread(file, magic, sizeof magic);
-  int status = Z_OK;
-  const std::string reason = ::gzerror(file, &status);
-  ::gzclose(file);
-  if (got < int(sizeof magic))
-    fail(path, status != Z_OK ? "unreadable or corrupt gzip data (" + reason + ")" : "too short to be an image");
-}
-
-// An Analyze 7.5 header (ImageIO takes any file that starts with sizeof_hdr = 348 for one,
-// whatever its name): ImageIO reads the 348 bytes without checking that the file holds them,
-// copies its text fields with strlen (a field without a NUL byte runs past the header) into
-// buffers it sizes for two digits of `orient`, and opens the .img by itself.
-void check_analyze_header(const std::string& path) {
-  const bool gz = has_suffix_nocase(path, ".hdr.gz");
-  const bool named = gz || has_suffix_nocase(path, ".hdr");
-  const std::string header = leading_bytes(path, 348);
-  std::uint32_t size = 0;
-  if (header.size() >= 4) std::memcpy(&size, header.data(), 4);
-  const std::uint32_t swapped_size = (size >> 24) | ((size >> 8) & 0xff00u) | ((size << 8) & 0xff0000u) | (size << 24);
-  if (size != 348 && swapped_size != 348) {
-    if (named) fail(path, "not an Analyze header: sizeof_hdr is " + std::to_string(std::int32_t(size)) + " (348 expected)");
-    return;  // another format of ImageIO's
-  }
-  if (header.size() < 348)
-    fail(path, "truncated Analyze header: " + std::to_string(header.size()) + " of its 348 bytes");
-  const bool swapped = size != 348;
-  auto short_at = [&](std::size_t at) {
-    unsigned char b[2] = {static_cast<unsigned char>(header[at]), static_cast<unsigned char>(header[at + 1])};
-    if (swapped) std::swap(b[0], b[1]);
-    std::int16_t v;
-    std::memcpy(&v, b, 2);
-    return v;
-  };
-  for (int i = 1; i <= 3; ++i)
-    if (short_at(40 + 2 * std::size_t(i)) < 1)
-      fail(path, "Analyze header: dim[" + std::to_string(i) + "] = " + std::to_string(short_at(40 + 2 * std::size_t(i))) +
-                     " (a dimension must be positive)");
-  const int orient = static_cast<signed char>(header[252]);
-  if (orient < -9 || orient > 99)
-    fail(path, "Analyze header: orient = " + std::to_string(orient) + " (the orientation code is 0 to 5)");
-  const std::pair<const char*, std::size_t> texts[] = {{"descrip", 148}, {"originator", 253}, {"generated", 263},
-                                                       {"scannum", 273}, {"patient_id", 283}, {"exp_date", 293},
-                                                       {"exp_time", 303}};
-  for (const auto& [name, at] : texts)
-    if (header.find('\0', at) == std::string::npos)
-      fail(path, std::string("Analyze header: the text field ") + name + " has no end (no NUL byte before the header's end)");
-  if (!named) return;
-  const std::string stem = path.substr(0, path.size() - (gz ? 7 : 4));
-  for (const char* data : {".img", ".img.gz"}) {
-    std::error_code ec;
-    if (std::filesystem::exists(stem + data, ec)) check_data_file(path, stem + data);
-  }
-}
-
 Binary_volume<> read_with_imageio(const std::string& path, const Voxel_selection& sel, Image_info* info,
                                   const std::optional<Voxel_box>& box) {
   regular_file_size(path);
-  check_imageio_magic(path);
-  check_analyze_header(path);
+  // ImageIO reads a 4-byte magic number without checking that it got 4 bytes (an uninitialised
+  // read on shorter files): those are refused first, gzip files by their decompressed content.
+  const std::string head = leading_bytes(path, analyze_header_size);
+  if (head.size() < 4) fail(path, "too short to be an image");
+  check_analyze_header(path, head);
   std::lock_guard<std::mutex> lock(imageio_mutex);
   int error = ImageIO_NO_ERROR;
   std::unique_ptr<_image, void (*)(_image*)> im(nullptr, [](_image* p) { ::_freeImage(p); });
@@ -376,10 +319,8 @@ std::vector<std::string> voxel_image_files(const std::string& path) {
       files.insert(files.end(), scan.data_files.begin(), scan.data_files.end());
     } else if (has_suffix_nocase(path, ".mha") || has_suffix_nocase(path, ".mhd")) {
       if (std::string data = metaimage_data_file(path); !data.empty()) files.push_back(data);
-    } else if (has_suffix_nocase(path, ".hdr") || has_suffix_nocase(path, ".hdr.gz")) {
-      const std::string stem = path.substr(0, path.size() - (has_suffix_nocase(path, ".gz") ? 7 : 4));
-      files.push_back(stem + ".img");
-      files.push_back(stem + ".img.gz");
+    } else {
+      for (const std::string& image : analyze_image_files(path)) files.push_back(image);
     }
   } catch (const Input_error&) {
   }

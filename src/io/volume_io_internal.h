@@ -257,6 +257,19 @@ bool has_suffix_nocase(const std::string& s, const std::string& suffix);
 /// than the memory limit (Resource_error).
 void check_nifti_header(const std::string& path, std::uintmax_t file_size);
 
+/// The size of an Analyze 7.5 header (and of NIfTI-1's, which extends it).
+constexpr std::size_t analyze_header_size = 348;
+/// Refuses, given the first analyze_header_size bytes `head` of a file ImageIO will read, an
+/// Analyze header ImageIO must not be given (nifti_header.cpp): ImageIO takes any file whose
+/// sizeof_hdr is 348 for one, whatever its name, reads the 348 bytes without checking that the
+/// file holds them, sprintf()s `orient` into room for two characters and strlen()s text fields
+/// that need not end in the header. A .hdr name must hold such a header, and its .img beside it
+/// (when there) must be a regular file.
+void check_analyze_header(const std::string& path, const std::string& head);
+/// The image files ImageIO opens beside an Analyze header FILE.hdr (or FILE.hdr.gz):
+/// FILE.img and FILE.img.gz; none for another name.
+std::vector<std::string> analyze_image_files(const std::string& path);
+
 /// What a NRRD header holds that must be known before teem reads it (nrrd_header.cpp).
 struct Nrrd_header_scan {
   std::vector<std::string> data_files;  // detached data, resolved against the header's folder

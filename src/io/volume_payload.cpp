@@ -64,7 +64,7 @@ std::string leading_bytes(const std::string& path, std::size_t n) {
   int status = Z_OK;
   const std::string reason = ::gzerror(file, &status);
   ::gzclose(file);
-  if (got < 0 || (status != Z_OK && status != Z_BUF_ERROR))
+  if (got < 0 || status != Z_OK)  // Z_BUF_ERROR: the stream is cut before the bytes asked for
     fail(path, "unreadable or corrupt gzip data (" + reason + ")");
   bytes.resize(std::size_t(got));
   return bytes;
