@@ -20,6 +20,7 @@
 #include "dlap/support/resources.h"
 #include "dlap/support/scale_rules.h"
 #include "dlap/volume/bricks.h"
+#include "dlap/estimation/local_scales.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
 #include "processes.h"
@@ -145,6 +146,12 @@ struct Curvature_command {
     return kernel_coherence == "on";
   }
 
+  // The estimators that read balls take each surfel's local length (--length-scale auto), and
+  // their II normals with them; lh, jet and rloc keep one L.
+  bool at_local_scales() const {
+    return normals == "ii" && local_scales(input) && (estimator == "cnc" || estimator == "icnc" || estimator == "ii");
+  }
+
   std::string output_comment(const Loaded_input& in) const { return "dlap curvature (" + estimator + "): " + in.description; }
 
   nlohmann::json start_summary(const Loaded_input& in, double h, std::size_t n) const {
@@ -166,7 +173,17 @@ struct Curvature_command {
     Estimate e;
     // The normals orient every estimator (and give μ for lh); II normals come with Ĥ_II at
     // their radius (K = 1.5 by default; the ii estimator's own default is K = 2).
-    if (normals == "ii") {
+    if (at_local_scales()) {
+      // Local scales: the normals and Ĥ_II at each surfel's own ball.
+      Named_parameters ii = parameters::length_scale(*parameters.length_scale).normal_repair(normal_repair == "on");
+      if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
+      std::vector<double> ii_values;
+      estimate_normals_at_local_scales(surface, ii.callback(progress.percent("II normals")), 1, &ii_values);
+      auto ii_map = mesh.add_property_map<Face_index, double>(ii_mean_curvature_property).first;
+      for (std::size_t i = 0; i < ii_values.size(); ++i) ii_map[Digital_surface::face(i)] = ii_values[i];
+      e.report["ii_radius"] = surface.normals_info().radius;
+      add_normal_repair_properties(surface);
+    } else if (normals == "ii") {
       Named_parameters ii = parameters::length_scale(*parameters.length_scale).normal_repair(normal_repair == "on");
       if (parameters.radius_k) ii = ii.radius_k(*parameters.radius_k);
       auto ii_normals = mesh.add_property_map<Face_index, Vector_3>("f:ii_normal").first;
@@ -277,11 +294,16 @@ struct Curvature_command {
   }
 
   // The layers a slab reads beyond those it owns: the reach of every estimate of an owned
-  // surfel (normals' radius, then the estimator's radius or L_h's reach) in voxels, + 2.
+  // surfel (normals' radius, then the estimator's radius or L_h's reach) in voxels, + 2. At
+  // local scales a normal reads the normals at L within the neighbourhood of its ρ first.
   int slab_halo(const Mean_curvature_parameters& p, double h) const {
     const double L = *p.length_scale;
-    const double normal_radius =
-        normals == "ii" ? scaled_radius(p.radius_k.value_or(Scale_rule_defaults::ii_normal_radius_k), h, L) : 0.0;
+    const double ii_radius = scaled_radius(p.radius_k.value_or(Scale_rule_defaults::ii_normal_radius_k), h, L);
+    const double rho_neighbourhood = std::min(scaled_radius(Scale_rule_defaults::radius_k, h, L),
+                                              Scale_rule_defaults::curvature_radius_neighbourhood_steps * h);
+    const double normal_radius = normals != "ii"            ? 0.0
+                                 : at_local_scales()   ? 2 * ii_radius + rho_neighbourhood
+                                                       : ii_radius;
     double reach = normal_radius, t = 0;
     if (estimator == "lh") {
       Named_parameters np = parameters::length_scale(L);

@@ -7,6 +7,7 @@
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/io/mesh_output.h"
+#include "dlap/estimation/local_scales.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "inputs.h"
 #include "reports.h"
@@ -57,7 +58,16 @@ struct Normals_command {
     auto estimated = mesh.add_property_map<Face_index, Vector_3>("f:estimated_normal").first;
     Normals_info info{estimator, 0.0, 0, 0.0, 0};
     II_summary ii;
-    if (estimator == "ii") {
+    const bool local = estimator == "ii" && kernel == "centroid" && local_scales(input) && !radius.text;
+    if (local) {
+      // The normals at local scales go straight into the surface, Ĥ_II at each surfel's ball.
+      std::vector<double> ii_values;
+      info = estimate_normals_at_local_scales(surface, np.callback(progress.percent("II normals")), 1, &ii_values);
+      for (std::size_t i = 0; i < ii_values.size(); ++i) ii_curvature[Digital_surface::face(i)] = ii_values[i];
+      summary["radius"] = info.radius;
+      summary["kernel"] = kernel;
+      summary["fallbacks"] = info.fallbacks;
+    } else if (estimator == "ii") {
       ii = estimate_ii_normals(surface, estimated, ii_curvature, np.callback(progress.percent("II normals")));
       info = ii_normals_info(ii);
       summary["radius"] = ii.radius;
@@ -84,10 +94,10 @@ struct Normals_command {
     }
     const double seconds = progress.seconds() - start;
     progress.step("estimated " + estimator + " normals in " + std::to_string(seconds) + " s");
-    surface.set_normals(estimated, info);
+    if (!local) surface.set_normals(estimated, info);
     mesh.remove_property_map(estimated);
     if (estimator == "ii") {
-      record_normal_repairs(surface, ii);
+      if (!local) record_normal_repairs(surface, ii);
       add_normal_repair_properties(surface);
     }
     const auto normals = surface.normal_map();

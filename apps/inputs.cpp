@@ -91,8 +91,10 @@ void add_input_options(CLI::App& command, Input_options& o) {
       ->check(CLI::IsMember({6, 18}))->group("Input");
   command.add_option("--length-scale", o.length_scale,
                      "L of the default radii R = k L^(2/3) h^(1/3) and times t = c L^(2-alpha) h^alpha: auto (3V/A of the "
-                     "voxel set, the radius for a ball), article (1: the article's rules in the input's units) or a "
-                     "length (NUMBER in the input's units, NUMBERvox in voxels)")
+                     "voxel set, the radius for a ball; dlap normals and the cnc, icnc and ii estimators with their II "
+                     "normals then use at each surfel the length min(L, rho) of its radius of curvature rho, measured "
+                     "on the normals: local scales), global (3V/A for the whole surface), article (1: the article's rules in the input's "
+                     "units) or a length (NUMBER in the input's units, NUMBERvox in voxels)")
       ->capture_default_str()->group("Parameters");
 }
 
@@ -158,8 +160,10 @@ void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& f, const std:
 }
 
 std::string length_scale_rule(const Input_options& o) {
-  return o.length_scale == "auto" || o.length_scale == "article" ? o.length_scale : "given";
+  return o.length_scale == "auto" || o.length_scale == "global" || o.length_scale == "article" ? o.length_scale : "given";
 }
+
+bool local_scales(const Input_options& o) { return length_scale_rule(o) == "auto"; }
 
 double chosen_length_scale(const Input_options& o, const Digital_surface& surface) {
   return chosen_length_scale(o, surface.length_scale(), surface.sampling_step());
@@ -167,7 +171,7 @@ double chosen_length_scale(const Input_options& o, const Digital_surface& surfac
 
 double chosen_length_scale(const Input_options& o, double measured, double h) {
   const std::string rule = length_scale_rule(o);
-  if (rule == "auto") return measured;
+  if (rule == "auto" || rule == "global") return measured;
   if (rule == "article") return 1.0;
   return *Length_flag{"--length-scale", 1, o.length_scale}.value(h);
 }

@@ -101,11 +101,13 @@ struct Heat_kernel_flags {
 void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& flags, const std::string& c_names,
                              const std::string& prefix, const std::string& group);
 
-/// How --length-scale chose L: "auto", "article" or "given".
+/// How --length-scale chose L: "auto", "global", "article" or "given".
 std::string length_scale_rule(const Input_options& options);
+/// True for --length-scale auto: dlap normals, and cnc, icnc and ii with their II normals, at local scales.
+bool local_scales(const Input_options& options);
 
 /// The L of the default radii and times (support/scale_rules.h) chosen by --length-scale:
-/// auto (the default): surface.length_scale() (3V/A, measured); article: 1 (the article's
+/// auto (the default) and global: surface.length_scale() (3V/A, measured); article: 1 (the article's
 /// rules R = k h^(1/3), t = c h^alpha in the input's units); else a length (NUMBER or NUMBERvox).
 double chosen_length_scale(const Input_options& options, const Digital_surface& surface);
 /// chosen_length_scale with the measured 3V/A given (`measured`, at grid step h): for a

@@ -161,7 +161,7 @@ def own_normals(s):
     return trivial
 
 
-def scans(paths, repair):
+def scans(paths, repair, local):
     """For each file: n̂ · n_s < 0, the repairs, and the per-face correlations of the estimators."""
     pairs = [("cnc", "icnc"), ("lh", "icnc"), ("lh-sheet", "icnc"), ("ii", "icnc")]
     print("| input | surfels | n̂·n_s < 0 | repairs: smaller ball / oriented / trivial | cnc zeros | icnc zeros | "
@@ -171,7 +171,7 @@ def scans(paths, repair):
         s = dlap.DigitalSurface.from_file(path)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            n = s.normals("ii", normal_repair=repair)
+            n = s.normals("ii", normal_repair=repair, local_scales=local)
             info = s.normals_info
             values, reports = {}, {}
             for e in ("cnc", "icnc", "lh", "ii"):
@@ -191,10 +191,11 @@ def main():
     p.add_argument("--phantoms", default=",".join(PHANTOMS))
     p.add_argument("--estimators", default="lh,lh-sheet,ii,cnc,icnc,jet")
     p.add_argument("--normal-repair", default="on", choices=["on", "off"], help="off: the II normals as before the repair")
+    p.add_argument("--local-scales", default="on", choices=["on", "off"], help="off: one length L for the whole surface")
     p.add_argument("--scans", nargs="*", help="image or mesh files: correlations between estimators instead of phantoms")
     a = p.parse_args()
     if a.scans:
-        return scans(a.scans, a.normal_repair == "on")
+        return scans(a.scans, a.normal_repair == "on", a.local_scales == "on")
     estimators = a.estimators.split(",")
     print("| phantom | surfels | sheet | H (1/voxel) | n̂·n_s < 0 | inward | repairs: smaller ball / oriented / trivial | "
           + " | ".join(estimators) + " |")
@@ -205,7 +206,7 @@ def main():
         start = time.time()
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            n = s.normals("ii", normal_repair=a.normal_repair == "on")
+            n = s.normals("ii", normal_repair=a.normal_repair == "on", local_scales=a.local_scales == "on")
         info = s.normals_info
         repairs = f"{info['repaired']} / {info['oriented_by_trivial']} / {info['fallbacks']}"
         surfels = s.surfels

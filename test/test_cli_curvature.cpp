@@ -27,6 +27,36 @@ using dlap_test::json;
 // #17's check on the command line: a ball of radius 10 digitized with 0.5 x 0.5 x 1 voxels,
 // the estimators at their defaults, on the anisotropic lattice itself (no resampling). jet and
 // rloc are further off per surfel, with cubes too (test_anisotropic_voxels).
+// Local scales on the command line: the Goursat surface at h = 0.3125 (its necks' radius of
+// curvature about 2.4, L = 11.5): icnc's balls follow ρ and its error against the analytic H
+// falls (35 % → 26 %, doc/benchmarks.md); the ℓ distribution is reported; `--length-scale
+// global` and lh keep one L; the PLY keeps Ĥ_II at each surfel's ball.
+TEST(CliCurvature, LocalScalesFollowTheCurvatureRadius) {
+  const std::string goursat = "curvature --shape goursat --h 0.3125 ";
+  const nlohmann::json local = json(goursat + "--estimator icnc");
+  const nlohmann::json one = json(goursat + "--estimator icnc --length-scale global");
+  ASSERT_TRUE(local.contains("local_length_scales"));
+  const nlohmann::json& ell = local["local_length_scales"];
+  const double L = local["length_scale"].get<double>(), h = 0.3125;
+  EXPECT_EQ(local["length_scale_rule"], "auto");
+  EXPECT_EQ(one["length_scale_rule"], "global");
+  EXPECT_EQ(one["length_scale"].get<double>(), L);
+  EXPECT_FALSE(one.contains("local_length_scales"));
+  EXPECT_EQ(ell["largest"].get<double>(), L);
+  EXPECT_LT(ell["least"].get<double>(), 0.5 * L);
+  EXPECT_NEAR(ell["least_voxels"].get<double>() * h, ell["least"].get<double>(), 1e-12);
+  EXPECT_GT(ell["reduced_surfels"].get<std::size_t>(), local["surfels"].get<std::size_t>() / 3);
+  EXPECT_LT(local["least_radius"].get<double>(), local["radius"].get<double>());
+  EXPECT_LT(local["relative_mean_error"].get<double>(), 0.85 * one["relative_mean_error"].get<double>());
+  EXPECT_FALSE(json(goursat + "--estimator lh --kernel-coherence off").contains("local_length_scales"));
+  const std::string dir = ::testing::TempDir();
+  const nlohmann::json normals = json("normals --shape goursat --h 0.3125 -o " + dir + "/local_normals.ply");
+  EXPECT_EQ(normals["local_length_scales"]["reduced_surfels"], ell["reduced_surfels"]);
+  std::ifstream ply(dir + "/local_normals.ply", std::ios::binary);
+  const std::string header((std::istreambuf_iterator<char>(ply)), std::istreambuf_iterator<char>());
+  EXPECT_NE(header.find("property double ii_mean_curvature"), std::string::npos);
+}
+
 TEST(CliCurvature, AnisotropicVoxelsOfAShape) {
   const std::string ball = "curvature --shape sphere --sphere-radius 10 --spacing 0.5,0.5,1 --estimator ";
   for (const char* e : {"lh", "ii", "cnc", "icnc"}) {

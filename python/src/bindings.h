@@ -37,7 +37,9 @@ struct Surface {
   std::string description;                      // e.g. "sphere", "image bunny-64.vol (vol)"
   std::string length_unit;                      // the file's unit ("mm", ...), empty when unknown
   std::optional<double> length_scale;           // L given (empty: the surface's own, 3V/A)
-  std::string length_scale_rule = "auto";       // auto, article or given
+  std::string length_scale_rule = "auto";       // auto (local scales), global, article or given
+  /// True when the II normals are estimated at local scales (the rule "auto").
+  bool local_scales() const { return length_scale_rule == "auto"; }
   mutable std::recursive_mutex mutex;           // see Surface_lock
   mutable std::atomic<int> locks_held{0};       // Surface_locks taken outside progress callbacks
 
@@ -51,8 +53,9 @@ struct Surface {
   /// ξ, the projection onto the true surface; empty for images.
   std::function<Eigen::Vector3d(const Eigen::Vector3d&)> projection() const;
   /// II normals with the defaults when no normals were estimated yet (every operator and
-  /// curvature estimator needs μ and orienting normals); `progress` as Python_progress.
-  void ensure_normals(const py::object& progress);
+  /// curvature estimator needs μ and orienting normals), at one L or, `local` (the estimators
+  /// that read balls, under the rule "auto"), at local scales; `progress` as Python_progress.
+  void ensure_normals(const py::object& progress, bool local = false);
 };
 
 /// How many Python progress callbacks run on this thread now (Python_progress::check).

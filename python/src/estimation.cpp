@@ -4,6 +4,7 @@
 
 #include "bindings.h"
 #include "dlap/estimation/mean_curvature_estimators.h"
+#include "dlap/estimation/local_scales.h"
 #include "dlap/estimation/normal_estimation.h"
 
 namespace dlap::python {
@@ -29,11 +30,17 @@ void warn_about(const Normals_info& info, std::size_t n) {
          ": the covariance had no clear smallest direction" + (info.estimator == "ii" ? "; normal_repairs() == 3)" : ")"));
   if (info.massless > 0)
     warn(std::to_string(info.massless) + " surfels have measure 0 (estimated normal orthogonal to the surfel's)");
+  if (info.smallest_local_length > 0)
+    warn(std::to_string(info.smallest_local_length) + of_n + " have a radius of curvature below " +
+         number_text(Scale_rule_defaults::local_length_smallest_steps) + " grid steps: their local length is held at " +
+         number_text(Scale_rule_defaults::local_length_smallest_steps) + " grid steps (local_length_scales())");
 }
 
 Normals_info estimate(Surface& s, const std::string& estimator, const std::optional<double>& radius,
                       const std::optional<double>& radius_k, const std::optional<int>& neighbors, const py::object& callback,
-                      const std::optional<bool>& repair = std::nullopt) {
+                      const std::optional<bool>& repair = std::nullopt, const std::optional<bool>& local_scales = std::nullopt) {
+  if (estimator != "ii" && local_scales) throw Input_error("local_scales applies to the ii normals");
+  if (local_scales.value_or(false) && radius) throw Input_error("local_scales chooses the radius per surfel: give radius_k, not radius");
   if (estimator != "ii" && estimator != "vcm" && radius_k) throw Input_error("radius_k applies to the ii and vcm normals");
   if (estimator != "ii" && repair) throw Input_error("normal_repair applies to the ii normals");
   if ((estimator == "trivial" || estimator == "true") && radius) throw Input_error("radius applies to the ii, vcm and jet normals");
@@ -62,7 +69,10 @@ Normals_info estimate(Surface& s, const std::string& estimator, const std::optio
       e = Normal_estimator::vcm;
     else
       throw Input_error("unknown normal estimator '" + estimator + "' (ii, trivial, jet, vcm, true)");
-    info = run_released(progress, [&] { return estimate_normals(s.surface, e, np); });
+    if (estimator == "ii" && !radius && local_scales.value_or(s.local_scales()))
+      info = run_released(progress, [&] { return estimate_normals_at_local_scales(s.surface, np); });
+    else
+      info = run_released(progress, [&] { return estimate_normals(s.surface, e, np); });
   }
   warn_about(info, s.surface.number_of_surfels());
   return info;
@@ -84,7 +94,7 @@ py::object mean_curvature(Surface& s, const std::string& estimator, const std::o
   if (estimator != "ii" && radius_k) throw Input_error("radius_k applies to the ii estimator");
   if ((estimator == "lh" || estimator == "ii") && radius) throw Input_error("radius applies to jet, rloc, cnc and icnc");
   check_mean_curvature_parameters(estimator, p);
-  s.ensure_normals(callback);
+  s.ensure_normals(callback, estimator == "cnc" || estimator == "icnc" || estimator == "ii");
   Surface_mesh& mesh = s.surface.mesh();
   auto H = mesh.add_property_map<Face_index, double>("dlap:python_mean_curvature", 0.0).first;
   Python_progress progress(callback);
@@ -126,21 +136,23 @@ py::object array_or_none(const std::vector<T>& values) {
 
 }  // namespace
 
-void Surface::ensure_normals(const py::object& progress) {
-  if (!surface.has_normals()) estimate(*this, "ii", {}, {}, {}, progress);
+void Surface::ensure_normals(const py::object& progress, bool local) {
+  if (!surface.has_normals()) estimate(*this, "ii", {}, {}, {}, progress, std::nullopt, local && local_scales());
 }
 
 void bind_estimation(py::module_& m, Surface_class& c) {
   c.def(
       "normals",
       [](Surface& s, const std::string& estimator, std::optional<double> radius, std::optional<double> radius_k,
-         std::optional<int> neighbors, const py::object& progress, std::optional<bool> normal_repair) {
+         std::optional<int> neighbors, const py::object& progress, std::optional<bool> normal_repair,
+         std::optional<bool> local_scales) {
         const Surface_lock lock(s);
-        estimate(s, estimator, radius, radius_k, neighbors, progress, normal_repair);
+        estimate(s, estimator, radius, radius_k, neighbors, progress, normal_repair, local_scales);
         return per_surfel_xyz(s.surface, s.surface.normal_map());
       },
       py::arg("estimator") = "ii", py::arg("radius") = py::none(), py::arg("radius_k") = py::none(),
-      py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), py::arg("normal_repair") = py::none(), R"doc(
+      py::arg("neighbors") = py::none(), py::arg("progress") = py::none(), py::arg("normal_repair") = py::none(),
+      py::arg("local_scales") = py::none(), R"doc(
 Estimates unit normals (n, 3), keeps them in the surface with the measures μ = a(s) |n̂ · n_s|
 that the operators use, and returns them.
 
@@ -152,6 +164,13 @@ normal_repair (ii, default True): where the ball of radius R holds more than the
 sheet (a part or a gap thinner than R: no clear smallest direction, or an orientation that
 disagrees with the surfel's side), estimate again with balls R/√2, R/2, ... down to 1.5 voxels;
 normal_repairs() and normal_radii() say, per surfel, what was done and with which ball.
+local_scales (ii; default True for the length-scale rule 'auto', without radius; the normals that
+mean_curvature('cnc'|'icnc'|'ii') estimates when none are set use them too, those of the operators
+and of lh, jet, rloc one L, as in the CLI): measures a
+radius of curvature ρ per surfel on the normals and estimates them again with each surfel's length
+ℓ = min(L, ρ) (rounded up to L 2^(-j/4), at least 2 voxels); the curvature estimators that follow
+(cnc, icnc, ii) use the balls of ℓ too. curvature_radii() and local_length_scales() give ρ and ℓ;
+normals_info the distribution of ℓ.
 Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and massless surfels.
 )doc");
   c.def(
@@ -172,6 +191,23 @@ Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and
       "Per surfel (n,), the radius of the ball its II normal came from (a length; 0 where it is the surfel's own "
       "normal); None when the current normals are not II normals.");
   c.def(
+      "curvature_radii",
+      [](Surface& s) -> py::object {
+        const Surface_lock lock(s);
+        if (!s.surface.curvature_radii()) return py::none();
+        return array_or_none(*s.surface.curvature_radii());
+      },
+      "Per surfel (n,), the radius of curvature ρ the current normals were estimated with (a length; inf where "
+      "flat); None unless normals(local_scales=True).");
+  c.def(
+      "local_length_scales",
+      [](Surface& s) {
+        const Surface_lock lock(s);
+        return array_or_none(local_length_scales(s.surface, s.with_length_scale(Named_parameters())));
+      },
+      "Per surfel (n,), the length ℓ of the radius rules (a length): min(L, ρ) in steps of 2^(1/4) with local "
+      "scales, the length scale L everywhere otherwise.");
+  c.def(
       "measures",
       [](Surface& s) {
         const Surface_lock lock(s);
@@ -191,6 +227,11 @@ Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and
         d["area"] = i.area, d["massless"] = i.massless;
         if (i.estimator == "ii")
           d["repaired"] = i.repaired, d["oriented_by_trivial"] = i.oriented_by_trivial, d["smallest_radius"] = i.smallest_radius;
+        if (i.local_scale_passes > 0) {
+          d["local_scale_passes"] = i.local_scale_passes, d["least_local_length"] = i.least_local_length;
+          d["median_local_length"] = i.median_local_length, d["largest_local_length"] = i.largest_local_length;
+          d["reduced_local_length"] = i.reduced_local_length, d["smallest_local_length"] = i.smallest_local_length;
+        }
         return d;
       },
       "What produced the current normals (estimator, radius, fallbacks, area = Σ μ, massless; for ii also repaired, "

@@ -66,13 +66,17 @@ Adjacency adjacency_of(int adjacency) {
   throw Input_error("adjacency must be 6 (6-connected inside, the default) or 18");
 }
 
-/// L of the default radii and times: "auto" (the surface's 3V/A), "article" (1: the article's
-/// rules in the input's units) or a length.
+/// L of the default radii and times: "auto" (the surface's 3V/A, with local scales), "global"
+/// (3V/A for the whole surface), "article" (1: the article's rules in the input's units) or a length.
 void choose_length_scale(Surface& s, const py::object& length_scale) {
   if (py::isinstance<py::str>(length_scale)) {
     const std::string rule = length_scale.cast<std::string>();
     if (rule == "auto") return;
-    if (rule != "article") throw Input_error("length_scale must be 'auto', 'article' or a length; got '" + rule + "'");
+    if (rule == "global") {
+      s.length_scale_rule = "global";
+      return;
+    }
+    if (rule != "article") throw Input_error("length_scale must be 'auto', 'global', 'article' or a length; got '" + rule + "'");
     s.length_scale = 1.0;
     s.length_scale_rule = "article";
     return;
@@ -334,8 +338,10 @@ nonzero labels of a uint8 image), or v in `labels` when given.
 spacing: voxel size (one number, or (sx, sy, sz) for anisotropic voxels), a length.
 origin: position of the centre of voxel [0, 0, 0].
 adjacency: 6 (6-connected inside, 18-connected outside; default) or 18.
-length_scale: L of the default radii and times: 'auto' (3V/A of the shape), 'article' (1, the
-article's rules in the input's units) or a length.
+length_scale: L of the default radii and times: 'auto' (3V/A of the shape; the II normals and the
+cnc, icnc and ii balls then use at each surfel min(L, ρ), ρ its radius of curvature: local scales),
+'global' (3V/A for the whole surface), 'article' (1, the article's rules in the input's units) or a
+length.
 )doc");
   c.def_static("from_shape",
                [](const std::string& name, const py::object& h, const std::vector<double>& params, const py::object& spacing,
@@ -445,7 +451,7 @@ orientation, seams). h: voxel size (default: the longest side of the box / 64).
   c.def_property_readonly("length_scale", &Surface::used_length_scale,
                           "L of the default radii and times (a length; 3V/A for 'auto').");
   c.def_property_readonly("length_scale_rule", [](const Surface& s) { return s.length_scale_rule; },
-                          "'auto', 'article' or 'given'.");
+                          "'auto', 'global', 'article' or 'given'.");
   c.def_property_readonly("digital_area", [](const Surface& s) { return s.surface.digital_area(); },
                           "Σ of the surfels' areas (a staircase area, larger than the true area).");
   c.def_property_readonly("description", [](const Surface& s) { return s.description; });

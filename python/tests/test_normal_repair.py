@@ -22,7 +22,8 @@ def flipped(s, n):
 
 def test_normals_across_a_thin_gap_are_repaired_and_said_so():
     volume, origin = ball_in_shell(2)
-    s = dlap.DigitalSurface(volume, spacing=1.0, origin=origin)
+    # One L: every unrepaired surfel keeps the ball of radius R (local scales would shrink some).
+    s = dlap.DigitalSurface(volume, spacing=1.0, origin=origin, length_scale="global")
     plain = s.normals("ii", normal_repair=False)
     assert flipped(s, plain) > 0.1 * len(s)  # the ball holds the facing sheet
     assert s.normals_info["repaired"] == 0

@@ -183,7 +183,9 @@ Report estimate_mean_curvature(const std::string& estimator, const Digital_surfa
   const Corrected_normal_field field =
       estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated;
   const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(surface, p));
-  return Report().set("radius", s.radius).set("degenerate_balls", s.degenerate).set("small_area_balls", s.small_area);
+  Report report = Report().set("radius", s.radius).set("degenerate_balls", s.degenerate).set("small_area_balls", s.small_area);
+  if (s.least_radius < s.radius) report.set("least_radius", s.least_radius);  // local scales
+  return report;
 }
 
 Mean_curvature_error mean_curvature_error(const Digital_surface& surface, const Implicit_shape& shape,

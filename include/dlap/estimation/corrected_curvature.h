@@ -76,7 +76,8 @@ enum class Corrected_normal_field {
 
 /// What estimate_corrected_mean_curvatures() did.
 struct Corrected_curvature_summary {
-  double radius = 0.0;          ///< R used
+  double radius = 0.0;          ///< R used (with local scales: R of L, the largest)
+  double least_radius = 0.0;    ///< the smallest ball's radius (R without local scales)
   std::size_t min_faces = 0;    ///< fewest faces with w_f > 0 in a ball
   std::size_t max_faces = 0;    ///< most faces with w_f > 0 in a ball
   std::size_t degenerate = 0;   ///< balls with μ0 <= 0 (normals opposite to the faces): Ĥ = 0
@@ -240,9 +241,16 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   const Surface_mesh& mesh = surface.mesh();
   internal::check_measure_input(mesh, "corrected curvature");
   Corrected_curvature_summary summary;
-  const double R = corrected_curvature_radius(surface.sampling_step(), with_length_scale_of(surface, np));
+  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const double h = surface.sampling_step();
+  const double R = corrected_curvature_radius(h, scaled);
   summary.radius = R;
   const std::size_t n = mesh.number_of_faces();
+  // Each surfel's ball: R, or that of its local length ℓ(s) (Named_parameters::curvature_radii).
+  std::vector<double> ball_radius(n, R);
+  if (has_local_radii(scaled))
+    for (std::size_t i = 0; i < n; ++i) ball_radius[i] = radius_or_rule_at(scaled, h, Scale_rule_defaults::radius_k, i);
+  summary.least_radius = *std::min_element(ball_radius.begin(), ball_radius.end());
   // Flat copies: the walk below touches each face many times.
   std::vector<double> m0(n), m1(n);
   std::vector<Eigen::Vector3d> centre(n);
@@ -272,7 +280,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   for (std::size_t f = 0; f < n; ++f)
     for (std::uint32_t k = first[f]; k < first[f + 1]; ++k)
       face_radius[f] = std::max(face_radius[f], (points[corner[k]] - centre[f]).norm());
-  auto weight = [&](const Eigen::Vector3d& p, std::size_t f) {
+  auto weight = [&](const Eigen::Vector3d& p, std::size_t f, double R) {
     const double d_centre = (centre[f] - p).norm();
     if (d_centre + face_radius[f] <= R) return 1.0;
     if (d_centre - face_radius[f] >= R) return 0.0;
@@ -290,7 +298,6 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   std::vector<double> result(n, 0.0);
   std::vector<std::uint32_t> faces_in(n, 0);
   std::vector<char> degenerate(n, 0);
-  const double small_area = corrected_curvature_small_area * M_PI * R * R;
   // Per thread: a visit stamp per face (no clearing between balls) and the walk's queue.
   struct Scratch {
     std::vector<std::uint32_t> stamp;
@@ -304,13 +311,14 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
     for (std::size_t s = begin; s < end; ++s) {
       if (++local.current == 0) std::fill(local.stamp.begin(), local.stamp.end(), 0), local.current = 1;
       const Eigen::Vector3d& p = centre[s];
+      const double r = ball_radius[s];
       double a = 0.0, b = 0.0;
       std::uint32_t count = 0;
       local.queue.assign(1, std::uint32_t(s));
       local.stamp[s] = local.current;
       for (std::size_t q = 0; q < local.queue.size(); ++q) {
         const std::size_t f = local.queue[q];
-        const double w = weight(p, f);
+        const double w = weight(p, f, r);
         if (w <= 0.0) continue;
         a += w * m0[f];
         b += w * m1[f];
@@ -324,7 +332,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
         }
       }
       faces_in[s] = count;
-      if (a >= small_area)
+      if (a >= corrected_curvature_small_area * M_PI * r * r)
         result[s] = b / (2.0 * a);
       else
         degenerate[s] = a > 0.0 ? 2 : 1;

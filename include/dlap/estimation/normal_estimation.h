@@ -29,6 +29,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <tuple>
@@ -455,6 +457,23 @@ void for_each_ii_covariance(const Digital_surface& surface, double R, const Name
   if (cancelled) throw Error(std::string(what) + " cancelled");
 }
 
+// The surfels of each II radius: all of them at R without local scales; with them (np carries
+// curvature radii), those of each radius k ℓ(s)^(2/3) h^(1/3), largest first. Throws
+// Input_error for a radius below h.
+inline std::vector<std::pair<double, std::vector<std::size_t>>> ii_radius_groups(const Named_parameters& np, double h,
+                                                                                 std::size_t n, double default_k, double R,
+                                                                                 const std::vector<char>* skip = nullptr) {
+  std::map<double, std::vector<std::size_t>, std::greater<double>> groups;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!skip || !(*skip)[i]) groups[has_local_radii(np) ? radius_or_rule_at(np, h, default_k, i) : R].push_back(i);
+  std::vector<std::pair<double, std::vector<std::size_t>>> result;
+  for (auto& [r, surfels] : groups) {
+    if (r < h) ii_radius(h, parameters::radius(r));  // the error of a ball below h
+    result.emplace_back(r, std::move(surfels));
+  }
+  return result;
+}
+
 // The radii of the repair below R: R / √2, R / 2, ... while above R_min, then R_min (none when
 // R <= R_min).
 inline std::vector<double> ii_repair_radii(double R, double R_min) {
@@ -473,26 +492,46 @@ inline std::vector<double> ii_repair_radii(double R, double R_min) {
 // turned towards n_s, or n_s where no ball had one.
 // Only the flagged surfels are visited again. No repair with II_kernel::dgtal (DGtal's
 // estimator, as it is) or with normal_repair(false).
+// `skip`, when given, marks surfels left as they are: not estimated, their normal (and Ĥ_II) not
+// written, their repair `none` and not counted (estimate_normals_at_local_scales re-estimates
+// only the surfels whose ball changed).
 template <bool brute_force, class NormalMap, class CurvatureMap>
-II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np) {
+II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, CurvatureMap* curvatures, const Named_parameters& np,
+                       const std::vector<char>* skip) {
   const double h = ii_length_unit(surface);
-  // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius.
-  const double R = ii_radius(h, with_length_scale_of(surface, np), Scale_rule_defaults::ii_normal_radius_k);
+  // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius. With
+  // local scales, R is that of L, the largest; each surfel's ball is that of its ℓ(s).
+  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const double R = ii_radius(h, scaled, Scale_rule_defaults::ii_normal_radius_k);
   const std::size_t n = surface.number_of_surfels();
   std::vector<II_estimate> estimates(n);
   II_summary summary;
   summary.radius = R;
   summary.repairs.assign(n, Normal_repair::none);
   summary.radii.assign(n, R);
-  for_each_ii_covariance<brute_force>(
-      surface, R, np, "integral invariant estimation",
-      [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
-        estimates[i] = ii_from_covariance(J, outward, count, s, h, R);
-      });
-  const double ball = 4.0 / 3.0 * M_PI * R * R * R;
-  for (const II_estimate& e : estimates) {
-    summary.min_ball_volume_fraction = std::min(summary.min_ball_volume_fraction, e.volume / ball);
-    summary.max_ball_volume_fraction = std::max(summary.max_ball_volume_fraction, e.volume / ball);
+  const auto groups = ii_radius_groups(scaled, h, n, Scale_rule_defaults::ii_normal_radius_k, R, skip);
+  std::size_t visited_before = 0, visits = 0;  // the progress of the groups, as one
+  for (const auto& group : groups) visits += group.second.size();
+  for (const auto& [r, surfels] : groups) {
+    const auto& report = np.callback_value();
+    const Named_parameters group_np =
+        report && *report ? np.callback([f = *report, before = double(visited_before), m = double(surfels.size()),
+                                         total = double(visits)](double x) { return f((before + x * m) / total); })
+                          : np;
+    visited_before += surfels.size();
+    for_each_ii_covariance<brute_force>(
+        surface, r, group_np, "integral invariant estimation",
+        [&, r = r](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
+          estimates[i] = ii_from_covariance(J, outward, count, s, h, r);
+          summary.radii[i] = r;
+        },
+        surfels.size() == n ? nullptr : &surfels);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (skip && (*skip)[i]) continue;
+    const double ball = 4.0 / 3.0 * M_PI * std::pow(summary.radii[i], 3);
+    summary.min_ball_volume_fraction = std::min(summary.min_ball_volume_fraction, estimates[i].volume / ball);
+    summary.max_ball_volume_fraction = std::max(summary.max_ball_volume_fraction, estimates[i].volume / ball);
   }
   const bool repair = np.normal_repair_or(true) && np.ii_kernel_or(II_kernel::centroid) == II_kernel::centroid;
   summary.smallest_radius = repair ? std::min(R, Scale_rule_defaults::ii_smallest_radius_steps * h) : R;
@@ -506,24 +545,33 @@ II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, Curvat
   std::vector<II_estimate> clear;
   std::vector<double> clear_radius;
   for (std::size_t i = 0; i < n && repair; ++i)
-    if (!estimates[i].consistent) {
+    if (!estimates[i].consistent && !(skip && (*skip)[i])) {
       slots.push_back(flagged.size());
       flagged.push_back(i);
       clear.push_back(estimates[i]);
-      clear_radius.push_back(estimates[i].separated ? R : 0.0);
+      clear_radius.push_back(estimates[i].separated ? summary.radii[i] : 0.0);
     }
   for (const double r : ii_repair_radii(R, summary.smallest_radius)) {
     if (flagged.empty()) break;
-    for_each_ii_covariance<brute_force>(
-        surface, r, repair_np, "integral invariant estimation",
-        [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
-          estimates[i] = ii_from_covariance(J, outward, count, s, h, r);
-          summary.radii[i] = r;
-        },
-        &flagged);
+    // A surfel whose own ball (local scales) is already at most r waits for a smaller one.
+    std::vector<std::size_t> visited;
+    for (const std::size_t i : flagged)
+      if (summary.radii[i] > r) visited.push_back(i);
+    if (!visited.empty())
+      for_each_ii_covariance<brute_force>(
+          surface, r, repair_np, "integral invariant estimation",
+          [&](std::size_t i, const Surfel& s, const Eigen::Matrix3d& J, const Eigen::Vector3d& outward, double count) {
+            estimates[i] = ii_from_covariance(J, outward, count, s, h, r);
+            summary.radii[i] = r;
+          },
+          &visited);
     std::vector<std::size_t> still, still_slots;
     for (std::size_t k = 0; k < flagged.size(); ++k) {
       const std::size_t i = flagged[k], slot = slots[k];
+      if (summary.radii[i] > r) {  // not visited at r
+        still.push_back(i), still_slots.push_back(slot);
+        continue;
+      }
       if (estimates[i].consistent) {
         summary.repairs[i] = Normal_repair::smaller_ball;
         continue;
@@ -551,6 +599,7 @@ II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, Curvat
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
+    if (skip && (*skip)[i]) continue;
     const Face_index f = Digital_surface::face(i);
     const II_estimate& e = estimates[i];
     put(normals, f, Vector_3(e.normal[0], e.normal[1], e.normal[2]));
@@ -608,12 +657,12 @@ void estimate_true_normals(const Digital_surface& surface, const Shape& shape, N
 template <class NormalMap, class CurvatureMap>
 II_summary estimate_ii_normals(const Digital_surface& surface, NormalMap normals, CurvatureMap mean_curvatures,
                                const Named_parameters& np = {}) {
-  return internal::estimate_ii<false>(surface, normals, &mean_curvatures, np);
+  return internal::estimate_ii<false>(surface, normals, &mean_curvatures, np, nullptr);
 }
 /// The same without Ĥ_II.
 template <class NormalMap>
 II_summary estimate_ii_normals(const Digital_surface& surface, NormalMap normals, const Named_parameters& np = {}) {
-  return internal::estimate_ii<false>(surface, normals, static_cast<Digital_surface::Measure_map*>(nullptr), np);
+  return internal::estimate_ii<false>(surface, normals, static_cast<Digital_surface::Measure_map*>(nullptr), np, nullptr);
 }
 
 /// The same estimate by scanning every voxel of the ball's bounding cube: O((R/h)^3) per
@@ -621,7 +670,7 @@ II_summary estimate_ii_normals(const Digital_surface& surface, NormalMap normals
 template <class NormalMap, class CurvatureMap>
 II_summary estimate_ii_normals_brute_force(const Digital_surface& surface, NormalMap normals, CurvatureMap mean_curvatures,
                                            const Named_parameters& np = {}) {
-  return internal::estimate_ii<true>(surface, normals, &mean_curvatures, np);
+  return internal::estimate_ii<true>(surface, normals, &mean_curvatures, np, nullptr);
 }
 
 /// CGAL's jet_estimate_normals (degree 2) on the surfel centroids: the `neighbors` nearest

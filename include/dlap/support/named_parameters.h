@@ -25,7 +25,9 @@
 #include <CGAL/Named_function_parameters.h>
 
 #include <functional>
+#include <memory>
 #include <optional>
+#include <vector>
 
 namespace dlap {
 
@@ -70,6 +72,7 @@ struct Option_values {
   std::optional<int> neighbors;
   std::optional<bool> parallel;
   std::optional<std::function<bool(double)>> callback;
+  std::optional<std::shared_ptr<const std::vector<double>>> curvature_radii;
 };
 }  // namespace internal
 
@@ -132,6 +135,11 @@ class Named_parameters_t {
   DLAP_NAMED_PARAMETER(bool, parallel)
   /// Progress callback: called with the fraction done; returning false cancels.
   DLAP_NAMED_PARAMETER(std::function<bool(double)>, callback)
+  /// Radii of curvature ρ(s), one per surfel (surfel order, lengths; infinity where flat):
+  /// with them the radius rules use each surfel's local length ℓ(s) = local_length_scale(L,
+  /// ρ(s), h) instead of L (scale_rules.h). Default: the surface's own
+  /// (Digital_surface::curvature_radii(), set by estimate_normals_at_local_scales()), else none.
+  DLAP_NAMED_PARAMETER(std::shared_ptr<const std::vector<double>>, curvature_radii)
 
 #undef DLAP_NAMED_PARAMETER
 

@@ -34,6 +34,17 @@ struct Scale_rule_defaults {
   /// sees more than its own sheet (a part or a gap thinner than R) is estimated with balls
   /// R / √2, R / 2, ... down to this radius (estimate_ii_normals).
   static constexpr double ii_smallest_radius_steps = 1.5;
+  /// Local scales: ℓ(s) is at most this many radii of curvature ρ(s) (local_length_scale).
+  static constexpr double local_length_curvature_radii = 1.0;
+  /// Local scales: ℓ(s) takes the values L 2^(-j / steps), j = 0, 1, ... (a few radii, so that
+  /// the II balls are summed per radius; ratios to L, so that they scale with the input).
+  static constexpr int local_length_steps_per_octave = 4;
+  /// Local scales: the radius of the neighbourhood that measures ρ(s) is at most this many grid
+  /// steps (estimate_curvature_radii: its cost per surfel stays bounded on large shapes).
+  static constexpr double curvature_radius_neighbourhood_steps = 8.0;
+  /// Local scales: the smallest ℓ(s), in grid steps (its II normal ball is 1.5 × 2^(2/3) ≈ 2.4
+  /// steps, its corrected-curvature ball 1.6 steps).
+  static constexpr double local_length_smallest_steps = 2.0;
 };
 
 /// Throws Input_error unless `value` (named `what`) is a positive finite number.
@@ -63,6 +74,48 @@ inline double scaled_time(double c, double alpha, double h, double L) {
 template <class NamedParameters>
 double radius_or_rule(const NamedParameters& np, double h, double default_k) {
   return np.radius_value() ? *np.radius_value() : scaled_radius(np.radius_k_or(default_k), h, np.length_scale_or(1.0));
+}
+
+/// The local length ℓ of a surfel whose radius of curvature is ρ (a length; infinity where flat),
+/// on a grid of step h, for a shape of length L: L where a ρ >= L (a =
+/// Scale_rule_defaults::local_length_curvature_radii), else the smallest L 2^(-j/4) (j = 1,
+/// 2, ...) that is at least a ρ, and at least min(L, 2 h). Rounding up keeps the
+/// shapes whose radius is about L (a sphere, whose ρ is within 5 % of L) at L exactly. A ball or kernel of the rules at ℓ then stays within the surfel's curvature
+/// radius where L would not (small features of a large shape); elsewhere ℓ = L and the rules are
+/// those of the global L. ρ, L and h scale alike, so ℓ scales with the input.
+inline double local_length_scale(double L, double rho, double h) {
+  require_positive(h, "the grid step h");
+  require_positive(L, "the length scale L");
+  const double limit = Scale_rule_defaults::local_length_curvature_radii * rho;
+  if (!(limit < L)) return L;  // also ρ = infinity or NaN: no evidence of a smaller scale
+  const double steps = Scale_rule_defaults::local_length_steps_per_octave;
+  const double j = std::floor(steps * std::log2(L / limit) + 1e-9);
+  const double smallest = std::min(L, Scale_rule_defaults::local_length_smallest_steps * h);
+  return std::max(smallest, L * std::exp2(-j / steps));
+}
+
+/// The length of the rules at surfel i: local_length_scale(L, ρ(i), h) when `np` carries
+/// curvature radii, else L = length_scale (default 1).
+template <class NamedParameters>
+double length_scale_at(const NamedParameters& np, double h, std::size_t i) {
+  const double L = np.length_scale_or(1.0);
+  const auto& radii = np.curvature_radii_value();
+  if (!radii || !*radii) return L;
+  if (i >= (*radii)->size()) throw Input_error("curvature radii: one per surfel is needed");
+  return local_length_scale(L, (**radii)[i], h);
+}
+
+/// radius_or_rule() at surfel i: the absolute `radius` if set, else radius_k ℓ(i)^(2/3) h^(1/3).
+template <class NamedParameters>
+double radius_or_rule_at(const NamedParameters& np, double h, double default_k, std::size_t i) {
+  return np.radius_value() ? *np.radius_value() : scaled_radius(np.radius_k_or(default_k), h, length_scale_at(np, h, i));
+}
+
+/// True when the radius rules of `np` differ per surfel (curvature radii given, no absolute radius).
+template <class NamedParameters>
+bool has_local_radii(const NamedParameters& np) {
+  const auto& radii = np.curvature_radii_value();
+  return !np.radius_value() && radii && *radii;
 }
 
 /// The radius of L_R-LOC in the §6 comparisons, r = L^(2/3) h^(1/3) (L = 1: the article's

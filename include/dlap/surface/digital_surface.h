@@ -28,6 +28,7 @@
 #include <array>
 #include <cstdint>
 #include <future>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -515,6 +516,12 @@ struct Normals_info {
   std::size_t repaired = 0;     ///< II: surfels whose normal came from a ball smaller than `radius`
   std::size_t oriented_by_trivial = 0;  ///< II: surfels whose normal no ball oriented clearly, turned towards n_s
   double smallest_radius = 0.0;  ///< II: the smallest ball the repair may use (a length)
+  std::size_t local_scale_passes = 0;  ///< local scales: passes of ρ(s) and the normals (0: one L for the surface)
+  double least_local_length = 0.0;     ///< local scales: the smallest ℓ(s) (a length)
+  double median_local_length = 0.0;    ///< local scales: the median ℓ(s) (a length)
+  double largest_local_length = 0.0;   ///< local scales: the largest ℓ(s) (a length)
+  std::size_t reduced_local_length = 0;  ///< local scales: surfels with ℓ(s) < L
+  std::size_t smallest_local_length = 0;  ///< local scales: surfels at the smallest ℓ allowed (2 grid steps)
 };
 
 class Digital_surface;
@@ -660,6 +667,19 @@ class Digital_surface {
     normal_radii_ = std::move(radii);
   }
 
+  /// The radii of curvature ρ(s) that the current normals were estimated with (surfel order,
+  /// lengths; infinity where flat): set by estimate_normals_at_local_scales(), null otherwise.
+  /// Every radius rule that runs on this surface then uses the local length ℓ(s) of each surfel
+  /// (with_length_scale_of, scale_rules.h's local_length_scale).
+  const std::shared_ptr<const std::vector<double>>& curvature_radii() const { return curvature_radii_; }
+  /// Records the radii of curvature of the current normals (curvature_radii()); set_normals()
+  /// clears them.
+  void set_curvature_radii(std::shared_ptr<const std::vector<double>> radii) {
+    if (radii && radii->size() != number_of_surfels())
+      throw Input_error("set_curvature_radii: one radius per surfel is needed");
+    curvature_radii_ = std::move(radii);
+  }
+
   /// Sets the normals n̂ from any readable Face_index -> Vector_3 map (unit, outward) and
   /// computes the measures μ(s) = h^2 |n̂(s) · n_s| (METHOD §3). `info.area` and
   /// `info.massless` are filled in.
@@ -667,6 +687,7 @@ class Digital_surface {
   void set_normals(const NormalMap& normals, Normals_info info) {
     normal_repairs_.clear();
     normal_radii_.clear();
+    curvature_radii_.reset();
     Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
     for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
@@ -709,14 +730,17 @@ class Digital_surface {
   Normals_info normals_info_;
   std::vector<std::uint8_t> normal_repairs_;
   std::vector<double> normal_radii_;
+  std::shared_ptr<const std::vector<double>> curvature_radii_;
   bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
 
-/// `np` with length_scale set to surface.length_scale() when it is not set: the default L of
-/// every algorithm that runs on a digital surface.
+/// `np` with length_scale set to surface.length_scale() when it is not set, and with the
+/// surface's curvature radii (local scales) when it has some and `np` none: the default L and
+/// ℓ(s) of every algorithm that runs on a digital surface.
 template <class NP>
 NP with_length_scale_of(const Digital_surface& surface, const NP& np) {
-  return np.length_scale_value() ? np : np.length_scale(surface.length_scale());
+  const NP scaled = np.length_scale_value() ? np : np.length_scale(surface.length_scale());
+  return np.curvature_radii_value() || !surface.curvature_radii() ? scaled : scaled.curvature_radii(surface.curvature_radii());
 }
 
 template <class NormalMap, class MeasureMap>

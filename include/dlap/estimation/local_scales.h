@@ -1,0 +1,59 @@
+/// \file
+/// Local scales: a radius of curvature per surfel, measured on the surface's normals, and the II
+/// normals estimated at each surfel's own length ℓ(s) instead of one L for the whole shape.
+///
+/// The rules R = k L^(2/3) h^(1/3) of scale_rules.h take one length L = 3V/A. A large shape
+/// with small features (the Goursat surface's necks, a scan's ridges) then gets balls wider
+/// than its curvature radius there, and the normals, hence every estimator that reads them, are
+/// smoothed across the feature. estimate_normals_at_local_scales() measures the radius of
+/// curvature ρ(s) of the normals, re-estimates the normals with ℓ(s) = local_length_scale(L,
+/// ρ(s), h), and keeps ρ in the surface (Digital_surface::curvature_radii()): the estimators
+/// that follow (cnc, icnc, ii) then use the balls of ℓ(s) too.
+///
+/// The thickness of a part does not enter ℓ: cnc's and icnc's balls follow the surface (a
+/// facing sheet is never reached), and the II normals' repair already shrinks a ball that sees
+/// it; shrinking a ball to the thickness of a 3-voxel shell makes cnc worse and does not rescue
+/// ii or jet (doc/benchmarks.md, "Local scales").
+#ifndef DLAP_LOCAL_SCALES_H
+#define DLAP_LOCAL_SCALES_H
+
+#include <vector>
+
+#include "dlap/surface/digital_surface.h"
+#include "dlap/support/named_parameters.h"
+
+namespace dlap {
+
+/// The radius of curvature ρ̂(s) = 1 / κ̂(s) of every surfel (surfel order, lengths), from the
+/// surface's normals n̂ (estimate_normals() first):
+///
+///     κ̂(s)² = Σ_p |n̂(p) - n̂(s)|² / Σ_p |P_s (ṗ - ṡ)|²,
+///
+/// over the surfels p reached from s along the surface (faces sharing an edge) with ṗ within
+/// r(s) of ṡ, P_s the projection orthogonal to n̂(s), and r(s) the corrected-curvature radius
+/// L(s)^(2/3) h^(1/3) at the length the named parameters give s (length_scale_at: ℓ(s) when
+/// they carry curvature_radii, else L, the surface's by default), at most 8 grid steps
+/// (Scale_rule_defaults::curvature_radius_neighbourhood_steps). On a smooth surface κ̂² is
+/// (κ1² + κ2²) / 2 to first order: 1/r on a sphere of radius r. Infinity where the normals do
+/// not vary (a plane) or fewer than 3 surfels are reached. Parallel (parallel = true).
+std::vector<double> estimate_curvature_radii(const Digital_surface& surface, const Named_parameters& np = {});
+
+/// II normals at local scales: the II normals at L (estimate_normals()), then, `passes` times
+/// (default 1), ρ̂(s) from the current normals (the smaller of it and the previous pass's) and
+/// the II normals again with the ball of ℓ(s) = local_length_scale(L, ρ̂(s), h) at the surfels
+/// whose ℓ changed (with the repair of estimate_ii_normals); a pass that changes no ℓ ends them. Stores the normals, their measures and ρ̂ in the
+/// surface (Digital_surface::curvature_radii()); the returned Normals_info (also
+/// surface.normals_info()) gives the passes and the distribution of ℓ. Named parameters as
+/// estimate_ii_normals (an absolute radius is refused: it leaves nothing to choose per surfel).
+/// `ii_mean_curvatures`, when given, receives Ĥ_II of each surfel's final ball (surfel order).
+Normals_info estimate_normals_at_local_scales(Digital_surface& surface, const Named_parameters& np = {},
+                                              std::size_t passes = 1, std::vector<double>* ii_mean_curvatures = nullptr);
+
+/// ℓ(s) of every surfel (surfel order, lengths): local_length_scale(L, ρ(s), h) with the
+/// surface's curvature radii and L = length_scale (default the surface's), L everywhere when the
+/// surface has none.
+std::vector<double> local_length_scales(const Digital_surface& surface, const Named_parameters& np = {});
+
+}  // namespace dlap
+
+#endif

@@ -1,0 +1,48 @@
+"""Local scales from Python: the default rule, its record, the global rule, the errors."""
+import numpy as np
+import pytest
+
+import dlap
+
+
+def test_the_default_normals_use_local_scales_and_say_so():
+    s = dlap.DigitalSurface.from_shape("goursat", h=0.3125)
+    assert s.length_scale_rule == "auto"
+    s.normals()
+    info = s.normals_info
+    L = s.length_scale
+    ell, rho = s.local_length_scales(), s.curvature_radii()
+    assert info["local_scale_passes"] == 1
+    assert ell.shape == rho.shape == (len(s),)
+    assert info["reduced_local_length"] == int(np.sum(ell < L)) > len(s) // 3
+    assert info["least_local_length"] == ell.min() and info["largest_local_length"] == ell.max() == L
+    # ℓ is L 2^(-j/4), the smallest such length at least ρ (and at least 2 voxels).
+    j = np.rint(-4 * np.log2(ell / L))
+    np.testing.assert_allclose(ell, L * 2.0 ** (-j / 4), rtol=1e-12)
+    reduced = ell < L
+    assert np.all(ell[reduced] >= np.maximum(rho[reduced], 2 * s.h) * (1 - 1e-12))
+    assert np.all(ell[reduced] * 2 ** -0.25 < np.maximum(rho[reduced], 2 * s.h))
+
+
+def test_the_global_rule_keeps_one_length():
+    local = dlap.DigitalSurface.from_shape("goursat", h=0.3125)
+    one = dlap.DigitalSurface.from_shape("goursat", h=0.3125, length_scale="global")
+    assert one.length_scale_rule == "global" and one.length_scale == local.length_scale
+    one.normals()
+    assert "local_scale_passes" not in one.normals_info
+    assert one.curvature_radii() is None
+    np.testing.assert_array_equal(one.local_length_scales(), np.full(len(one), one.length_scale))
+    # The local balls change icnc on this shape; asked for explicitly, local scales give the default.
+    assert not np.array_equal(one.mean_curvature("icnc"), local.mean_curvature("icnc"))
+    one.normals(local_scales=True)
+    np.testing.assert_array_equal(one.mean_curvature("icnc"), local.mean_curvature("icnc"))
+
+
+def test_local_scales_refuse_what_they_cannot_use():
+    s = dlap.DigitalSurface.from_shape("sphere", h=0.125)
+    with pytest.raises(ValueError, match="local_scales applies to the ii normals"):
+        s.normals("jet", local_scales=True)
+    with pytest.raises(ValueError, match="give radius_k, not radius"):
+        s.normals("ii", radius=0.3, local_scales=True)
+    with pytest.raises(ValueError, match="'auto', 'global', 'article' or a length"):
+        dlap.DigitalSurface.from_shape("sphere", h=0.125, length_scale="local")
