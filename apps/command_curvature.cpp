@@ -147,9 +147,10 @@ struct Curvature_command {
   }
 
   // The estimators that read balls take each surfel's local length (--length-scale auto), and
-  // their II normals with them; lh, jet and rloc keep one L.
+  // their II normals with them; lh and rloc keep one L.
   bool at_local_scales() const {
-    return normals == "ii" && local_scales(input) && (estimator == "cnc" || estimator == "icnc" || estimator == "ii");
+    return normals == "ii" && local_scales(input) &&
+           (estimator == "cnc" || estimator == "icnc" || estimator == "ii" || estimator == "jet");
   }
 
   std::string output_comment(const Loaded_input& in) const { return "dlap curvature (" + estimator + "): " + in.description; }

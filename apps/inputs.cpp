@@ -91,7 +91,7 @@ void add_input_options(CLI::App& command, Input_options& o) {
       ->check(CLI::IsMember({6, 18}))->group("Input");
   command.add_option("--length-scale", o.length_scale,
                      "L of the default radii R = k L^(2/3) h^(1/3) and times t = c L^(2-alpha) h^alpha: auto (3V/A of the "
-                     "voxel set, the radius for a ball; dlap normals and the cnc, icnc and ii estimators with their II "
+                     "voxel set, the radius for a ball; dlap normals and the cnc, icnc, ii and jet estimators with their II "
                      "normals then use at each surfel the length min(L, rho) of its radius of curvature rho, measured "
                      "on the normals: local scales), global (3V/A for the whole surface), article (1: the article's rules in the input's "
                      "units) or a length (NUMBER in the input's units, NUMBERvox in voxels)")

@@ -103,7 +103,7 @@ void add_heat_kernel_options(CLI::App& command, Heat_kernel_flags& flags, const 
 
 /// How --length-scale chose L: "auto", "global", "article" or "given".
 std::string length_scale_rule(const Input_options& options);
-/// True for --length-scale auto: dlap normals, and cnc, icnc and ii with their II normals, at local scales.
+/// True for --length-scale auto: dlap normals, and cnc, icnc, ii and jet with their II normals, at local scales.
 bool local_scales(const Input_options& options);
 
 /// The L of the default radii and times (support/scale_rules.h) chosen by --length-scale:

@@ -144,8 +144,8 @@ TEST(LocalScaleNormals, LeaveASphereAtItsOneLength) {
 
 // The Goursat surface (E3) at h = 0.3125, 2.5/h = 8 voxels across its smallest radius of
 // curvature, where L = 3V/A is 37 voxels: one L smooths its necks; local scales cut the
-// relative mean error of icnc and ii against the analytic H by more than 15 % (doc/benchmarks.md,
-// "Local scales": 35 → 26 % and 27 → 20 %).
+// relative mean error of icnc, ii and jet against the analytic H by more than 15 %
+// (doc/benchmarks.md, "Local scales": 35 → 26 %, 27 → 20 %, 15 → 12 %).
 TEST(LocalScaleNormals, ReduceTheErrorOnTheGoursatSurface) {
   const Goursat_shape shape;
   const Binary_volume<> volume = gauss_digitize(shape, 0.3125);
@@ -154,7 +154,7 @@ TEST(LocalScaleNormals, ReduceTheErrorOnTheGoursatSurface) {
   const Normals_info info = estimate_normals_at_local_scales(local);
   EXPECT_GT(info.reduced_local_length, local.number_of_surfels() / 3);
   EXPECT_LT(info.least_local_length, 0.5 * local.length_scale());
-  for (const char* e : {"icnc", "ii"}) {
+  for (const char* e : {"icnc", "ii", "jet"}) {
     auto H_global = test::add_scalar_map(global, "f:H"), H_local = test::add_scalar_map(local, "f:H");
     estimate_mean_curvature(e, global, {}, H_global);
     estimate_mean_curvature(e, local, {}, H_local);

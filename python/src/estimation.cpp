@@ -94,7 +94,7 @@ py::object mean_curvature(Surface& s, const std::string& estimator, const std::o
   if (estimator != "ii" && radius_k) throw Input_error("radius_k applies to the ii estimator");
   if ((estimator == "lh" || estimator == "ii") && radius) throw Input_error("radius applies to jet, rloc, cnc and icnc");
   check_mean_curvature_parameters(estimator, p);
-  s.ensure_normals(callback, estimator == "cnc" || estimator == "icnc" || estimator == "ii");
+  s.ensure_normals(callback, estimator == "cnc" || estimator == "icnc" || estimator == "ii" || estimator == "jet");
   Surface_mesh& mesh = s.surface.mesh();
   auto H = mesh.add_property_map<Face_index, double>("dlap:python_mean_curvature", 0.0).first;
   Python_progress progress(callback);
@@ -165,11 +165,11 @@ sheet (a part or a gap thinner than R: no clear smallest direction, or an orient
 disagrees with the surfel's side), estimate again with balls R/√2, R/2, ... down to 1.5 voxels;
 normal_repairs() and normal_radii() say, per surfel, what was done and with which ball.
 local_scales (ii; default True for the length-scale rule 'auto', without radius; the normals that
-mean_curvature('cnc'|'icnc'|'ii') estimates when none are set use them too, those of the operators
-and of lh, jet, rloc one L, as in the CLI): measures a
+mean_curvature('cnc'|'icnc'|'ii'|'jet') estimates when none are set use them too, those of the
+operators and of lh and rloc one L, as in the CLI): measures a
 radius of curvature ρ per surfel on the normals and estimates them again with each surfel's length
 ℓ = min(L, ρ) (rounded up to L 2^(-j/4), at least 2 voxels); the curvature estimators that follow
-(cnc, icnc, ii) use the balls of ℓ too. curvature_radii() and local_length_scales() give ρ and ℓ;
+(cnc, icnc, ii, jet) use the balls of ℓ too. curvature_radii() and local_length_scales() give ρ and ℓ;
 normals_info the distribution of ℓ.
 Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and massless surfels.
 )doc");

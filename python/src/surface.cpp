@@ -339,7 +339,7 @@ spacing: voxel size (one number, or (sx, sy, sz) for anisotropic voxels), a leng
 origin: position of the centre of voxel [0, 0, 0].
 adjacency: 6 (6-connected inside, 18-connected outside; default) or 18.
 length_scale: L of the default radii and times: 'auto' (3V/A of the shape; the II normals and the
-cnc, icnc and ii balls then use at each surfel min(L, ρ), ρ its radius of curvature: local scales),
+cnc, icnc, ii and jet balls then use at each surfel min(L, ρ), ρ its radius of curvature: local scales),
 'global' (3V/A for the whole surface), 'article' (1, the article's rules in the input's units) or a
 length.
 )doc");

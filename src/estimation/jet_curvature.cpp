@@ -45,7 +45,11 @@ Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parame
   const double h = surface.sampling_step();
   if (options.degree < 1 || options.degree > 4 || options.monge_degree < 2 || options.monge_degree > options.degree)
     throw Input_error("jet fitting: the degrees must satisfy 2 <= monge_degree <= degree <= 4");
-  const double R = jet_radius(h, with_length_scale_of(surface, np));
+  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const double R = jet_radius(h, scaled);  // the largest: with local scales each surfel has its own, below it
+  std::vector<double> radius(n, R);
+  if (has_local_radii(scaled))
+    for (std::size_t i = 0; i < n; ++i) radius[i] = radius_or_rule_at(scaled, h, Scale_rule_defaults::radius_k, i);
   const int cap = np.neighbors_or(0);
   const std::size_t coefficients = std::size_t((options.degree + 1) * (options.degree + 2) / 2);
   if (cap != 0 && std::size_t(cap) < coefficients)
@@ -68,13 +72,15 @@ Jet_curvature_summary fit_all(const Digital_surface& surface, const Named_parame
     std::vector<Point_3> fit_points;
     for (std::size_t i = first; i < last; ++i) {
       const Point_3& p = points[i];
-      // The centroids within R, and (only if they are too few) the others of the 27 cells.
+      // The centroids within the surfel's radius, and (only if they are too few) the others of
+      // the 27 cells.
       candidates.clear();
       others.clear();
+      const double r2 = radius[i] * radius[i];
       grid.for_each_around(cell_of(p), [&](std::size_t j) {
         if (j == i) return;
         const double d2 = CGAL::squared_distance(p, points[j]);
-        (d2 <= R * R ? candidates : others).emplace_back(d2, j);
+        (d2 <= r2 ? candidates : others).emplace_back(d2, j);
       });
       Jet_result& r = results[i];
       std::size_t take = candidates.size();

@@ -231,7 +231,9 @@ void compute_interpolated_corrected_measures(const Surface_mesh& mesh, const Nor
 
 /// Ĥ(s) = μ1(B_R(ṡ)) / (2 μ0(B_R(ṡ))) for every surfel s of a digital surface, from face
 /// measures `mu0`, `mu1` (Face_index -> double), with the ball weights of the file comment.
-/// R from corrected_curvature_radius(h, np). Parallel (parallel = true), deterministic.
+/// R from corrected_curvature_radius(h, np), or with curvature radii (the surface's, after
+/// estimate_normals_at_local_scales(), or the named parameter's) each surfel's own, the rule's
+/// at its local length ℓ(s) (scale_rules.h). Parallel (parallel = true), deterministic.
 /// Named parameters: radius, radius_k, parallel. Throws Input_error for a bad radius, an
 /// empty surface or non-finite measures.
 template <class Mu0Map, class Mu1Map, class CurvatureMap>

@@ -58,7 +58,9 @@ double jet_radius(double h, const Named_parameters& np = {});
 /// there are fewer than twice the jet's coefficients ((d+1)(d+2)/2), the nearest centroids up to
 /// that number (among those at most about 3.5 R away: the 27 grid cells of side R around ṡ) are
 /// used instead (counted in `widened`). `neighbors` (named parameter), if given, caps a fit to the
-/// nearest `neighbors` centroids (ṡ included). The Monge normal is oriented along the surface's estimated n̂(s) (estimate_normals() first).
+/// nearest `neighbors` centroids (ṡ included). With curvature radii (the surface's, after
+/// estimate_normals_at_local_scales(), or the named parameter's), R is each surfel's own, the
+/// rule's at its local length ℓ(s) (scale_rules.h). The Monge normal is oriented along the surface's estimated n̂(s) (estimate_normals() first).
 /// Parallel with TBB (parallel = true); the result does not depend on the number of threads.
 /// Cost: one least-squares fit of about 1.5 π (R/h)^2 points per surfel (R = h^(1/3): 100 points
 /// at h = 0.1, 2,200 at h = 0.01). Named parameters: radius, radius_k, neighbors, parallel.

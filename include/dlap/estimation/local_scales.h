@@ -8,12 +8,12 @@
 /// smoothed across the feature. estimate_normals_at_local_scales() measures the radius of
 /// curvature ρ(s) of the normals, re-estimates the normals with ℓ(s) = local_length_scale(L,
 /// ρ(s), h), and keeps ρ in the surface (Digital_surface::curvature_radii()): the estimators
-/// that follow (cnc, icnc, ii) then use the balls of ℓ(s) too.
+/// that follow (cnc, icnc, ii, jet) then use the balls of ℓ(s) too.
 ///
 /// The thickness of a part does not enter ℓ: cnc's and icnc's balls follow the surface (a
 /// facing sheet is never reached), and the II normals' repair already shrinks a ball that sees
 /// it; shrinking a ball to the thickness of a 3-voxel shell makes cnc worse and does not rescue
-/// ii or jet (doc/benchmarks.md, "Local scales").
+/// ii or jet (doc/benchmarks.md, "Local scales"). L_h's t and R-LOC's radius keep L.
 #ifndef DLAP_LOCAL_SCALES_H
 #define DLAP_LOCAL_SCALES_H
 

@@ -648,7 +648,9 @@ void estimate_true_normals(const Digital_surface& surface, const Shape& shape, N
 /// (a writable Face_index -> double map). X_R(s) is the set of inside voxels whose centre
 /// lies in the ball of radius R around the centroid ṡ, R = radius or radius_k L^(2/3) h^(1/3)
 /// (radius_k = 1.5, the normals' default; Ĥ_II is then at that radius, while the ii curvature
-/// estimator of mean_curvature_estimators.h uses 2; L the surface's length_scale()). The ball is summed row by row from the runs of inside voxels along x, in
+/// estimator of mean_curvature_estimators.h uses 2; L the surface's length_scale()); with
+/// curvature radii (Named_parameters::curvature_radii, or the surface's) each surfel's R is the
+/// rule's at its local length ℓ(s), the balls of one radius summed together. The ball is summed row by row from the runs of inside voxels along x, in
 /// exact integer arithmetic: O((R/h)^2) per surfel, parallel (parallel = true).
 /// Fallback: a surfel whose covariance has a double smallest eigenvalue gets its trivial
 /// normal (counted in II_summary::fallbacks). Throws Input_error for R < h or R larger than the shape.
