@@ -271,6 +271,8 @@ struct Curvature_command {
     if (estimator == "lh") report_heat_kernel(summary, "lh", summary["t"].get<double>(), h);
     for (const char* key : {"radius", "r"})
       if (summary.contains(key)) report_radius(summary, "the " + estimator + " radius", summary[key].get<double>(), h, extent);
+    if (summary.contains("least_radius"))  // local scales: the smallest surfel's ball
+      report_radius(summary, "the smallest " + estimator + " radius (local scales)", summary["least_radius"].get<double>(), h, extent);
     if (estimator == "cnc" || estimator == "icnc") {
       const auto degenerate = summary["degenerate_balls"].get<std::size_t>(), small = summary["small_area_balls"].get<std::size_t>();
       if (degenerate > 0)

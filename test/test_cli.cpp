@@ -241,10 +241,15 @@ TEST(Cli, EverySummaryHasAWarningsListThatNamesDegenerateChoices) {
   EXPECT_NE(warnings("laplace " + bunny + " --t 0.5").find("σ = √(2t) = 1 is 1 grid steps"), std::string::npos);
   EXPECT_EQ(warnings("laplace " + bunny + " --t 2").find("heat kernel"), std::string::npos);
   // The article's CNC ball of radius h^(1/3) = 1 voxel is below 2 voxels; radius 3 is not, nor
-  // the default L^(2/3) h^(1/3) (L = 3V/A = 8.8 voxels: R = 4.3 voxels).
+  // the default L^(2/3) h^(1/3) (L = 3V/A = 8.8 voxels: R = 4.3 voxels). At local scales the
+  // ears' balls come down to that of ℓ = 2 voxels, 2^(2/3) = 1.59 voxels: warned, with the count.
   EXPECT_NE(warnings("curvature " + bunny + " --estimator cnc --length-scale article").find("the cnc radius 1 is 1 grid steps"),
             std::string::npos);
-  EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc").find("cnc radius"), std::string::npos);
+  const std::string local = warnings("curvature " + bunny + " --estimator cnc");
+  EXPECT_EQ(local.find("the cnc radius"), std::string::npos);
+  EXPECT_NE(local.find("the smallest cnc radius (local scales) 1.59 is 1.59 grid steps"), std::string::npos) << local;
+  EXPECT_NE(local.find("their local length is held at 2 grid steps"), std::string::npos) << local;
+  EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc --length-scale global").find("cnc radius"), std::string::npos);
   EXPECT_EQ(warnings("curvature " + bunny + " --estimator cnc --radius 3").find("cnc radius"), std::string::npos);
 }
 

@@ -55,6 +55,15 @@ TEST(CliCurvature, LocalScalesFollowTheCurvatureRadius) {
   std::ifstream ply(dir + "/local_normals.ply", std::ios::binary);
   const std::string header((std::istreambuf_iterator<char>(ply)), std::istreambuf_iterator<char>());
   EXPECT_NE(header.find("property double ii_mean_curvature"), std::string::npos);
+  // A tube of 2 voxels (torus r = 0.4 at h = 0.2): ℓ held at 2 grid steps, cnc's smallest ball
+  // 2^(2/3) = 1.59 steps, both warned about.
+  const nlohmann::json tube = json("curvature --shape torus --h 0.2 --estimator cnc");
+  EXPECT_GT(tube["local_length_scales"]["at_smallest_surfels"].get<std::size_t>(), 0u);
+  EXPECT_NEAR(tube["local_length_scales"]["least_voxels"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(tube["least_radius"].get<double>() / 0.2, std::cbrt(4.0), 1e-12);
+  const std::string warnings = tube["warnings"].dump();
+  EXPECT_NE(warnings.find("their local length is held at 2 grid steps"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("the smallest cnc radius (local scales)"), std::string::npos) << warnings;
 }
 
 TEST(CliCurvature, AnisotropicVoxelsOfAShape) {
