@@ -195,6 +195,20 @@ TEST(LocalScaleNormals, RefuseAnAbsoluteRadius) {
   EXPECT_FALSE(surface.has_normals());
 }
 
+// II normals estimated again with no curvature radii given are those of one L, even on a surface
+// that had local scales: the surface's radii go with the normals they replace.
+TEST(LocalScaleNormals, DoNotLeakIntoTheNextIINormals) {
+  const Binary_volume<> volume = gauss_digitize(Goursat_shape(), 0.3125);
+  Digital_surface fresh(volume), reused(volume);
+  estimate_normals(fresh);
+  estimate_normals_at_local_scales(reused);
+  estimate_normals(reused);
+  EXPECT_FALSE(reused.curvature_radii());
+  const auto a = fresh.normal_map(), b = reused.normal_map();
+  for (Face_index f : fresh.mesh().faces()) ASSERT_EQ(a[f], b[f]);
+  EXPECT_EQ(fresh.normal_radii(), reused.normal_radii());
+}
+
 // Estimating other normals drops the curvature radii, and with them the local balls.
 TEST(LocalScaleNormals, GoWithTheNormalsThatUsedThem) {
   Digital_surface surface(gauss_digitize(Goursat_shape(), 0.3125));

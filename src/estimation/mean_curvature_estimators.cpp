@@ -41,8 +41,10 @@ double length_scale(const Digital_surface& surface, const Mean_curvature_paramet
   return p.length_scale ? *p.length_scale : surface.length_scale();
 }
 
+// With the surface's curvature radii (local scales), which the II pass of ii would not take by
+// itself (estimate_ii_normals reads only those it is given).
 Named_parameters scale_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
-  return parameters::length_scale(length_scale(surface, p));
+  return parameters::length_scale(length_scale(surface, p)).curvature_radii(surface.curvature_radii());
 }
 
 Named_parameters radius_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {

@@ -500,8 +500,10 @@ II_summary estimate_ii(const Digital_surface& surface, NormalMap normals, Curvat
                        const std::vector<char>* skip) {
   const double h = ii_length_unit(surface);
   // The normals' ball (K = 1.5 by default): Ĥ_II given with them is at the same radius. With
-  // local scales, R is that of L, the largest; each surfel's ball is that of its ℓ(s).
-  const Named_parameters scaled = with_length_scale_of(surface, np);
+  // local scales, R is that of L, the largest; each surfel's ball is that of its ℓ(s). Only
+  // curvature radii given in `np` count: the surface's go with the normals these replace.
+  const Named_parameters scaled =
+      with_length_scale_of(surface, np.curvature_radii_value() ? np : np.curvature_radii(nullptr));
   const double R = ii_radius(h, scaled, Scale_rule_defaults::ii_normal_radius_k);
   const std::size_t n = surface.number_of_surfels();
   std::vector<II_estimate> estimates(n);
