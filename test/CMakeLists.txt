@@ -11,7 +11,7 @@ set(test_volumes_FILES test_ambient_functions test_anisotropic_voxels test_brick
                        test_fuzz_regressions
                        test_ground_truth test_image_formats test_implicit_shapes test_mesh_input test_resampling
                        test_volume_io)
-set(test_surfaces_FILES test_convergence test_corrected_curvature test_digital_surface test_jet_curvature test_local_scales
+set(test_surfaces_FILES test_convergence test_corrected_curvature test_digital_surface test_jet_curvature test_local_scales test_surface_walk
                         test_mean_curvature test_normal_estimation test_scale_rules test_surface_functions
                         test_voronoi_covariance)
 set(test_operators_FILES test_banded_rows test_classical_laplacians test_gaussian_sums test_generic_mesh_functions

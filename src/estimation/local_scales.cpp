@@ -10,32 +10,19 @@
 
 #include <CGAL/property_map.h>
 
+#include "dlap/estimation/corrected_curvature.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "dlap/internal/surface_walk.h"
 #include "dlap/support/parallel.h"
 #include "dlap/support/scale_rules.h"
 
 namespace dlap {
 namespace {
 
-Eigen::Vector3d eigen(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d unit(const Vector_3& v) {
-  const Eigen::Vector3d e(v.x(), v.y(), v.z());
+  const Eigen::Vector3d e = internal::to_eigen(v);
   const double norm = e.norm();
   return norm > 0 ? Eigen::Vector3d(e / norm) : e;
-}
-
-// The edge neighbours of every face, flat: face f's are neighbour[4 f .. 4 f + 3] (quads; a
-// border edge names f itself).
-std::vector<std::uint32_t> face_neighbours(const Surface_mesh& mesh) {
-  std::vector<std::uint32_t> neighbour(4 * std::size_t(mesh.number_of_faces()));
-  for (Face_index f : mesh.faces()) {
-    std::size_t k = 4 * std::size_t(f);
-    for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
-      const Face_index g = mesh.face(mesh.opposite(hh));
-      neighbour[k++] = std::uint32_t(g == Surface_mesh::null_face() ? f : g);
-    }
-  }
-  return neighbour;
 }
 
 void fill_length_distribution(Normals_info& info, const std::vector<double>& ell, double L, double h) {
@@ -57,43 +44,31 @@ std::vector<double> estimate_curvature_radii(const Digital_surface& surface, con
   const Named_parameters scaled = with_length_scale_of(surface, np);
   const double h = surface.sampling_step();
   const std::size_t n = surface.number_of_surfels();
-  const std::vector<std::uint32_t> neighbour = face_neighbours(surface.mesh());
+  const internal::Quad_neighbours next = internal::quad_neighbours(surface.mesh());
   std::vector<Eigen::Vector3d> centre(n), normal(n);
   const auto centroids = surface.centroid_map();
   const auto normals = surface.normal_map();
   for (std::size_t i = 0; i < n; ++i) {
-    centre[i] = eigen(centroids[Digital_surface::face(i)]);
+    centre[i] = internal::to_eigen(centroids[Digital_surface::face(i)]);
     normal[i] = unit(normals[Digital_surface::face(i)]);
   }
   std::vector<double> rho(n, std::numeric_limits<double>::infinity());
-  struct Scratch {
-    std::vector<std::uint32_t> stamp, queue;
-    std::uint32_t current = 0;
-  };
-  internal::Per_thread<Scratch> scratch;
+  internal::Per_thread<internal::Surface_walk> walks;
   auto measure = [&](std::size_t begin, std::size_t end) {
-    Scratch& local = scratch.local();
-    if (local.stamp.size() != n) local.stamp.assign(n, 0), local.current = 0;
+    internal::Surface_walk& walk = walks.local();
     for (std::size_t s = begin; s < end; ++s) {
-      if (++local.current == 0) std::fill(local.stamp.begin(), local.stamp.end(), 0), local.current = 1;
       const double r = std::min(scaled_radius(Scale_rule_defaults::radius_k, h, length_scale_at(scaled, h, s)),
                                 Scale_rule_defaults::curvature_radius_neighbourhood_steps * h);
       const Eigen::Vector3d& p = centre[s];
       const Eigen::Vector3d& u = normal[s];
       double turn = 0.0, spread = 0.0;
-      std::size_t reached = 0;
-      local.queue.assign(1, std::uint32_t(s));
-      local.stamp[s] = local.current;
-      for (std::size_t q = 0; q < local.queue.size(); ++q) {
-        const std::size_t f = local.queue[q];
+      const std::size_t reached = walk.walk(next, std::uint32_t(s), [&](std::uint32_t f) {
         const Eigen::Vector3d d = centre[f] - p;
-        if (d.squaredNorm() > r * r) continue;
-        ++reached;
+        if (d.squaredNorm() > r * r) return false;
         turn += (normal[f] - u).squaredNorm();
         spread += d.squaredNorm() - std::pow(d.dot(u), 2);
-        for (std::size_t k = 4 * f; k < 4 * f + 4; ++k)
-          if (local.stamp[neighbour[k]] != local.current) local.stamp[neighbour[k]] = local.current, local.queue.push_back(neighbour[k]);
-      }
+        return true;
+      });
       if (reached >= 3 && turn > 0.0 && spread > 0.0) rho[s] = std::sqrt(spread / turn);
     }
   };

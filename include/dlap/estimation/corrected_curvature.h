@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "dlap/internal/ball_sums.h"
 #include "dlap/surface/digital_surface.h"
 #include "dlap/support/errors.h"
 #include "dlap/support/kernel.h"
@@ -104,9 +105,6 @@ inline double corrected_curvature_radius(double h, const Named_parameters& np = 
 }
 
 namespace internal {
-
-inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
-inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 inline void check_measure_input(const Surface_mesh& mesh, const char* what) {
   if (mesh.number_of_faces() == 0) throw Input_error(std::string(what) + ": the surface is empty");
@@ -253,91 +251,34 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   if (has_local_radii(scaled))
     for (std::size_t i = 0; i < n; ++i) ball_radius[i] = radius_or_rule_at(scaled, h, Scale_rule_defaults::radius_k, i);
   summary.least_radius = *std::min_element(ball_radius.begin(), ball_radius.end());
-  // Flat copies: the walk below touches each face many times.
   std::vector<double> m0(n), m1(n);
-  std::vector<Eigen::Vector3d> centre(n);
-  std::vector<std::uint32_t> first(n + 1, 0), corner, neighbour;
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(mesh.number_of_vertices());
-  for (Vertex_index v : mesh.vertices()) points.push_back(internal::to_eigen(mesh.point(v)));
-  const auto centroids = surface.centroid_map();
   for (std::size_t i = 0; i < n; ++i) {
     const Face_index f(static_cast<Surface_mesh::size_type>(i));
     m0[i] = get(mu0, f);
     m1[i] = get(mu1, f);
     if (!std::isfinite(m0[i]) || !std::isfinite(m1[i]))
       throw Input_error("corrected curvature: face " + std::to_string(i) + " has a non-finite measure");
-    for (auto hh : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
-      corner.push_back(std::uint32_t(mesh.target(hh)));
-      const Face_index g = mesh.face(mesh.opposite(hh));
-      neighbour.push_back(g == Surface_mesh::null_face() ? std::uint32_t(i) : std::uint32_t(g));
-    }
-    first[i + 1] = std::uint32_t(corner.size());
-    centre[i] = internal::to_eigen(centroids[f]);
   }
-  // Area(f ∩ B) / Area(f), approximated by a ramp between the nearest and farthest of its points.
-  // Faces wholly inside or outside (by the distance to the centre and the face's own radius) skip
-  // the vertices: same result, about three times faster on wide balls.
-  std::vector<double> face_radius(n, 0.0);
-  for (std::size_t f = 0; f < n; ++f)
-    for (std::uint32_t k = first[f]; k < first[f + 1]; ++k)
-      face_radius[f] = std::max(face_radius[f], (points[corner[k]] - centre[f]).norm());
-  auto weight = [&](const Eigen::Vector3d& p, std::size_t f, double R) {
-    const double d_centre = (centre[f] - p).norm();
-    if (d_centre + face_radius[f] <= R) return 1.0;
-    if (d_centre - face_radius[f] >= R) return 0.0;
-    double d_min = d_centre, d_max = d_min;
-    for (std::uint32_t k = first[f]; k < first[f + 1]; ++k) {
-      const double d = (points[corner[k]] - p).norm();
-      d_min = std::min(d_min, d);
-      d_max = std::max(d_max, d);
-    }
-    if (d_max <= R) return 1.0;
-    if (d_min >= R) return 0.0;
-    return (R - d_min) / (d_max - d_min);
-  };
+  double mean_radius = 0.0;
+  for (const double r : ball_radius) mean_radius += r / double(n);
+  const internal::Ball_sums balls(surface, m0, m1, mean_radius);
+  std::vector<double>().swap(m0), std::vector<double>().swap(m1);
 
   std::vector<double> result(n, 0.0);
   std::vector<std::uint32_t> faces_in(n, 0);
   std::vector<char> degenerate(n, 0);
-  // Per thread: a visit stamp per face (no clearing between balls) and the walk's queue.
-  struct Scratch {
-    std::vector<std::uint32_t> stamp;
-    std::uint32_t current = 0;
-    std::vector<std::uint32_t> queue;
-  };
-  internal::Per_thread<Scratch> scratch;
+  internal::Per_thread<internal::Surface_walk> walks;
   auto measure_range = [&](std::size_t begin, std::size_t end) {
-    Scratch& local = scratch.local();
-    if (local.stamp.size() != n) local.stamp.assign(n, 0), local.current = 0;
-    for (std::size_t s = begin; s < end; ++s) {
-      if (++local.current == 0) std::fill(local.stamp.begin(), local.stamp.end(), 0), local.current = 1;
-      const Eigen::Vector3d& p = centre[s];
+    internal::Surface_walk& walk = walks.local();
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t s = balls.order()[k];
       const double r = ball_radius[s];
-      double a = 0.0, b = 0.0;
-      std::uint32_t count = 0;
-      local.queue.assign(1, std::uint32_t(s));
-      local.stamp[s] = local.current;
-      for (std::size_t q = 0; q < local.queue.size(); ++q) {
-        const std::size_t f = local.queue[q];
-        const double w = weight(p, f, r);
-        if (w <= 0.0) continue;
-        a += w * m0[f];
-        b += w * m1[f];
-        ++count;
-        for (std::uint32_t k = first[f]; k < first[f + 1]; ++k) {
-          const std::uint32_t g = neighbour[k];
-          if (local.stamp[g] != local.current) {
-            local.stamp[g] = local.current;
-            local.queue.push_back(g);
-          }
-        }
-      }
-      faces_in[s] = count;
-      if (a >= corrected_curvature_small_area * M_PI * r * r)
-        result[s] = b / (2.0 * a);
+      const internal::Ball_sums::Sums sums = balls.at(k, r, walk);
+      faces_in[s] = std::uint32_t(sums.faces);
+      if (sums.m0 >= corrected_curvature_small_area * M_PI * r * r)
+        result[s] = sums.m1 / (2.0 * sums.m0);
       else
-        degenerate[s] = a > 0.0 ? 2 : 1;
+        degenerate[s] = sums.m0 > 0.0 ? 2 : 1;
     }
   };
   if (np.parallel_or(true))
