@@ -1,8 +1,10 @@
 // Tests of internal/surface_walk.h: a walk reaches the connected part of the surface and no
 // other (exact counts of boxes' surfels), stays on its sheet of a thin plate (against a Euclidean
 // count on that sheet alone), and visits the same faces in the same order whatever the faces'
-// numbering (spatial_order).
+// numbering (spatial_order); the ball sums taking whole patches sum the same faces as face by
+// face (a shell whose two sheets share the patches' cubes), equal to round-off.
 #include "dlap/internal/surface_walk.h"
+#include "dlap/internal/ball_sums.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <random>
 #include <vector>
 
 #include "dlap/estimation/corrected_curvature.h"
@@ -119,6 +122,45 @@ TEST(SurfaceWalk, SameFacesInTheSameOrderWhateverTheNumbering) {
     ASSERT_GT(a.size(), 20u);
     EXPECT_EQ(a, b) << "seed " << s;
   }
+}
+
+TEST(BallSums, PatchesSumTheSameFacesAsFaceByFace) {
+  // A shell 2 voxels thick between radii 26 and 28 (h = 0.1): balls of 20 voxels hold both sheets,
+  // the walk only its own.
+  Binary_volume<> v({-30, -30, -30}, {61, 61, 61}, 0.1);
+  for (int z = -30; z <= 30; ++z)
+    for (int y = -30; y <= 30; ++y)
+      for (int x = -30; x <= 30; ++x) {
+        const int r2 = x * x + y * y + z * z;
+        v.set({x, y, z}, r2 <= 28 * 28 && r2 > 26 * 26);
+      }
+  const Digital_surface surface(std::move(v));
+  const std::size_t n = surface.number_of_surfels();
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(0.5, 1.5);
+  std::vector<double> m0(n), m1(n);
+  for (std::size_t i = 0; i < n; ++i) m0[i] = uniform(random), m1[i] = uniform(random) - 1.0;
+  const double h = surface.h(), r = 20 * h;
+  const internal::Ball_sums by_face(surface, m0, m1, 0.0), by_patch(surface, m0, m1, 2 * internal::ball_patches_from_steps * h);
+  ASSERT_EQ(by_face.order(), by_patch.order());
+  const auto c = centres(surface);
+  internal::Surface_walk walk;
+  std::size_t reordered = 0;  // balls whose sums were added in another order: patches were taken
+  for (std::size_t k = 0; k < n; k += 97) {
+    const auto a = by_face.at(k, r, walk), b = by_patch.at(k, r, walk);
+    reordered += a.m0 != b.m0 || a.m1 != b.m1;
+    // Independent of both: the faces of this sheet (the same side of the mid-radius 27) within r.
+    const std::size_t s = by_face.order()[k];
+    const bool outer = c[s].norm() > 2.7;
+    std::size_t sheet = 0;
+    for (const auto& q : c) sheet += (q.norm() > 2.7) == outer && (q - c[s]).norm() + 0.071 <= r;
+    EXPECT_GE(a.faces, sheet) << "seed " << s;
+    EXPECT_LT(a.faces, sheet + sheet / 5) << "seed " << s;
+    EXPECT_EQ(a.faces, b.faces) << "seed " << s;
+    EXPECT_NEAR(a.m0, b.m0, 1e-12 * a.faces) << "seed " << s;
+    EXPECT_NEAR(a.m1, b.m1, 1e-12 * a.faces) << "seed " << s;
+  }
+  EXPECT_GT(reordered, 0u);
 }
 
 }  // namespace
