@@ -37,7 +37,7 @@ struct Curvature_command {
   Input_options input;
   Output_options output;
   Curvature_flags flags;
-  std::string estimator = "lh";
+  std::string estimator = "icnc";  // the best measured on real scans, phantoms and shapes (doc/benchmarks.md)
   std::string normals = "ii";
   std::string normal_repair = "on";       // --normal-repair: the II normals' repair of thin parts
   std::string kernel_coherence = "auto";  // lh: auto (within kernel_coherence_budget_seconds), on, off

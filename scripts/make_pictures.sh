@@ -54,7 +54,7 @@ bunny_view=(--up=x --azimuth 330 --elevation 20)
 
 step "1/7 Ĥ_{L_h} on the Goursat surface, h = 0.1 (t = 1.5 h^(1/3), II normals R = 3 h^(1/3), as in E3)"
 dlap_json "$work/goursat_curvature.json" \
-  "$dlap" curvature --shape goursat --h 0.1 --c 1.5 --radius-k 3 --length-scale article -q -o "$work/goursat_curvature.ply"
+  "$dlap" curvature --shape goursat --h 0.1 --estimator lh --c 1.5 --radius-k 3 --length-scale article -q -o "$work/goursat_curvature.ply"
 render "$work/goursat_curvature.ply" "$pictures/goursat_curvature.png" --property mean_curvature \
   --range -0.35 0.35 --label 'mean curvature $\hat{H}$ ($L_h$)' \
   --title 'Goursat surface, h = 0.1: $\hat{H}$ from $L_h$ (236,094 surfels)'

@@ -257,7 +257,8 @@ TEST(Cli, EverySummaryHasAWarningsListThatNamesDegenerateChoices) {
 // lengths in the input's units or in voxels.
 TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
   auto json = [](const std::string& args) { return dlap_test::json(args + " -q"); };
-  const std::string sphere = "curvature --shape sphere --h 0.1 ";
+  const std::string sphere = "curvature --shape sphere --h 0.1 --estimator lh ";  // lh: it reports t too
+  const std::string sphere_by = "curvature --shape sphere --h 0.1 ";  // then --estimator E
   // auto: L = 3V/A of the unit ball, about 1; t = 0.3 L^(5/3) h^(1/3); II normals' R = 1.5 L^(2/3) h^(1/3).
   const auto automatic = json(sphere);
   const double L = automatic["length_scale"].get<double>();
@@ -271,11 +272,11 @@ TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
   EXPECT_NEAR(article["t"].get<double>(), 0.3 * std::cbrt(0.1), 1e-15);
   EXPECT_NEAR(article["ii_radius"].get<double>(), 1.5 * std::cbrt(0.1), 1e-15);
   // The ii estimator's own ball: K = 2.
-  EXPECT_NEAR(json(sphere + "--estimator ii --length-scale article")["radius"].get<double>(), 2 * std::cbrt(0.1), 1e-15);
+  EXPECT_NEAR(json(sphere_by + "--estimator ii --length-scale article")["radius"].get<double>(), 2 * std::cbrt(0.1), 1e-15);
   // Given, in voxels: L = 20 voxels = 2.
   EXPECT_NEAR(json(sphere + "--length-scale 20vox")["ii_radius"].get<double>(), 1.5 * std::cbrt(4 * 0.1), 1e-12);
   // Radii and times in voxels (h = 0.1): 3vox = 0.3, 16vox2 = 0.16.
-  EXPECT_NEAR(json(sphere + "--estimator cnc --radius 3vox")["radius"].get<double>(), 0.3, 1e-15);
+  EXPECT_NEAR(json(sphere_by + "--estimator cnc --radius 3vox")["radius"].get<double>(), 0.3, 1e-15);
   EXPECT_NEAR(json(sphere + "--t 16vox2")["t"].get<double>(), 0.16, 1e-15);
   EXPECT_NEAR(json("laplace --shape sphere --h 0.1 --operator rloc --r 4vox")["r"].get<double>(), 0.4, 1e-15);
   EXPECT_NEAR(json("normals --shape sphere --h 0.1 --radius 5vox")["radius"].get<double>(), 0.5, 1e-15);
@@ -287,7 +288,7 @@ TEST(Cli, LengthsInPhysicalUnitsOrInVoxels) {
   // Bad lengths: exit 2, naming the flag.
   for (const std::string bad : {"--radius 3voxels", "--radius -2", "--t 4vox", "--length-scale big", "--length-scale 0"}) {
     std::string err;
-    EXPECT_EQ(run(sphere + "--estimator cnc " + bad, &err).code, 2) << bad;
+    EXPECT_EQ(run(sphere_by + "--estimator cnc " + bad, &err).code, 2) << bad;
     EXPECT_NE(err.find(bad.substr(0, bad.find(' '))), std::string::npos) << bad << ": " << err;
   }
 }

@@ -31,6 +31,18 @@ using dlap_test::json;
 // curvature about 2.4, L = 11.5): icnc's balls follow ρ and its error against the analytic H
 // falls (35 % → 26 %, doc/benchmarks.md); the ℓ distribution is reported; `--length-scale
 // global` and lh keep one L; the PLY keeps Ĥ_II at each surfel's ball.
+TEST(CliCurvature, TheDefaultIsIcncAtLocalScales) {
+  // A torus of tube radius 8 voxels (R = 1, r = 0.4, h = 0.05): icnc at local scales is 5.1 % off
+  // the analytic H, lh at its default t 34.7 % (doc/benchmarks.md, "Local scales").
+  const std::string torus = "curvature --shape torus --h 0.05 -q";
+  const nlohmann::json by_default = json(torus), lh = json(torus + " --estimator lh");
+  EXPECT_EQ(by_default["estimator"], "icnc");
+  EXPECT_GT(by_default["local_length_scales"]["reduced_surfels"].get<double>(), 0);
+  EXPECT_LT(by_default["relative_mean_error"].get<double>(), 0.08);
+  EXPECT_LT(by_default["relative_mean_error"].get<double>(), lh["relative_mean_error"].get<double>() / 3);
+  EXPECT_EQ(json(torus + " --estimator icnc")["mean_error"], by_default["mean_error"]);
+}
+
 TEST(CliCurvature, LocalScalesFollowTheCurvatureRadius) {
   const std::string goursat = "curvature --shape goursat --h 0.3125 ";
   const nlohmann::json local = json(goursat + "--estimator icnc");
@@ -140,7 +152,7 @@ TEST(CliCurvature, VoxelImagesAndPlyOutput) {
 TEST(CliCurvature, LhReportsWhereItsKernelMixesFacingSheets) {
   const fs::path dir = dlap_test::temp_dir("cli_coherence");
   const std::string out = (dir / "plate.ply").string();
-  const std::string plate = "curvature --formula 'max(abs(z)-0.1,max(abs(x),abs(y))-1)' --bbox -1.2,-1.2,-0.3,1.2,1.2,0.3 --h 0.05";
+  const std::string plate = "curvature --estimator lh --formula 'max(abs(z)-0.1,max(abs(x),abs(y))-1)' --bbox -1.2,-1.2,-0.3,1.2,1.2,0.3 --h 0.05";
   const nlohmann::json j = json(plate + " -o " + out);
   EXPECT_TRUE(j["kernel_coherence_checked"].get<bool>());
   EXPECT_GT(j["incoherent_kernel_surfels"].get<double>(), 0.8 * j["surfels"].get<double>());
@@ -157,13 +169,13 @@ TEST(CliCurvature, LhReportsWhereItsKernelMixesFacingSheets) {
   // Ĥ itself is the same (the normals ride in the same product as the coordinates).
   EXPECT_NEAR(off["min"].get<double>(), j["min"].get<double>(), 1e-12 * std::abs(j["min"].get<double>()));
   EXPECT_NEAR(off["max"].get<double>(), j["max"].get<double>(), 1e-12 * std::abs(j["max"].get<double>()));
-  const nlohmann::json sphere = json("curvature --shape sphere --sphere-radius 2 --h 0.1");
+  const nlohmann::json sphere = json("curvature --estimator lh --shape sphere --sphere-radius 2 --h 0.1");
   EXPECT_EQ(sphere["incoherent_kernel_surfels"].get<long long>(), 0);
   EXPECT_NEAR(sphere["min_kernel_coherence"].get<double>(), 1 - 2 * sphere["t"].get<double>() / 4, 0.02);
   std::string err;
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator cnc --kernel-coherence on", &err).code, 2);
   EXPECT_NE(err.find("--kernel-coherence does not apply"), std::string::npos) << err;
-  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --kernel-coherence maybe", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator lh --kernel-coherence maybe", &err).code, 2);
   fs::remove_all(dir);
 }
 
@@ -172,7 +184,7 @@ TEST(CliCurvature, BadRequestsAreRejected) {
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator nonsense", &err).code, 2);
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator jet --radius 0", &err).code, 2);
   EXPECT_NE(err.find("--radius 0: expected a length"), std::string::npos) << err;
-  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --c -1", &err).code, 2);
+  EXPECT_EQ(run("curvature --shape sphere --h 0.2 --estimator lh --c -1", &err).code, 2);
   EXPECT_EQ(run("curvature --shape sphere --h 0.2 -o out.txt", &err).code, 2);
   EXPECT_NE(err.find("give a .ply file"), std::string::npos) << err;
   EXPECT_EQ(run("curvature --input " DLAP_DATA_DIR "/bunny-32.vol --normals true", &err).code, 2);

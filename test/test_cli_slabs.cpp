@@ -132,7 +132,7 @@ class CliSlabs : public ::testing::Test {
 const std::string foam = "--input " + std::string(DLAP_DATA_DIR) + "/Al.100.vol --t 2vox2";
 const std::string torus = "--shape torus --h 0.04";
 // A long ellipsoid along z with its truth, large enough for a memory limit to force slabs.
-const std::string ellipsoid = "--shape ellipsoid --semi-axes 0.2,0.2,3 --h 0.005 --t 2vox2 --radius-k 0.5";
+const std::string ellipsoid = "--shape ellipsoid --semi-axes 0.2,0.2,3 --h 0.005 --estimator lh --t 2vox2 --radius-k 0.5";
 
 // A gyroid sheet |sin x cos y + sin y cos z + sin z cos x| <= 0.6 of n^3 voxels, period 32
 // voxels (bench/make_gyroid.py's), as bytes (x fastest): 1 in the sheet, 0 elsewhere.
@@ -275,7 +275,7 @@ std::string mpirun(int ranks) {
 
 TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {
   if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
-  const std::string args = " curvature " + foam + " --brick 9 -q --json -o ";
+  const std::string args = " curvature --estimator lh " + foam + " --brick 9 -q --json -o ";
   ASSERT_EQ(std::system((std::string(DLAP_CLI) + args + path("one.ply") + " > " + path("one.json")).c_str()), 0);
   const std::string expected = file_bytes(path("one.ply"));
   ASSERT_GT(expected.size(), 100000u);
@@ -296,7 +296,7 @@ TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {
     EXPECT_EQ(r["incoherent_kernel_surfels"], one["incoherent_kernel_surfels"]);
   }
   // Progress once: rank 0's lines, each slab once.
-  ASSERT_EQ(std::system((mpirun(2) + " curvature " + foam + " --brick 9 -o " + path("p.ply") + " > /dev/null 2> " + path("err")).c_str()), 0);
+  ASSERT_EQ(std::system((mpirun(2) + " curvature --estimator lh " + foam + " --brick 9 -o " + path("p.ply") + " > /dev/null 2> " + path("err")).c_str()), 0);
   const std::string progress = file_bytes(path("err"));
   std::size_t slab_lines = 0;
   for (std::size_t at = 0; (at = progress.find("] slab ", at)) != std::string::npos; ++at) ++slab_lines;
@@ -308,7 +308,7 @@ TEST_F(CliSlabs, ARankThatFailsEndsTheJobWithItsErrorAndNoOutput) {
   // Rank 1 alone runs under a memory limit its slabs cannot fit.
   if (!dlap_test::tool_starts_small()) GTEST_SKIP() << "the tool starts above rank 1's 40 MiB limit";
   const std::string rank1_limited = "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then export DLAP_MEMORY_LIMIT=40M; fi; exec " +
-                                    std::string(DLAP_CLI) + " curvature " + foam + " --brick 9 -q -o " + path("x.ply") + "'";
+                                    std::string(DLAP_CLI) + " curvature --estimator lh " + foam + " --brick 9 -q -o " + path("x.ply") + "'";
   std::string command = mpirun(2);
   command = command.substr(0, command.size() - std::string(DLAP_CLI).size()) + rank1_limited;
   const int status = std::system((command + " > /dev/null 2> " + path("err")).c_str());

@@ -236,14 +236,15 @@ Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and
       },
       "What produced the current normals (estimator, radius, fallbacks, area = Σ μ, massless; for ii also repaired, "
       "oriented_by_trivial and smallest_radius: see normals()), or None.");
-  c.def("mean_curvature", &mean_curvature, py::arg("estimator") = "lh", py::arg("t") = py::none(),
+  c.def("mean_curvature", &mean_curvature, py::arg("estimator") = "icnc", py::arg("t") = py::none(),
         py::arg("c") = py::none(), py::arg("alpha") = py::none(), py::arg("radius") = py::none(),
         py::arg("radius_k") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
         py::arg("kernel_coherence") = py::none(), py::arg("sheet_kernel") = py::none(), R"doc(
 Mean curvature Ĥ per surfel (n,), in 1 / the input's length unit, positive on a sphere.
 
-estimator: 'lh' (-1/2 n̂ · L_h x, the default), 'ii' (Integral Invariants), 'jet' (CGAL jet
-fitting), 'rloc' (R-LOC on Γ), 'cnc' and 'icnc' (corrected normal current). Defaults as in
+estimator: 'icnc' (interpolated corrected normal current, the default), 'cnc' (its constant
+field), 'lh' (-1/2 n̂ · L_h x, the article's), 'ii' (Integral Invariants), 'jet' (CGAL jet
+fitting), 'rloc' (R-LOC on Γ). Defaults as in
 `dlap curvature`: t = c L^(2-α) h^α (c = 0.3, α = 1/3), radius L^(2/3) h^(1/3), ii radius
 K = 2. The current normals orient it (II normals first when none). return_report=True returns
 (H, dict of what the estimator used). kernel_coherence (lh): measure the kernel's normal

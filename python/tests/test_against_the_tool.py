@@ -64,7 +64,7 @@ def test_kernel_coherence_equals_dlap_curvature(tmp_path):
     out = tmp_path / "plate.ply"
     formula = "max(abs(z)-0.1,max(abs(x),abs(y))-1)"
     box = "-1.2,-1.2,-0.3,1.2,1.2,0.3"
-    summary = run_cli("curvature", "--formula", formula, "--bbox", box, "--h", "0.05", "-o", str(out), "--ascii")
+    summary = run_cli("curvature", "--estimator", "lh", "--formula", formula, "--bbox", box, "--h", "0.05", "-o", str(out), "--ascii")
     tool = read_ply_faces(str(out))
     s = dlap.DigitalSurface.from_formula(formula, h=0.05, bbox=[float(v) for v in box.split(",")])
     with pytest.warns(UserWarning, match="facing sheets"):

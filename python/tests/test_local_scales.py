@@ -46,3 +46,12 @@ def test_local_scales_refuse_what_they_cannot_use():
         s.normals("ii", radius=0.3, local_scales=True)
     with pytest.raises(ValueError, match="'auto', 'global', 'article' or a length"):
         dlap.DigitalSurface.from_shape("sphere", h=0.125, length_scale="local")
+
+
+def test_mean_curvature_defaults_to_icnc_at_local_scales():
+    # As `dlap curvature`: icnc, with the local-scale normals when none are set.
+    by_default = dlap.DigitalSurface.from_shape("torus", h=0.05, params=[1, 0.4]).mean_curvature()
+    named = dlap.DigitalSurface.from_shape("torus", h=0.05, params=[1, 0.4])
+    np.testing.assert_array_equal(by_default, named.mean_curvature("icnc"))
+    assert named.local_length_scales().min() < named.length_scale
+
