@@ -41,10 +41,11 @@ double plane_buffer_bytes() { return std::min(64.0 * 1024 * 1024, 0.25 * double(
 double slab_bytes_per_surfel(const std::string& estimator, const std::string& coherence) {
   // Peak RSS / surfels of whole `dlap curvature` runs on gyroid sheets of 0.34e6 and 1.3e6
   // surfels and a torus of 0.23e6 (local kernels): lh 354 / 324 B (coherence off), 532 / 458 B
-  // (on); icnc 361 / 408 B; ii 329 B.
+  // (on); ii 329 B. icnc at local scales: 484, 508 and 498 B on the Goursat surface (0.24e6),
+  // a torus (0.15e6) and the unit sphere (1.24e6).
   if (estimator == "lh") return coherence == "off" ? 380.0 : 560.0;
   if (estimator == "ii") return 360.0;
-  return 440.0;  // cnc, icnc
+  return 560.0;  // cnc, icnc
 }
 
 void add_brick_option(CLI::App& command, std::string& brick) {
