@@ -51,7 +51,7 @@ Needs POV-Ray 3.7 (Debian: apt-get install povray) and matplotlib with its numpy
 (missing file, unknown property, bad PLY), 3 a dependency is missing, 4 POV-Ray failed.
 
 Example (scripts/make_pictures.sh makes every picture of doc/pictures/ this way):
-  build/dlap curvature --shape goursat --h 0.1 --c 1.5 --radius-k 3 -o goursat.ply
+  build/dlap curvature --shape goursat --h 0.1 --estimator lh --c 1.5 --radius-k 3 -o goursat.ply
   /usr/bin/python3 scripts/render_povray.py goursat.ply goursat.png \\
       --property mean_curvature --range -0.35 0.35 --label "mean curvature Ĥ (L_h)"
   build/dlap spectrum --shape goursat --h 0.25 --count 8 --json -o phi.ply > phi.json
