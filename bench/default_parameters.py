@@ -17,7 +17,7 @@ import json
 import subprocess
 import sys
 
-SMALLEST_RADIUS = {"sphere": 1.0, "torus": 0.4, "goursat": 2.5}
+SMALLEST_RADIUS = {"sphere": 1.0, "torus": 0.4, "goursat": 2.5, "ellipsoid": 0.5}
 ESTIMATORS = ["lh", "ii", "cnc", "icnc"]
 
 

@@ -11,18 +11,11 @@ doc/benchmarks.md ("Local scales").
 usage: bench/local_scales.py DLAP [--sizes 8,16,32] [--shapes sphere,torus,goursat] [--estimators cnc,icnc,ii,lh]
 """
 import argparse
-import json
-import subprocess
+import os
 import sys
 
-SMALLEST_RADIUS = {"sphere": 1.0, "torus": 0.4, "goursat": 2.5, "ellipsoid": 0.5}
-
-
-def run(dlap, args):
-    out = subprocess.run([dlap] + args + ["--json", "-q"], capture_output=True, text=True)
-    if out.returncode != 0:
-        raise SystemExit(f"dlap {' '.join(args)} failed: {out.stderr.strip()}")
-    return json.loads(out.stdout)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from default_parameters import SMALLEST_RADIUS, run  # noqa: E402  (the same shapes and runs)
 
 
 def main():
