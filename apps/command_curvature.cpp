@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -126,7 +127,12 @@ struct Curvature_command {
     // The estimator's own counts (ii's fallbacks, cnc's degenerate and small balls), over the
     // slab's read box: a halo surfel is counted by every slab that reads it.
     std::size_t estimator_fallbacks = 0, degenerate_balls = 0, small_area_balls = 0;
+    // Local scales: the owned surfels at each local length ℓ, and the passes that chose them.
+    std::map<double, std::size_t> local_lengths;
+    std::size_t local_scale_passes = 0;
     void add(const Owned_values& o) {
+      for (const auto& [l, count] : o.local_lengths) local_lengths[l] += count;
+      local_scale_passes = std::max(local_scale_passes, o.local_scale_passes);
       lo = std::min(lo, o.lo), hi = std::max(hi, o.hi), linf = std::max(linf, o.linf);
       error_sum += o.error_sum, truth_sum += o.truth_sum, faces += o.faces, massless += o.massless;
       incoherent += o.incoherent, least_coherence = std::min(least_coherence, o.least_coherence);
@@ -414,6 +420,7 @@ struct Curvature_command {
                                  {"normals_oriented_by_trivial", normals.oriented_by_trivial},
                                  {"estimator_fallbacks", v.estimator_fallbacks},
                                  {"degenerate_balls", v.degenerate_balls}, {"small_area_balls", v.small_area_balls},
+                                 {"local_lengths", v.local_lengths}, {"local_scale_passes", v.local_scale_passes},
                                  {"header", layout.header},
                                  {"vertex_record", layout.vertex_record}, {"face_record", layout.face_record},
                                  {"first_vertex", layout.first_vertex}, {"vertices", layout.vertices},
@@ -428,6 +435,8 @@ struct Curvature_command {
     v.least_coherence = exact(t["least_coherence"]);
     v.estimator_fallbacks = t["estimator_fallbacks"], v.degenerate_balls = t["degenerate_balls"];
     v.small_area_balls = t["small_area_balls"];
+    for (const auto& [l, count] : t["local_lengths"].get<std::vector<std::pair<double, std::size_t>>>()) v.local_lengths[l] = count;
+    v.local_scale_passes = t["local_scale_passes"];
     return v;
   }
   static Ply_slab_layout layout_of(const nlohmann::json& t) {
@@ -494,6 +503,11 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
       }
       Owned_values mine = owned_values(surface.mesh(), f0, f1);
       mine.count_report(e.report);
+      if (surface.normals_info().local_scale_passes > 0) {
+        const std::vector<double> ell = local_length_scales(surface, parameters::length_scale(*parameters.length_scale));
+        for (std::size_t f = f0; f < f1; ++f) ++mine.local_lengths[ell[f]];
+        mine.local_scale_passes = surface.normals_info().local_scale_passes;
+      }
       const Normals_info slab_normals = surface.normals_info();
       std::optional<Ply_slab_part> part;
       if (!output.output.empty()) part.emplace(surface.mesh(), f0, f1, output_comment(in), output.output);
@@ -540,6 +554,9 @@ int Curvature_command::run_in_slabs(const Loaded_input& in, const Slab_source& s
   normals_info.fallbacks = fallbacks, normals_info.repaired = repaired, normals_info.oriented_by_trivial = oriented;
   normals_info.massless = values.massless;
   report_normal_counts(summary, normals_info, plan.surfels);
+  normals_info.local_scale_passes = values.local_scale_passes;
+  set_local_length_distribution(normals_info, values.local_lengths, L, h);
+  report_local_lengths(summary, normals_info, h, plan.surfels);
   summary["fallback_counts_counted_in"] =
       "the slabs' read boxes (normal_fallbacks, normal_repairs, fallbacks, degenerate_balls, small_area_balls: a halo "
       "surfel is counted by each slab reading it)";

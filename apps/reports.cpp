@@ -65,8 +65,11 @@ void add_warning(nlohmann::json& summary, const std::string& message) {
 void report_normals(nlohmann::json& summary, const Digital_surface& surface) {
   const Normals_info& info = surface.normals_info();
   report_normal_counts(summary, info, surface.number_of_surfels());
+  report_local_lengths(summary, info, surface.sampling_step(), surface.number_of_surfels());
+}
+
+void report_local_lengths(nlohmann::json& summary, const Normals_info& info, double h, std::size_t n) {
   if (info.local_scale_passes == 0) return;
-  const double h = surface.sampling_step();
   summary["local_length_scales"] = {{"least", info.least_local_length},
                                     {"median", info.median_local_length},
                                     {"largest", info.largest_local_length},
@@ -76,7 +79,6 @@ void report_normals(nlohmann::json& summary, const Digital_surface& surface) {
                                     {"reduced_surfels", info.reduced_local_length},
                                     {"at_smallest_surfels", info.smallest_local_length},
                                     {"passes", info.local_scale_passes}};
-  const std::size_t n = surface.number_of_surfels();
   if (info.smallest_local_length > 0)
     add_warning(summary, std::to_string(info.smallest_local_length) + " surfels (" + percent_of(info.smallest_local_length, n) +
                              ") have a radius of curvature below " + format(Scale_rule_defaults::local_length_smallest_steps) +

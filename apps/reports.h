@@ -34,6 +34,10 @@ void add_warning(nlohmann::json& summary, const std::string& message);
 void report_normals(nlohmann::json& summary, const Digital_surface& surface);
 /// report_normals with the counts of `info` (a surface computed in slabs: the slabs' sums).
 void report_normal_counts(nlohmann::json& summary, const Normals_info& info, std::size_t surfels);
+/// The distribution of the local lengths ℓ of `info` (local_length_scales, in lengths and voxels
+/// of side h) and the warning for surfels held at the smallest ℓ, of n surfels; nothing without
+/// local scales.
+void report_local_lengths(nlohmann::json& summary, const Normals_info& info, double h, std::size_t surfels);
 
 /// The II normals' repairs of `surface` (Digital_surface::normal_repairs()) as the face
 /// properties f:normal_repair (0 none, 1 a smaller ball, 2 turned towards n_s, 3 n_s)

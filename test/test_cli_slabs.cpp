@@ -110,6 +110,8 @@ void expect_the_whole_run(const nlohmann::json& whole, const Ply& reference, con
                           const std::string& slabs_file, double least_max_H, const std::string& what) {
   EXPECT_EQ(bricked["surfels"], whole["surfels"]) << what;
   EXPECT_EQ(bricked["length_scale"], whole["length_scale"]) << what;  // the whole volume's L, not a slab's
+  // Local scales: the same distribution of ℓ, summed over the slabs' own surfels.
+  EXPECT_EQ(bricked.value("local_length_scales", nlohmann::json()), whole.value("local_length_scales", nlohmann::json())) << what;
   const Ply slabs = read_ply(slabs_file);
   expect_same_mesh(reference, slabs, what);
   const auto [dH, maxH] = face_difference(reference, slabs, "mean_curvature");
@@ -159,6 +161,9 @@ TEST_F(CliSlabs, BrickedCurvatureIsTheWholeVolumesFaceByFace) {
       const nlohmann::json whole = json(base + "--brick off -o " + path("whole.ply"));
       const Ply reference = read_ply(path("whole.ply"));
       EXPECT_EQ(whole["slabs"], 0);
+      if (estimator == "icnc") {
+        EXPECT_GT(whole["local_length_scales"]["reduced_surfels"].get<int>(), 0);  // ℓ varies
+      }
       for (int layers : {5, 9}) {
         const std::string what = input + " " + estimator + " --brick " + std::to_string(layers);
         const nlohmann::json bricked = json(base + "--brick " + std::to_string(layers) + " -o " + path("slabs.ply"));
@@ -271,6 +276,21 @@ std::string mpirun(int ranks) {
   const std::string sanitized = asan ? "ASAN_OPTIONS='" + std::string(asan) + ":fast_unwind_on_malloc=0' " : "";
   return sanitized + DLAP_MPIEXEC + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np " +
          std::to_string(ranks) + " " + DLAP_CLI;
+}
+
+TEST_F(CliSlabs, TwoRanksReportTheOneProcessLocalLengths) {
+  if (std::string(DLAP_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  // icnc at local scales: each rank counts its slabs' surfels at each ℓ, rank 0 adds them up.
+  const std::string args = " curvature " + torus + " --brick 9 -q --json -o ";
+  ASSERT_EQ(std::system((std::string(DLAP_CLI) + args + path("one.ply") + " > " + path("one.json")).c_str()), 0);
+  ASSERT_EQ(std::system((mpirun(2) + args + path("two.ply") + " > " + path("two.json") + " 2> " + path("err")).c_str()), 0)
+      << file_bytes(path("err"));
+  std::ifstream one_json(path("one.json")), two_json(path("two.json"));
+  const nlohmann::json one = nlohmann::json::parse(one_json), two = nlohmann::json::parse(two_json);
+  EXPECT_EQ(two["processes"], 2);
+  EXPECT_GT(one["local_length_scales"]["reduced_surfels"].get<int>(), 0);
+  EXPECT_EQ(two["local_length_scales"], one["local_length_scales"]);
+  EXPECT_TRUE(file_bytes(path("two.ply")) == file_bytes(path("one.ply")));
 }
 
 TEST_F(CliSlabs, OneTwoAndFourRanksWriteTheOneProcessFile) {

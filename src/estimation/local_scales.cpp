@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 
 #include <CGAL/property_map.h>
@@ -26,15 +27,9 @@ Eigen::Vector3d unit(const Vector_3& v) {
 }
 
 void fill_length_distribution(Normals_info& info, const std::vector<double>& ell, double L, double h) {
-  std::vector<double> sorted = ell;
-  std::sort(sorted.begin(), sorted.end());
-  info.least_local_length = sorted.front();
-  info.median_local_length = sorted[sorted.size() / 2];
-  info.largest_local_length = sorted.back();
-  const double smallest = std::min(L, Scale_rule_defaults::local_length_smallest_steps * h);
-  info.reduced_local_length = std::size_t(std::count_if(ell.begin(), ell.end(), [L](double l) { return l < L; }));
-  info.smallest_local_length =
-      L > smallest ? std::size_t(std::count_if(ell.begin(), ell.end(), [smallest](double l) { return l <= smallest; })) : 0;
+  std::map<double, std::size_t> count;
+  for (const double l : ell) ++count[l];
+  set_local_length_distribution(info, count, L, h);
 }
 
 }  // namespace
@@ -77,6 +72,29 @@ std::vector<double> estimate_curvature_radii(const Digital_surface& surface, con
   else
     measure(0, n);
   return rho;
+}
+
+void set_local_length_distribution(Normals_info& info, const std::map<double, std::size_t>& surfels_at_length, double L,
+                                   double h) {
+  if (surfels_at_length.empty()) return;
+  std::size_t n = 0;
+  for (const auto& [l, count] : surfels_at_length) n += count;
+  info.least_local_length = surfels_at_length.begin()->first;
+  info.largest_local_length = surfels_at_length.rbegin()->first;
+  std::size_t before = 0;  // the median: the value at position n / 2 of the sorted lengths
+  for (const auto& [l, count] : surfels_at_length) {
+    if (before + count > n / 2) {
+      info.median_local_length = l;
+      break;
+    }
+    before += count;
+  }
+  const double smallest = std::min(L, Scale_rule_defaults::local_length_smallest_steps * h);
+  info.reduced_local_length = info.smallest_local_length = 0;
+  for (const auto& [l, count] : surfels_at_length) {
+    info.reduced_local_length += l < L ? count : 0;
+    info.smallest_local_length += L > smallest && l <= smallest ? count : 0;
+  }
 }
 
 std::vector<double> local_length_scales(const Digital_surface& surface, const Named_parameters& np) {

@@ -17,6 +17,8 @@
 #ifndef DLAP_LOCAL_SCALES_H
 #define DLAP_LOCAL_SCALES_H
 
+#include <cstddef>
+#include <map>
 #include <vector>
 
 #include "dlap/surface/digital_surface.h"
@@ -53,6 +55,13 @@ Normals_info estimate_normals_at_local_scales(Digital_surface& surface, const Na
 /// surface's curvature radii and L = length_scale (default the surface's), L everywhere when the
 /// surface has none.
 std::vector<double> local_length_scales(const Digital_surface& surface, const Named_parameters& np = {});
+
+/// The distribution of ℓ into `info` (least, median, largest, reduced and smallest local length,
+/// as estimate_normals_at_local_scales() reports it) from the number of surfels at each ℓ (a few
+/// values: L 2^(−j/4) and 2 grid steps), so that parts of a surface (slabs) add up to the whole.
+/// L: the length scale, h: the grid step. An empty count leaves `info` as it is.
+void set_local_length_distribution(Normals_info& info, const std::map<double, std::size_t>& surfels_at_length, double L,
+                                   double h);
 
 }  // namespace dlap
 
