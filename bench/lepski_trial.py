@@ -11,12 +11,15 @@ Results go to doc/benchmarks.md ("Local scales", the next step).
 
 usage: PYTHONPATH=build/python bench/lepski_trial.py SHAPE RHO
 """
+import os
 import sys
 import warnings
 
 import numpy as np
 
-import dlap
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dlap  # noqa: E402
+from default_parameters import SMALLEST_RADIUS  # noqa: E402
 
 GOURSAT = (0.03, -2.0, -8.0)  # a (x⁴ + y⁴ + z⁴) + b (x² + y² + z²) + c, dlap's default
 
@@ -45,6 +48,14 @@ def torus_truth(c, R=1.0, r=0.4):
     return (R + 2 * r * ct) / (2 * r * (R + r * ct))
 
 
+def trial_shape(name, rho):
+    """h, the shape's parameters and its true H at centroids, for a shape ρ voxels across its
+    smallest radius of curvature (bench/default_parameters.py's table)."""
+    params = {"torus": [1.0, 0.4]}.get(name, [])
+    truth = {"sphere": lambda c: np.ones(len(c)), "torus": torus_truth, "goursat": goursat_truth}[name]
+    return SMALLEST_RADIUS[name] / rho, params, truth
+
+
 def levels_of(name, h, params, levels):
     out = []
     for length in levels:
@@ -57,12 +68,10 @@ def levels_of(name, h, params, levels):
 def main():
     warnings.simplefilter("ignore")
     name, rho = sys.argv[1], int(sys.argv[2])
-    smallest = {"sphere": 1.0, "torus": 0.4, "goursat": 2.5}[name]
-    params = {"torus": [1.0, 0.4]}.get(name, [])
-    h = smallest / rho
+    h, params, truth = trial_shape(name, rho)
     base = dlap.DigitalSurface.from_shape(name, h=h, params=params, length_scale="global")
     L, c = base.length_scale, base.centroids()
-    H = {"sphere": lambda c: np.ones(len(c)), "torus": torus_truth, "goursat": goursat_truth}[name](c)
+    H = truth(c)
     J = 9
     levels = [L * 2 ** (-j / 4) for j in range(J)]
     Hk = levels_of(name, h, params, levels)

@@ -22,7 +22,7 @@ from scipy.spatial import cKDTree
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dlap  # noqa: E402
-from lepski_trial import goursat_truth, levels_of, torus_truth  # noqa: E402
+from lepski_trial import levels_of, trial_shape  # noqa: E402
 
 
 def tangent_gradient_norm(c, n, f, r):
@@ -45,16 +45,14 @@ def level_of(ell, L, h, J):
 def main():
     warnings.simplefilter("ignore")
     name, rho = sys.argv[1], int(sys.argv[2])
-    smallest = {"sphere": 1.0, "torus": 0.4, "goursat": 2.5}[name]
-    params = {"torus": [1.0, 0.4]}.get(name, [])
-    h = smallest / rho
+    h, params, truth = trial_shape(name, rho)
     one = dlap.DigitalSurface.from_shape(name, h=h, params=params, length_scale="global")
     n = np.asarray(one.normals("ii"))
     L, c = one.length_scale, one.centroids()
     local = dlap.DigitalSurface.from_shape(name, h=h, params=params)
     local.normals("ii")
     rho_hat = np.asarray(local.curvature_radii())
-    H = {"sphere": lambda c: np.ones(len(c)), "torus": torus_truth, "goursat": goursat_truth}[name](c)
+    H = truth(c)
     J = 12
     Hk = levels_of(name, h, params, [L * 2 ** (-j / 4) for j in range(J)])
     err = lambda x: 100 * np.mean(np.abs(x - H)) / np.mean(np.abs(H))

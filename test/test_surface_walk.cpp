@@ -15,7 +15,6 @@
 #include <random>
 #include <vector>
 
-#include "dlap/estimation/corrected_curvature.h"
 #include "dlap/surface/digital_surface.h"
 
 namespace {

@@ -11,7 +11,6 @@
 
 #include <CGAL/property_map.h>
 
-#include "dlap/estimation/corrected_curvature.h"
 #include "dlap/estimation/normal_estimation.h"
 #include "dlap/internal/surface_walk.h"
 #include "dlap/support/parallel.h"

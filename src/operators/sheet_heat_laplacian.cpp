@@ -59,11 +59,10 @@ Eigen::MatrixXd sheet_restricted_heat_laplacian_rows(const Digital_surface& surf
     if (callback && *callback && !(*callback)(double(total) / double(std::max<std::size_t>(rows.size(), 1)))) cancelled = true;
   };
   if (np.parallel_or(true)) {
-    // Few ranges (at least rows / 32 each): each allocates its walk's stamps.
-    internal::parallel_for_ranges(rows.size(), std::max<std::size_t>(64, rows.size() / 32), [&](std::size_t a, std::size_t b) {
-      internal::Surface_walk walk;
-      run(a, b, walk);
-    });
+    // One walk (its stamps) per thread; ranges of at least rows / 32 for the progress reports.
+    internal::Per_thread<internal::Surface_walk> walks;
+    internal::parallel_for_ranges(rows.size(), std::max<std::size_t>(64, rows.size() / 32),
+                                  [&](std::size_t a, std::size_t b) { run(a, b, walks.local()); });
   } else {
     internal::Surface_walk walk;
     for (std::size_t i = 0; i < rows.size(); i += 64) run(i, std::min(rows.size(), i + 64), walk);

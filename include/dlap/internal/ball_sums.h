@@ -24,9 +24,6 @@
 
 namespace dlap::internal {
 
-inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
-inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
 /// Balls of a mean radius below this many grid steps walk face by face (patches would rarely be
 /// whole inside them: no gain measured at 9 and 13 steps, 1.5x at 21, 1.9x at 34).
 constexpr double ball_patches_from_steps = 16.0;

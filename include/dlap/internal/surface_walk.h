@@ -45,15 +45,30 @@ inline Quad_neighbours quad_neighbours(const Surface_mesh& mesh) {
   return next;
 }
 
+inline Eigen::Vector3d to_eigen(const Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
+inline Eigen::Vector3d to_eigen(const Vector_3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+/// The cube of side `step` that holds each of the points centre(0), ..., centre(n − 1), as its
+/// three coordinates counted from the lowest point (at most 2^21 − 1 each).
+template <class Centre>
+std::vector<std::array<std::uint32_t, 3>> cubes_of(std::size_t n, Centre&& centre, double step) {
+  std::vector<std::array<std::uint32_t, 3>> cubes(n);
+  if (n == 0) return cubes;
+  Eigen::Vector3d low = centre(0);
+  for (std::size_t i = 0; i < n; ++i) low = low.cwiseMin(centre(i));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d c = centre(i);
+    for (int a = 0; a < 3; ++a)
+      cubes[i][std::size_t(a)] = std::uint32_t(std::clamp(std::floor((c[a] - low[a]) / step), 0.0, double(0x1fffff)));
+  }
+  return cubes;
+}
+
 /// The faces sorted along a Morton (Z-order) curve of their centres quantised by `step`: order[k]
 /// is the face put at position k. Faces near on the surface get near positions, so a walk over a
 /// neighbourhood reads few cache lines and consecutive neighbourhoods share them.
 inline std::vector<std::uint32_t> spatial_order(const std::vector<Eigen::Vector3d>& centres, double step) {
   const std::size_t n = centres.size();
-  std::vector<std::uint32_t> order(n);
-  if (n == 0) return order;
-  Eigen::Vector3d low = centres[0];
-  for (const auto& c : centres) low = low.cwiseMin(c);
   auto spread = [](std::uint64_t v) {  // 21 bits to every third of 63
     v &= 0x1fffff;
     v = (v | v << 32) & 0x1f00000000ffffULL;
@@ -63,16 +78,15 @@ inline std::vector<std::uint32_t> spatial_order(const std::vector<Eigen::Vector3
     v = (v | v << 2) & 0x1249249249249249ULL;
     return v;
   };
+  const auto cubes = cubes_of(n, [&](std::size_t i) { return centres[i]; }, step);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t key = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double q = std::floor((centres[i][a] - low[a]) / step);
-      key |= spread(std::uint64_t(std::clamp(q, 0.0, double(0x1fffff)))) << a;
-    }
+    for (int a = 0; a < 3; ++a) key |= spread(cubes[i][std::size_t(a)]) << a;
     keyed[i] = {key, std::uint32_t(i)};
   }
   std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = keyed[k].second;
   return order;
 }
@@ -112,14 +126,7 @@ Surface_patches surface_patches(const Quad_neighbours& next, Centre&& centre, do
     patches.first_face.assign(1, 0), patches.first_contact.assign(1, 0), patches.first_face_of_contact.assign(1, 0);
     return patches;
   }
-  Eigen::Vector3d low = centre(0);
-  for (std::size_t i = 0; i < n; ++i) low = low.cwiseMin(centre(i));
-  std::vector<std::uint64_t> cube(n);  // the cube's three coordinates, 21 bits each
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d c = centre(i);
-    for (int a = 0; a < 3; ++a)
-      cube[i] |= std::uint64_t(std::clamp(std::floor((c[a] - low[a]) / block), 0.0, double(0x1fffff))) << (21 * a);
-  }
+  const auto cube = cubes_of(n, centre, block);
   constexpr std::uint32_t none = ~std::uint32_t(0);
   patches.patch_of.assign(n, none);
   patches.first_face.push_back(0);
