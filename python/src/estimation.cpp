@@ -1,6 +1,7 @@
 // Normals, measures and mean curvature of a DigitalSurface: the library's estimators and its
 // registry of mean-curvature estimators, with the CLI's defaults (the library's own).
 #include <cmath>
+#include <utility>
 
 #include "bindings.h"
 #include "dlap/estimation/mean_curvature_estimators.h"
@@ -111,6 +112,14 @@ py::object mean_curvature(Surface& s, const std::string& estimator, const std::o
     if (std::holds_alternative<long long>(*small) && std::get<long long>(*small) > 0)
       warn(std::to_string(std::get<long long>(*small)) + " surfels have a ball of too small area μ0 for " + estimator +
            ": their H is set to 0");
+  // The balls against the staircase, as `dlap curvature` checks them.
+  const double h = s.surface.sampling_step();
+  for (const auto& [key, what] : {std::pair<const char*, std::string>{"radius", "the " + estimator + " radius"},
+                                  {"r", "the " + estimator + " radius"},
+                                  {"least_radius", "the smallest " + estimator + " radius (local scales)"}})
+    if (const Report::Value* r = report.find(key); r && std::holds_alternative<double>(*r) && std::get<double>(*r) < 2.0 * h)
+      warn(what + " " + number_text(std::get<double>(*r)) + " is " +
+           number_text(std::get<double>(*r) / h) + " grid steps (below 2): too few surfels to average the staircase");
   const Report::Value* restricted = report.find("sheet_kernel_surfels");
   if (restricted && std::holds_alternative<long long>(*restricted) && std::get<long long>(*restricted) > 0)
     warn(std::to_string(std::get<long long>(*restricted)) + " surfels: the heat kernel's normal coherence is below " +

@@ -1,8 +1,11 @@
 """Local scales from Python: the default rule, its record, the global rule, the errors."""
+import warnings
+
 import numpy as np
 import pytest
 
 import dlap
+from conftest import data_dir
 
 
 def test_the_default_normals_use_local_scales_and_say_so():
@@ -54,4 +57,17 @@ def test_mean_curvature_defaults_to_icnc_at_local_scales():
     named = dlap.DigitalSurface.from_shape("torus", h=0.05, params=[1, 0.4])
     np.testing.assert_array_equal(by_default, named.mean_curvature("icnc"))
     assert named.local_length_scales().min() < named.length_scale
+
+
+def test_a_ball_below_two_grid_steps_is_warned_as_in_the_cli():
+    # bunny-32's ears: local lengths held at 2 voxels give icnc balls of 2^(2/3) = 1.59 voxels.
+    s = dlap.DigitalSurface.from_file(data_dir() + "/bunny-32.vol")
+    with pytest.warns(UserWarning, match=r"the smallest icnc radius \(local scales\) 1\.58\d* is 1\.58\d* grid steps \(below 2\)"):
+        s.mean_curvature("icnc")
+    # One L: the radius 4.25 voxels is not warned about.
+    s = dlap.DigitalSurface.from_file(data_dir() + "/bunny-32.vol", length_scale="global")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        s.mean_curvature("icnc")
+    assert not [w for w in caught if "grid steps (below 2)" in str(w.message)]
 
