@@ -81,8 +81,8 @@ void report_local_lengths(nlohmann::json& summary, const Normals_info& info, dou
                                     {"passes", info.local_scale_passes}};
   if (info.smallest_local_length > 0)
     add_warning(summary, std::to_string(info.smallest_local_length) + " surfels (" + percent_of(info.smallest_local_length, n) +
-                             ") have a radius of curvature below " + format(Scale_rule_defaults::local_length_smallest_steps) +
-                             " grid steps: their local length is held at " +
+                             ") have a feature radius (their radius of curvature, or the length over which their mean curvature varies) below " +
+                             format(Scale_rule_defaults::local_length_smallest_steps) + " grid steps: their local length is held at " +
                              format(Scale_rule_defaults::local_length_smallest_steps) + " grid steps");
 }
 

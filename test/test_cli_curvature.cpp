@@ -54,7 +54,7 @@ TEST(CliCurvature, LocalScalesFollowTheCurvatureRadius) {
   EXPECT_EQ(one["length_scale_rule"], "global");
   EXPECT_EQ(one["length_scale"].get<double>(), L);
   EXPECT_FALSE(one.contains("local_length_scales"));
-  EXPECT_EQ(ell["largest"].get<double>(), L);
+  EXPECT_LE(ell["largest"].get<double>(), L);
   EXPECT_LT(ell["least"].get<double>(), 0.5 * L);
   EXPECT_NEAR(ell["least_voxels"].get<double>() * h, ell["least"].get<double>(), 1e-12);
   EXPECT_GT(ell["reduced_surfels"].get<std::size_t>(), local["surfels"].get<std::size_t>() / 3);
@@ -262,7 +262,10 @@ TEST(CliCurvature, NormalRepairAcrossAThinGapIsReported) {
     const double code = values[corners + column("normal_repair")], radius = values[corners + column("normal_radius")];
     ones += code == 1 ? 1 : 0;
     if (code == 0) {
-      EXPECT_EQ(radius, R);
+      // The ball of the surfel's own ℓ = L 2^(-j/4): R (ℓ / L)^(2/3), j = 6 log2(R / radius) whole.
+      const double j = 6 * std::log2(R / radius);
+      EXPECT_NEAR(j, std::round(j), 1e-9) << radius;
+      EXPECT_LE(radius, R);
     } else if (code == 1) {
       EXPECT_TRUE(radius >= 1.5 && radius < R) << radius;
     }

@@ -1,8 +1,9 @@
 // Tests of estimation/local_scales.h and of the local-length rule of support/scale_rules.h: the
 // rule's values and scaling, the radius of curvature measured on II normals against the
-// analytic one (spheres, a torus, flat faces), the local-scale normals leaving a sphere exactly
-// as one L does, improving the Goursat surface against its analytic H, and scaling exactly with
-// the voxel size.
+// analytic one (spheres, a torus, flat faces), the feature radius and the surface derivatives it
+// reads (a linear field on a sphere), the local-scale normals leaving a sphere exactly as one L
+// does, improving the Goursat surface against its analytic H, and scaling exactly with the voxel
+// size.
 #include "dlap/estimation/local_scales.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -124,6 +126,84 @@ TEST(CurvatureRadii, NeedNormals) {
   EXPECT_THROW(estimate_curvature_radii(surface), Input_error);
 }
 
+TEST(FeatureRadius, IsTheCurvatureRadiusWhereHDoesNotVary) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(feature_radius(10.0, 0.0, 0.0, 20.0), 10.0);
+  EXPECT_EQ(feature_radius(inf, 0.0, 0.0, 20.0), inf);
+  // Flat (κ taken as 0.01 / L = 5e-4): a round-off ∇H leaves it far above L; an Ĥ that varies
+  // (a rim within reach) shrinks it, 0.7 × 5e-4 / 1e-3 = 0.35.
+  EXPECT_GT(feature_radius(inf, 1e-17, 1e-19, 20.0), 1e6);
+  EXPECT_NEAR(feature_radius(inf, 1e-3, 0.0, 20.0), 0.35, 1e-12);
+}
+
+// κ = 1/10: 0.7 κ / |∇H| = 7 for |∇H| = 0.01, 0.7 sqrt(κ / |ΔH|) = 7 for |ΔH| = 0.001, either sign.
+TEST(FeatureRadius, IsTheLengthOverWhichHVariesWhereShorter) {
+  EXPECT_NEAR(feature_radius(10.0, 0.01, 0.0, 20.0), 7.0, 1e-12);
+  EXPECT_NEAR(feature_radius(10.0, 0.0, 1e-3, 20.0), 7.0, 1e-12);
+  EXPECT_NEAR(feature_radius(10.0, 0.0, -1e-3, 20.0), 7.0, 1e-12);
+  EXPECT_NEAR(feature_radius(10.0, 0.02, 1e-3, 20.0), 3.5, 1e-12);
+  EXPECT_EQ(feature_radius(10.0, 0.005, 1e-4, 20.0), 10.0);
+}
+
+TEST(FeatureRadius, ScalesLikeALength) {
+  // ρ and L lengths, |∇H| 1/length², ΔH 1/length³.
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double s : {1e-3, 37.5}) {
+    EXPECT_NEAR(feature_radius(10.0 * s, 0.02 / (s * s), 1e-3 / (s * s * s), 20.0 * s), s * feature_radius(10.0, 0.02, 1e-3, 20.0),
+                1e-12 * s);
+    EXPECT_NEAR(feature_radius(inf, 1e-3 / (s * s), 0.0, 20.0 * s), s * 0.35, 1e-12 * s);
+  }
+}
+
+// f = γ x on a Gauss-digitized sphere of radius r = 16 voxels: its tangential gradient is
+// γ sin θ and its Laplacian -2 γ cos θ / r (θ the angle of the normal from x). The fit over
+// 6 voxels sees centroids off the sphere by a fraction of a voxel: the median errors are
+// bounded by 3 % of γ and 10 % of 2 γ / r.
+TEST(SurfaceDerivatives, OfALinearFieldOnASphere) {
+  const double r = 16.0, gamma = 0.25;
+  const Eigen::Vector3d centre(0.13, 0.31, 0.27);
+  Digital_surface surface(gauss_digitize(Sphere_shape(centre, r), 1.0));
+  estimate_normals(surface);
+  std::vector<double> f(surface.number_of_surfels());
+  const auto centroids = surface.centroid_map();
+  std::vector<Eigen::Vector3d> radial(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Point_3& c = centroids[Digital_surface::face(i)];
+    radial[i] = (Eigen::Vector3d(c.x(), c.y(), c.z()) - centre).normalized();
+    f[i] = gamma * c.x();
+  }
+  const Surface_derivatives d = estimate_surface_derivatives(surface, f, 6.0);
+  std::vector<double> gradient_error, laplacian_error;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double cos_theta = radial[i].x(), sin_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
+    gradient_error.push_back(std::abs(d.gradient_norm[i] - gamma * sin_theta) / gamma);
+    laplacian_error.push_back(std::abs(d.laplacian[i] + 2 * gamma * cos_theta / r) / (2 * gamma / r));
+  }
+  EXPECT_LT(median(gradient_error), 0.03);
+  EXPECT_LT(median(laplacian_error), 0.10);
+  // The same field at a voxel size of 0.01: the derivatives scale as 1/length and 1/length².
+  Binary_volume<> scaled_volume = gauss_digitize(Sphere_shape(centre, r), 1.0);
+  scaled_volume.set_geometry(0.01, {0.0, 0.0, 0.0});
+  Digital_surface scaled(scaled_volume);
+  estimate_normals(scaled);
+  std::vector<double> g(f.size());
+  const auto scaled_centroids = scaled.centroid_map();
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = gamma * scaled_centroids[Digital_surface::face(i)].x();
+  const Surface_derivatives e = estimate_surface_derivatives(scaled, g, 0.06);
+  for (std::size_t i = 0; i < f.size(); i += 97) {
+    EXPECT_NEAR(e.gradient_norm[i], d.gradient_norm[i], 1e-9 * gamma) << i;
+    EXPECT_NEAR(e.laplacian[i] * 0.01, d.laplacian[i], 1e-9 * gamma) << i;
+  }
+}
+
+TEST(SurfaceDerivatives, NeedNormalsAndOneValuePerSurfel) {
+  Digital_surface surface(gauss_digitize(Sphere_shape(Eigen::Vector3d::Zero(), 4.0), 1.0));
+  EXPECT_THROW(estimate_surface_derivatives(surface, std::vector<double>(surface.number_of_surfels()), 6.0), Input_error);
+  estimate_normals(surface);
+  EXPECT_THROW(estimate_surface_derivatives(surface, std::vector<double>(3), 6.0), Input_error);
+  EXPECT_THROW(estimate_surface_derivatives(surface, std::vector<double>(surface.number_of_surfels()), 0.0), Input_error);
+}
+
 // A sphere's ρ̂ is within 5 % of its L: the local-scale normals are the normals of L, bit for bit,
 // and so are cnc's and ii's estimates.
 TEST(LocalScaleNormals, LeaveASphereAtItsOneLength) {
@@ -145,7 +225,7 @@ TEST(LocalScaleNormals, LeaveASphereAtItsOneLength) {
 // The Goursat surface (E3) at h = 0.3125, 2.5/h = 8 voxels across its smallest radius of
 // curvature, where L = 3V/A is 37 voxels: one L smooths its necks; local scales cut the
 // relative mean error of icnc, ii and jet against the analytic H by more than 15 %
-// (doc/benchmarks.md, "Local scales": 35 → 26 %, 27 → 20 %, 15 → 12 %).
+// (doc/benchmarks.md, "Local scales" and "the feature radius": 35 → 14 %, 27 → 20 %, 15 → 12 %).
 TEST(LocalScaleNormals, ReduceTheErrorOnTheGoursatSurface) {
   const Goursat_shape shape;
   const Binary_volume<> volume = gauss_digitize(shape, 0.3125);
@@ -162,6 +242,30 @@ TEST(LocalScaleNormals, ReduceTheErrorOnTheGoursatSurface) {
     EXPECT_LT(l.mean, 0.85 * g.mean) << e;
     global.mesh().remove_property_map(H_global), local.mesh().remove_property_map(H_local);
   }
+}
+
+// The Goursat surface at h = 0.15625, 16 voxels across its smallest radius of curvature: its
+// bulges peak in H over a length shorter than their radius of curvature, which the feature
+// radius sees. icnc at local scales is within 10 % of the analytic H (relative mean error);
+// with the radius of curvature alone (the control, the same steps without ∇Ĥ and ΔĤ) it is not.
+TEST(LocalScaleNormals, BringTheGoursatSurfaceWithinTenPercentAtSixteenVoxels) {
+  const Goursat_shape shape;
+  const Binary_volume<> volume = gauss_digitize(shape, 0.15625);
+  auto relative_error = [&](Digital_surface& surface) {
+    auto H = test::add_scalar_map(surface, "f:H");
+    estimate_mean_curvature("icnc", surface, {}, H);
+    const Mean_curvature_error e = mean_curvature_error(surface, shape, H);
+    surface.mesh().remove_property_map(H);
+    return e.mean / e.mean_abs_truth;
+  };
+  Digital_surface local(volume), control(volume);
+  estimate_normals_at_local_scales(local);
+  EXPECT_LT(relative_error(local), 0.10);
+  estimate_normals(control);
+  auto rho = std::make_shared<const std::vector<double>>(estimate_curvature_radii(control));
+  estimate_normals(control, Normal_estimator::ii, Named_parameters().curvature_radii(rho));
+  control.set_curvature_radii(rho);
+  EXPECT_GT(relative_error(control), 0.15);
 }
 
 // The same voxels at voxel sizes 1, 10^-3 and 37.5: ρ̂ and ℓ scale by s, Ĥ by 1/s.

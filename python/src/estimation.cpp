@@ -32,7 +32,8 @@ void warn_about(const Normals_info& info, std::size_t n) {
   if (info.massless > 0)
     warn(std::to_string(info.massless) + " surfels have measure 0 (estimated normal orthogonal to the surfel's)");
   if (info.smallest_local_length > 0)
-    warn(std::to_string(info.smallest_local_length) + of_n + " have a radius of curvature below " +
+    warn(std::to_string(info.smallest_local_length) + of_n +
+         " have a feature radius (their radius of curvature, or the length over which their mean curvature varies) below " +
          number_text(Scale_rule_defaults::local_length_smallest_steps) + " grid steps: their local length is held at " +
          number_text(Scale_rule_defaults::local_length_smallest_steps) + " grid steps (local_length_scales())");
 }
@@ -176,9 +177,11 @@ normal_repairs() and normal_radii() say, per surfel, what was done and with whic
 local_scales (ii; default True for the length-scale rule 'auto', without radius; the normals that
 mean_curvature('cnc'|'icnc'|'ii'|'jet') estimates when none are set use them too, those of the
 operators and of lh and rloc one L, as in the CLI): measures a
-radius of curvature ρ per surfel on the normals and estimates them again with each surfel's length
-ℓ = min(L, ρ) (rounded up to L 2^(-j/4), at least 2 voxels); the curvature estimators that follow
-(cnc, icnc, ii, jet) use the balls of ℓ too. curvature_radii() and local_length_scales() give ρ and ℓ;
+feature radius ρ per surfel on the normals (the radius of curvature ρ̂, or 0.7 κ̂/|∇Ĥ| or
+0.7 sqrt(κ̂/|ΔĤ|) where shorter: κ̂ = 1/ρ̂, Ĥ cnc's estimate) and estimates them again with each
+surfel's length ℓ = min(L, ρ) (rounded up to L 2^(-j/4), at least 2 voxels); cnc and icnc use
+the balls of ℓ too, ii and jet those of ρ̂ alone (smaller balls make them worse).
+feature_radii(), curvature_radii() and local_length_scales() give ρ, ρ̂ and ℓ;
 normals_info the distribution of ℓ.
 Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and massless surfels.
 )doc");
@@ -206,16 +209,26 @@ Ctrl-C stops the II pass (KeyboardInterrupt). Warns about repairs, fallbacks and
         if (!s.surface.curvature_radii()) return py::none();
         return array_or_none(*s.surface.curvature_radii());
       },
-      "Per surfel (n,), the radius of curvature ρ the current normals were estimated with (a length; inf where "
-      "flat); None unless normals(local_scales=True).");
+      "Per surfel (n,), the radius of curvature ρ̂ measured on the normals before their local scales (a length; "
+      "inf where flat): the ρ of ii's and jet's local lengths; None unless normals(local_scales=True).");
+  c.def(
+      "feature_radii",
+      [](Surface& s) -> py::object {
+        const Surface_lock lock(s);
+        if (!s.surface.feature_radii()) return py::none();
+        return array_or_none(*s.surface.feature_radii());
+      },
+      "Per surfel (n,), the feature radius ρ the current normals were estimated with, and cnc's and icnc's balls "
+      "(a length: the radius of curvature, or the length over which the mean curvature varies where shorter); "
+      "local_length_scales() is its ℓ; inf where flat). None unless normals(local_scales=True).");
   c.def(
       "local_length_scales",
       [](Surface& s) {
         const Surface_lock lock(s);
         return array_or_none(local_length_scales(s.surface, s.with_length_scale(Named_parameters())));
       },
-      "Per surfel (n,), the length ℓ of the radius rules (a length): min(L, ρ) in steps of 2^(1/4) with local "
-      "scales, the length scale L everywhere otherwise.");
+      "Per surfel (n,), the length ℓ of the normals' and cnc's and icnc's radius rules (a length): min(L, ρ), ρ the "
+      "feature radius, in steps of 2^(1/4) with local scales, the length scale L everywhere otherwise.");
   c.def(
       "measures",
       [](Surface& s) {

@@ -14,11 +14,13 @@ def test_the_default_normals_use_local_scales_and_say_so():
     s.normals()
     info = s.normals_info
     L = s.length_scale
-    ell, rho = s.local_length_scales(), s.curvature_radii()
+    ell, rho, curvature = s.local_length_scales(), s.feature_radii(), s.curvature_radii()
     assert info["local_scale_passes"] == 1
-    assert ell.shape == rho.shape == (len(s),)
+    assert ell.shape == rho.shape == curvature.shape == (len(s),)
     assert info["reduced_local_length"] == int(np.sum(ell < L)) > len(s) // 3
-    assert info["least_local_length"] == ell.min() and info["largest_local_length"] == ell.max() == L
+    assert info["least_local_length"] == ell.min() and info["largest_local_length"] == ell.max() <= L
+    # The feature radius is the radius of curvature or shorter, and shorter somewhere on this shape.
+    assert np.all(rho <= curvature) and np.any(rho < curvature)
     # ℓ is L 2^(-j/4), the smallest such length at least ρ (and at least 2 voxels).
     j = np.rint(-4 * np.log2(ell / L))
     np.testing.assert_allclose(ell, L * 2.0 ** (-j / 4), rtol=1e-12)
@@ -33,7 +35,7 @@ def test_the_global_rule_keeps_one_length():
     assert one.length_scale_rule == "global" and one.length_scale == local.length_scale
     one.normals()
     assert "local_scale_passes" not in one.normals_info
-    assert one.curvature_radii() is None
+    assert one.curvature_radii() is None and one.feature_radii() is None
     np.testing.assert_array_equal(one.local_length_scales(), np.full(len(one), one.length_scale))
     # The local balls change icnc on this shape; asked for explicitly, local scales give the default.
     assert not np.array_equal(one.mean_curvature("icnc"), local.mean_curvature("icnc"))

@@ -2,16 +2,21 @@
 #include "dlap/estimation/local_scales.h"
 
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
+#include <utility>
 
 #include <CGAL/property_map.h>
 
+#include "dlap/estimation/corrected_curvature.h"
 #include "dlap/estimation/normal_estimation.h"
+#include "dlap/internal/ball_sums.h"
 #include "dlap/internal/surface_walk.h"
 #include "dlap/support/parallel.h"
 #include "dlap/support/scale_rules.h"
@@ -25,20 +30,9 @@ Eigen::Vector3d unit(const Vector_3& v) {
   return norm > 0 ? Eigen::Vector3d(e / norm) : e;
 }
 
-void fill_length_distribution(Normals_info& info, const std::vector<double>& ell, double L, double h) {
-  std::map<double, std::size_t> count;
-  for (const double l : ell) ++count[l];
-  set_local_length_distribution(info, count, L, h);
-}
-
-}  // namespace
-
-std::vector<double> estimate_curvature_radii(const Digital_surface& surface, const Named_parameters& np) {
-  if (!surface.has_normals()) throw Input_error("curvature radii: the surface has no estimated normals (estimate_normals())");
-  const Named_parameters scaled = with_length_scale_of(surface, np);
-  const double h = surface.sampling_step();
+// The surfels' centroids and unit normals, in surfel order, for the walks.
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> centres_and_unit_normals(const Digital_surface& surface) {
   const std::size_t n = surface.number_of_surfels();
-  const internal::Quad_neighbours next = internal::quad_neighbours(surface.mesh());
   std::vector<Eigen::Vector3d> centre(n), normal(n);
   const auto centroids = surface.centroid_map();
   const auto normals = surface.normal_map();
@@ -46,6 +40,119 @@ std::vector<double> estimate_curvature_radii(const Digital_surface& surface, con
     centre[i] = internal::to_eigen(centroids[Digital_surface::face(i)]);
     normal[i] = unit(normals[Digital_surface::face(i)]);
   }
+  return {std::move(centre), std::move(normal)};
+}
+
+void fill_length_distribution(Normals_info& info, const std::vector<double>& ell, double L, double h) {
+  std::map<double, std::size_t> count;
+  for (const double l : ell) ++count[l];
+  set_local_length_distribution(info, count, L, h);
+}
+
+// cnc's Ĥ at one surfel in four (those at even coordinates along both axes of their plane: a
+// 2 × 2 sub-lattice on every face orientation), with the balls of `np`; `sampled` says which.
+std::vector<double> sampled_cnc_mean_curvatures(const Digital_surface& surface, const Named_parameters& np,
+                                                std::vector<char>& sampled) {
+  const std::size_t n = surface.number_of_surfels();
+  const double h = surface.sampling_step();
+  const auto cells = surface.surfel_map();
+  sampled.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Surfel& c = cells[Digital_surface::face(i)];
+    const int a = (c.axis + 1) % 3, b = (c.axis + 2) % 3;
+    sampled[i] = (c.voxel[a] % 2 == 0) && (c.voxel[b] % 2 == 0);
+  }
+  std::vector<double> m0(n, 0.0), m1(n, 0.0), radius(n);
+  compute_constant_corrected_measures(surface.mesh(), surface.normal_map(), CGAL::make_property_map(m0),
+                                      CGAL::make_property_map(m1));
+  double mean_radius = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    radius[i] = radius_or_rule_at(np, h, Scale_rule_defaults::radius_k, i);
+    mean_radius += radius[i] / double(n);
+  }
+  const internal::Ball_sums balls(surface, m0, m1, mean_radius);
+  std::vector<double> H(n, 0.0);
+  internal::Per_thread<internal::Surface_walk> walks;
+  auto measure = [&](std::size_t begin, std::size_t end) {
+    internal::Surface_walk& walk = walks.local();
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t s = balls.order()[k];
+      if (!sampled[s]) continue;
+      const internal::Ball_sums::Sums sums = balls.at(k, radius[s], walk);
+      // A ball of too small an area gives no Ĥ (cnc's own test); it is not fitted.
+      if (sums.m0 >= corrected_curvature_small_area * M_PI * radius[s] * radius[s])
+        H[s] = sums.m1 / (2.0 * sums.m0);
+      else
+        sampled[s] = 0;
+    }
+  };
+  if (np.parallel_or(true))
+    internal::parallel_for_ranges(n, 256, measure);
+  else
+    measure(0, n);
+  return H;
+}
+
+}  // namespace
+
+Surface_derivatives estimate_surface_derivatives(const Digital_surface& surface, const std::vector<double>& field, double radius,
+                                                 const Named_parameters& np, const std::vector<char>* known) {
+  if (!surface.has_normals()) throw Input_error("surface derivatives: the surface has no estimated normals (estimate_normals())");
+  const std::size_t n = surface.number_of_surfels();
+  if (field.size() != n || (known && known->size() != n)) throw Input_error("surface derivatives: one value per surfel is needed");
+  require_positive(radius, "the radius of the fitted neighbourhood");
+  const double r = radius, r2 = r * r * (1 + 1e-9);  // centroids at exactly r count, at any scale
+  const internal::Quad_neighbours next = internal::quad_neighbours(surface.mesh());
+  const auto [centre, normal] = centres_and_unit_normals(surface);
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  Surface_derivatives out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+  internal::Per_thread<internal::Surface_walk> walks;
+  auto measure = [&](std::size_t begin, std::size_t end) {
+    internal::Surface_walk& walk = walks.local();
+    for (std::size_t s = begin; s < end; ++s) {
+      const Eigen::Vector3d& p = centre[s];
+      const Eigen::Vector3d& u = normal[s];
+      // f ≈ c + g · x + x^T Q x / 2 in a tangent basis at s, coordinates over r (a well-scaled
+      // normal matrix at every size).
+      const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+      Matrix6 gram = Matrix6::Zero();
+      Vector6 rhs = Vector6::Zero();
+      std::size_t fitted = 0;
+      walk.walk(next, std::uint32_t(s), [&](std::uint32_t f) {
+        const Eigen::Vector3d d = centre[f] - p;
+        if (d.squaredNorm() > r2) return false;
+        if (known && !(*known)[f]) return true;  // walked across, not fitted
+        ++fitted;
+        const double x = d.dot(t1) / r, y = d.dot(t2) / r;
+        Vector6 row;
+        row << 1.0, x, y, 0.5 * x * x, x * y, 0.5 * y * y;
+        gram.noalias() += row * row.transpose();
+        rhs.noalias() += row * field[f];
+        return true;
+      });
+      if (fitted < 12) continue;  // twice the unknowns, else the fit is left at 0
+      const Eigen::LDLT<Matrix6> fit(gram);
+      if (fit.info() != Eigen::Success || !(fit.rcond() > 1e-10)) continue;
+      const Vector6 c = fit.solve(rhs);
+      out.gradient_norm[s] = std::hypot(c[1], c[2]) / r;
+      out.laplacian[s] = (c[3] + c[5]) / (r * r);
+    }
+  };
+  if (np.parallel_or(true))
+    internal::parallel_for_ranges(n, 256, measure);
+  else
+    measure(0, n);
+  return out;
+}
+
+std::vector<double> estimate_curvature_radii(const Digital_surface& surface, const Named_parameters& np) {
+  if (!surface.has_normals()) throw Input_error("curvature radii: the surface has no estimated normals (estimate_normals())");
+  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const double h = surface.sampling_step();
+  const std::size_t n = surface.number_of_surfels();
+  const internal::Quad_neighbours next = internal::quad_neighbours(surface.mesh());
+  const auto [centre, normal] = centres_and_unit_normals(surface);
   std::vector<double> rho(n, std::numeric_limits<double>::infinity());
   internal::Per_thread<internal::Surface_walk> walks;
   auto measure = [&](std::size_t begin, std::size_t end) {
@@ -97,7 +204,7 @@ void set_local_length_distribution(Normals_info& info, const std::map<double, st
 }
 
 std::vector<double> local_length_scales(const Digital_surface& surface, const Named_parameters& np) {
-  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const Named_parameters scaled = with_feature_scales_of(surface, np);
   const double h = surface.sampling_step();
   std::vector<double> ell(surface.number_of_surfels());
   for (std::size_t i = 0; i < ell.size(); ++i) ell[i] = length_scale_at(scaled, h, i);
@@ -139,9 +246,22 @@ Normals_info estimate_normals_at_local_scales(Digital_surface& surface, const Na
   };
   store(0);
   std::shared_ptr<const std::vector<double>> rho;
+  std::vector<double> curvature_only;  // ρ̂ alone, for ii and jet
   std::size_t pass = 1;
   for (; pass <= passes; ++pass) {
     std::vector<double> radii = estimate_curvature_radii(surface, rho ? global.curvature_radii(rho) : global);
+    if (curvature_only.empty())
+      curvature_only = radii;
+    else
+      for (std::size_t i = 0; i < n; ++i) curvature_only[i] = std::min(curvature_only[i], radii[i]);
+    // Shorter where Ĥ varies faster than the normals turn: Ĥ is cnc's at its default balls of the
+    // current lengths, at one surfel in four (the fit over 6 grid steps still holds about 28).
+    const Named_parameters current = parameters::length_scale(L).curvature_radii(rho).parallel(global.parallel_or(true));
+    std::vector<char> sampled;
+    const std::vector<double> H = sampled_cnc_mean_curvatures(surface, current, sampled);
+    const Surface_derivatives dH = estimate_surface_derivatives(
+        surface, H, Scale_rule_defaults::curvature_variation_neighbourhood_steps * h, current, &sampled);
+    for (std::size_t i = 0; i < n; ++i) radii[i] = feature_radius(radii[i], dH.gradient_norm[i], dH.laplacian[i], L);
     if (rho)
       for (std::size_t i = 0; i < n; ++i) radii[i] = std::min(radii[i], (*rho)[i]);
     rho = std::make_shared<const std::vector<double>>(std::move(radii));
@@ -164,7 +284,8 @@ Normals_info estimate_normals_at_local_scales(Digital_surface& surface, const Na
     store(pass);
   }
   if (surface.normals_info().local_scale_passes != std::min(pass, passes)) store(std::min(pass, passes));
-  surface.set_curvature_radii(rho);
+  surface.set_curvature_radii(std::make_shared<const std::vector<double>>(std::move(curvature_only)));
+  surface.set_feature_radii(rho);
   if (ii_mean_curvatures) *ii_mean_curvatures = std::move(curvatures);
   if (report && *report) (*report)(1.0);
   return surface.normals_info();

@@ -42,13 +42,15 @@ double length_scale(const Digital_surface& surface, const Mean_curvature_paramet
 }
 
 // With the surface's curvature radii (local scales), which the II pass of ii would not take by
-// itself (estimate_ii_normals reads only those it is given).
-Named_parameters scale_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
-  return parameters::length_scale(length_scale(surface, p)).curvature_radii(surface.curvature_radii());
+// itself (estimate_ii_normals reads only those it is given); the feature radii for the corrected
+// curvatures (with_feature_scales_of).
+Named_parameters scale_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p, bool feature = false) {
+  const auto& radii = feature && surface.feature_radii() ? surface.feature_radii() : surface.curvature_radii();
+  return parameters::length_scale(length_scale(surface, p)).curvature_radii(radii);
 }
 
-Named_parameters radius_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p) {
-  const Named_parameters np = scale_parameters(surface, p);
+Named_parameters radius_parameters(const Digital_surface& surface, const Mean_curvature_parameters& p, bool feature = false) {
+  const Named_parameters np = scale_parameters(surface, p, feature);
   return p.radius ? np.radius(*p.radius) : np;
 }
 
@@ -184,7 +186,7 @@ Report estimate_mean_curvature(const std::string& estimator, const Digital_surfa
   if (estimator == "ii") return ii_estimate(surface, p, H);
   const Corrected_normal_field field =
       estimator == "cnc" ? Corrected_normal_field::constant : Corrected_normal_field::interpolated;
-  const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(surface, p));
+  const Corrected_curvature_summary s = estimate_corrected_mean_curvatures(surface, H, field, radius_parameters(surface, p, true));
   Report report = Report().set("radius", s.radius).set("degenerate_balls", s.degenerate).set("small_area_balls", s.small_area);
   if (s.least_radius < s.radius) report.set("least_radius", s.least_radius);  // local scales
   return report;

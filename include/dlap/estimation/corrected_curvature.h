@@ -241,7 +241,7 @@ Corrected_curvature_summary estimate_mean_curvatures_from_measures(const Digital
   const Surface_mesh& mesh = surface.mesh();
   internal::check_measure_input(mesh, "corrected curvature");
   Corrected_curvature_summary summary;
-  const Named_parameters scaled = with_length_scale_of(surface, np);
+  const Named_parameters scaled = with_feature_scales_of(surface, np);
   const double h = surface.sampling_step();
   const double R = corrected_curvature_radius(h, scaled);
   summary.radius = R;

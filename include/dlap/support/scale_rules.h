@@ -15,6 +15,7 @@
 #ifndef DLAP_SUPPORT_SCALE_RULES_H
 #define DLAP_SUPPORT_SCALE_RULES_H
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -42,6 +43,13 @@ struct Scale_rule_defaults {
   /// Local scales: the radius of the neighbourhood that measures ρ(s) is at most this many grid
   /// steps (estimate_curvature_radii: its cost per surfel stays bounded on large shapes).
   static constexpr double curvature_radius_neighbourhood_steps = 8.0;
+  /// Local scales: ℓ(s) is at most this many times κ̂ / |∇Ĥ| and this many times sqrt(κ̂ / |ΔĤ|),
+  /// the lengths over which the mean curvature changes by the curvature's own size to first and
+  /// second order (curvature_variation_length).
+  static constexpr double local_length_curvature_variation = 0.7;
+  /// Local scales: the radius of the neighbourhood over which ∇Ĥ and ΔĤ are fitted, in grid
+  /// steps (estimate_surface_derivatives in estimate_normals_at_local_scales).
+  static constexpr double curvature_variation_neighbourhood_steps = 6.0;
   /// Local scales: the smallest ℓ(s), in grid steps (its II normal ball is 1.5 × 2^(2/3) ≈ 2.4
   /// steps, its corrected-curvature ball 1.6 steps).
   static constexpr double local_length_smallest_steps = 2.0;
@@ -92,6 +100,24 @@ inline double local_length_scale(double L, double rho, double h) {
   const double j = std::floor(steps * std::log2(L / limit) + 1e-9);
   const double smallest = std::min(L, Scale_rule_defaults::local_length_smallest_steps * h);
   return std::max(smallest, L * std::exp2(-j / steps));
+}
+
+/// The feature radius of a surfel: its radius of curvature ρ, or a shorter length where its mean
+/// curvature H varies over one: min(ρ, a κ / |∇H|, a sqrt(κ / |ΔH|)) with κ = max(1 / ρ, 0.01 / L)
+/// and a = Scale_rule_defaults::local_length_curvature_variation. A ball of radius R averages H
+/// to H + R² ΔH / 8 (the gradient cancels on a symmetric ball, not on one cut by a neighbouring
+/// feature), so a length well within these keeps the bias of the estimators small beside κ. On a
+/// sphere H does not vary and the feature radius is ρ. κ is at least 0.01 / L (L the shape's
+/// length) so that on a flat face (ρ = infinity) the round-off of a vanishing ∇H decides
+/// nothing, while an Ĥ that a nearby rim makes vary still shrinks it. κ, ∇H and ΔH scale as
+/// 1/length, 1/length², 1/length³: the result scales with the input.
+inline double feature_radius(double rho, double gradient_norm, double laplacian, double L) {
+  require_positive(L, "the length scale L");
+  const double kappa = std::max(1.0 / rho, 0.01 / L), a = Scale_rule_defaults::local_length_curvature_variation;
+  double radius = rho;
+  if (gradient_norm > 0) radius = std::min(radius, a * kappa / gradient_norm);
+  if (laplacian != 0) radius = std::min(radius, a * std::sqrt(kappa / std::abs(laplacian)));
+  return radius;
 }
 
 /// The length of the rules at surfel i: local_length_scale(L, ρ(i), h) when `np` carries

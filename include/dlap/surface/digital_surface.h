@@ -667,11 +667,21 @@ class Digital_surface {
     normal_radii_ = std::move(radii);
   }
 
-  /// The radii of curvature ρ(s) that the current normals were estimated with (surfel order,
+  /// The radii of curvature ρ̂(s) measured on the normals before their local scales (surfel order,
   /// lengths; infinity where flat): set by estimate_normals_at_local_scales(), null otherwise.
   /// Every radius rule that runs on this surface then uses the local length ℓ(s) of each surfel
-  /// (with_length_scale_of, scale_rules.h's local_length_scale).
+  /// (with_length_scale_of, scale_rules.h's local_length_scale), but those of the normals and of
+  /// the corrected curvatures, which take the feature radii.
   const std::shared_ptr<const std::vector<double>>& curvature_radii() const { return curvature_radii_; }
+  /// The feature radii ρ(s) = feature_radius(ρ̂(s), |∇Ĥ(s)|, ΔĤ(s), L) (scale_rules.h) that the
+  /// current normals were estimated with, and that cnc and icnc take (with_feature_scales_of):
+  /// set by estimate_normals_at_local_scales(), null otherwise.
+  const std::shared_ptr<const std::vector<double>>& feature_radii() const { return feature_radii_; }
+  /// Records the feature radii of the current normals (feature_radii()); set_normals() clears them.
+  void set_feature_radii(std::shared_ptr<const std::vector<double>> radii) {
+    if (radii && radii->size() != number_of_surfels()) throw Input_error("set_feature_radii: one radius per surfel is needed");
+    feature_radii_ = std::move(radii);
+  }
   /// Records the radii of curvature of the current normals (curvature_radii()); set_normals()
   /// clears them.
   void set_curvature_radii(std::shared_ptr<const std::vector<double>> radii) {
@@ -688,6 +698,7 @@ class Digital_surface {
     normal_repairs_.clear();
     normal_radii_.clear();
     curvature_radii_.reset();
+    feature_radii_.reset();
     Normal_map stored = mesh_.add_property_map<Face_index, Vector_3>(internal::normal_property).first;
     Measure_map mu = mesh_.add_property_map<Face_index, double>(internal::measure_property).first;
     for (Face_index f : mesh_.faces()) stored[f] = get(normals, f);
@@ -731,6 +742,7 @@ class Digital_surface {
   std::vector<std::uint8_t> normal_repairs_;
   std::vector<double> normal_radii_;
   std::shared_ptr<const std::vector<double>> curvature_radii_;
+  std::shared_ptr<const std::vector<double>> feature_radii_;
   bool has_normals_ = false;  // not the existence of "f:mu": a caller may add such a property to mesh()
 };
 
@@ -741,6 +753,16 @@ template <class NP>
 NP with_length_scale_of(const Digital_surface& surface, const NP& np) {
   const NP scaled = np.length_scale_value() ? np : np.length_scale(surface.length_scale());
   return np.curvature_radii_value() || !surface.curvature_radii() ? scaled : scaled.curvature_radii(surface.curvature_radii());
+}
+
+/// with_length_scale_of(), with the surface's feature radii where it has them: the ℓ(s) of the
+/// normals and of the corrected curvatures (cnc, icnc), whose balls follow the surface and gain
+/// from a ball within the feature; ii and jet, whose balls take every voxel or point within
+/// them, measure worse on balls that small and keep the radii of curvature.
+template <class NP>
+NP with_feature_scales_of(const Digital_surface& surface, const NP& np) {
+  if (np.curvature_radii_value() || !surface.feature_radii()) return with_length_scale_of(surface, np);
+  return with_length_scale_of(surface, np.curvature_radii(surface.feature_radii()));
 }
 
 template <class NormalMap, class MeasureMap>
