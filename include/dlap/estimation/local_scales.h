@@ -9,8 +9,9 @@
 /// ρ(s) on the normals (their radius of curvature, shorter where the mean curvature varies over
 /// a shorter length: the Goursat surface's bulges, where H peaks, have a wide radius of curvature
 /// but a narrow peak), re-estimates the normals with ℓ(s) = local_length_scale(L, ρ(s), h), and
-/// keeps ρ in the surface (Digital_surface::curvature_radii()): the estimators that follow (cnc,
-/// icnc, ii, jet) then use the balls of ℓ(s) too.
+/// keeps ρ in the surface (Digital_surface::feature_radii()) with the radius of curvature ρ̂
+/// (Digital_surface::curvature_radii()): cnc and icnc then use the balls of ℓ(ρ), ii and jet
+/// those of ℓ(ρ̂).
 ///
 /// The thickness of a part does not enter ℓ: cnc's and icnc's balls follow the surface (a
 /// facing sheet is never reached), and the II normals' repair already shrinks a ball that sees

@@ -45,7 +45,7 @@ struct Scale_rule_defaults {
   static constexpr double curvature_radius_neighbourhood_steps = 8.0;
   /// Local scales: ℓ(s) is at most this many times κ̂ / |∇Ĥ| and this many times sqrt(κ̂ / |ΔĤ|),
   /// the lengths over which the mean curvature changes by the curvature's own size to first and
-  /// second order (curvature_variation_length).
+  /// second order (feature_radius).
   static constexpr double local_length_curvature_variation = 0.7;
   /// Local scales: the radius of the neighbourhood over which ∇Ĥ and ΔĤ are fitted, in grid
   /// steps (estimate_surface_derivatives in estimate_normals_at_local_scales).
